@@ -1,0 +1,121 @@
+#pragma once
+/// \file
+/// Parameters of the neighbour-search methods, each struct with a `validate()` that names what
+/// is wrong.
+
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "sphns/search/neighbour_list.hpp"
+
+namespace sphns {
+
+/// The search methods. The first four are the paper's (Section 2, SPEC 1.3).
+enum class Method : std::uint8_t {
+  brute_force,  ///< Every moving particle against all others, each pair once (Fig. 1).
+  verlet_list,  ///< Lists within rv = rc + skin built by brute force, reused (Fig. 2, Eq. 3).
+  cell_list,    ///< Sparse cell-linked list (Figs. 3-6), neighbours from adjoining cells.
+  cell_verlet,  ///< Verlet lists filled from the cell list with the axis pre-filter (Fig. 7).
+};
+
+/// When the Verlet lists of the `verlet_list` and `cell_verlet` methods are refreshed.
+enum class RefreshPolicy : std::uint8_t {
+  /// The paper's Eq. 3 (Chialvo & Debenedetti): particle i's own list is refreshed when the path
+  /// length it travelled since its last refresh, s_i = sum_j |r_i(t_j) - r_i(t_j-1)|, reaches
+  /// a * skin (a = 0.75). It can miss neighbours: two particles approaching head-on close up to
+  /// 2 * 0.75 = 1.5 skins before either list is refreshed.
+  paper,
+  /// All lists are rebuilt when twice the largest displacement since the last build reaches the
+  /// skin (the LAMMPS "half the skin" rule). A pair's distance changes by at most the sum of the
+  /// two displacements, so no pair closer than rc can have been farther than rv at the build:
+  /// no neighbour is ever missed.
+  safe,
+};
+
+/// How the sparse cell list follows moving particles between searches.
+enum class CellUpdate : std::uint8_t {
+  incremental,  ///< The paper's Fig. 10: only particles that change cell are moved.
+  rebuild,      ///< Re-bin every particle from scratch each search (counting sort).
+};
+
+[[nodiscard]] std::string_view to_string(Method m) noexcept;
+[[nodiscard]] std::string_view to_string(RefreshPolicy p) noexcept;
+[[nodiscard]] std::string_view to_string(CellUpdate u) noexcept;
+[[nodiscard]] std::string_view to_string(ListKind k) noexcept;
+/// Parse the names printed by to_string ("brute-force", "verlet-list", "cell-list",
+/// "cell-verlet"; "paper", "safe"; "incremental", "rebuild"; "full", "half"). Throw
+/// InvalidParameter naming the accepted values.
+Method parse_method(std::string_view name);
+RefreshPolicy parse_refresh_policy(std::string_view name);
+CellUpdate parse_cell_update(std::string_view name);
+ListKind parse_list_kind(std::string_view name);
+
+/// An axis-aligned box [lower, upper] (both faces included).
+template <int Dim, std::floating_point Real>
+struct Box {
+  std::array<Real, Dim> lower{};
+  std::array<Real, Dim> upper{};
+  /// Throws InvalidParameter unless every bound is finite and lower <= upper.
+  void validate(std::string_view name = "domain") const;
+};
+
+/// Verlet-list options (`verlet_list`, `cell_verlet`).
+template <std::floating_point Real>
+struct VerletOptions {
+  /// rv - rc, in length units (the paper's V_skin). Must be > 0 for the Verlet methods.
+  Real skin = 0;
+  RefreshPolicy refresh = RefreshPolicy::safe;
+  /// The paper's empirical a of Eq. 3 (0.75); used by RefreshPolicy::paper only.
+  Real paper_factor = Real(0.75);
+  void validate() const;
+};
+
+/// Options of the sparse cell grid (`cell_list`, `cell_verlet`).
+template <int Dim, std::floating_point Real>
+struct GridOptions {
+  /// Requested cell side L_c; 0 means "the reach radius" (rc for cell_list, rv for cell_verlet).
+  /// Any positive side works: the stencil spans ceil(reach / L_c) cells each way. The grid may
+  /// enlarge the side by a few ulps so that pairs exactly at the cut-off stay within the stencil
+  /// despite rounding (see SparseCellGrid).
+  Real cell_size = 0;
+  /// A fixed domain. Particles outside it are an error (InvalidInput). Without one the grid is
+  /// laid over the particles' bounding box and re-laid, larger, when particles leave it.
+  std::optional<Box<Dim, Real>> domain;
+  /// Memory cap for the grid structures (PosCel, NeiCel, PoNeiCel, per-particle data); a grid
+  /// that would need more throws ResourceLimit before allocating.
+  std::size_t memory_limit_bytes = std::size_t{4} << 30;
+  CellUpdate update = CellUpdate::incremental;
+  void validate() const;
+};
+
+/// Everything needed to construct any search method.
+template <int Dim, std::floating_point Real>
+struct SearchParams {
+  Method method = Method::cell_list;
+  /// The cut-off (support) radius rc: j is a neighbour of i when |r_i - r_j|^2 < rc^2.
+  Real radius = 0;
+  ListKind list_kind = ListKind::full;
+  VerletOptions<Real> verlet;   ///< Used by verlet_list and cell_verlet.
+  GridOptions<Dim, Real> grid;  ///< Used by cell_list and cell_verlet.
+
+  /// rv = rc + skin: the radius of the Verlet lists (rc when the method keeps none).
+  [[nodiscard]] Real verlet_radius() const noexcept {
+    return uses_verlet() ? radius + verlet.skin : radius;
+  }
+  [[nodiscard]] bool uses_verlet() const noexcept {
+    return method == Method::verlet_list || method == Method::cell_verlet;
+  }
+  [[nodiscard]] bool uses_grid() const noexcept {
+    return method == Method::cell_list || method == Method::cell_verlet;
+  }
+  /// Throws InvalidParameter naming the first invalid field (radius not finite or <= 0, skin
+  /// <= 0 for a Verlet method, a negative cell size, an invalid domain, ...).
+  void validate() const;
+};
+
+}  // namespace sphns

@@ -1,0 +1,62 @@
+#pragma once
+/// \file
+/// Borrowed, structure-of-arrays particle positions: the input of every search method.
+
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <span>
+
+namespace sphns {
+
+/// Index type of particles in neighbour lists. 32 bits halve the memory of the lists; it limits a
+/// search to 2^32 - 1 particles, which `check_positions` enforces.
+using Index = std::uint32_t;
+
+/// Positions of N particles in `Dim` dimensions, one contiguous array per coordinate
+/// (structure of arrays), owned by the caller and only borrowed by the search.
+///
+/// The paper's two blocks (SPEC 1.1): particles [0, n_moving) are the moving (fluid) particles,
+/// the queries; particles [n_moving, size()) are fixed boundary particles that are only sources.
+/// Every particle, moving or fixed, is a potential neighbour of a moving one.
+template <int Dim, std::floating_point Real>
+struct Positions {
+  static_assert(Dim == 2 || Dim == 3, "sphns supports 2D and 3D");
+  static constexpr int dimension = Dim;
+  using real_type = Real;
+
+  std::array<std::span<const Real>, Dim> coord{};  ///< coord[k][i]: coordinate k of particle i.
+  std::size_t n_moving = 0;                        ///< Number of query (moving) particles.
+
+  [[nodiscard]] std::size_t size() const noexcept { return coord[0].size(); }
+  [[nodiscard]] Real operator()(int k, std::size_t i) const noexcept { return coord[k][i]; }
+};
+
+/// Build a `Positions` view from per-axis spans; `n_moving` defaults to all particles.
+template <int Dim, std::floating_point Real>
+Positions<Dim, Real> make_positions(std::array<std::span<const Real>, Dim> coord,
+                                    std::size_t n_moving) {
+  return Positions<Dim, Real>{coord, n_moving};
+}
+
+/// Throws InvalidInput if the view is inconsistent (axes of different length, n_moving > size,
+/// more than 2^32 - 1 particles) or any coordinate is NaN or infinite; the message names the
+/// particle index and the axis.
+template <int Dim, std::floating_point Real>
+void check_positions(const Positions<Dim, Real>& positions);
+
+/// Squared distance of particles i and j in the working precision. This is *the* distance of the
+/// neighbour contract: every method decides with exactly this expression (same operations, same
+/// order), so that all methods agree bit for bit on pairs at the cut-off.
+template <int Dim, std::floating_point Real>
+[[nodiscard]] inline Real squared_distance(const Positions<Dim, Real>& p, std::size_t i,
+                                           std::size_t j) noexcept {
+  Real d2 = 0;
+  for (int k = 0; k < Dim; ++k) {
+    const Real d = p.coord[k][i] - p.coord[k][j];
+    d2 += d * d;
+  }
+  return d2;
+}
+
+}  // namespace sphns

@@ -1,0 +1,151 @@
+#include "sphns/cases/dam_break.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "../search/instantiate.hpp"
+#include "sphns/core/error.hpp"
+
+namespace sphns {
+
+void DamBreakGeometry::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0) {
+      throw InvalidParameter(std::string("dam break: ") + name + " must be finite and > 0 (got " +
+                             std::to_string(v) + ")");
+    }
+  };
+  positive(column_width, "column_width");
+  positive(column_height, "column_height");
+  positive(channel_length, "channel_length");
+  positive(wall_height, "wall_height");
+  positive(channel_width, "channel_width");
+  positive(spacing, "spacing");
+  if (column_width > channel_length) {
+    throw InvalidParameter("dam break: column_width exceeds channel_length");
+  }
+  if (column_height > wall_height) {
+    throw InvalidParameter("dam break: column_height exceeds wall_height");
+  }
+  if (boundary_layers < 1 || boundary_layers > 8) {
+    throw InvalidParameter("dam break: boundary_layers must be in [1, 8] (got " +
+                           std::to_string(boundary_layers) + ")");
+  }
+  const double cells = (channel_length / spacing) * (wall_height / spacing);
+  if (cells > 1e9) throw InvalidParameter("dam break: spacing too small for the channel");
+}
+
+namespace {
+// Number of lattice points of step d in [0, length] (a guard against rounding of length / d).
+long steps(double length, double d) { return static_cast<long>(std::floor(length / d + 1e-9)); }
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+PointCloud<Dim, Real> make_dam_break(const DamBreakGeometry& g) {
+  g.validate();
+  const double d = g.spacing;
+  PointCloud<Dim, Real> cloud;
+  const long nx = std::lround(g.column_width / d);
+  const long nv = std::lround(g.column_height / d);
+  constexpr int up = Dim - 1;  // vertical axis: y in 2D, z in 3D
+  auto put = [&](double x, double y_or_span, double z) {
+    std::array<Real, Dim> p{};
+    p[0] = static_cast<Real>(x);
+    if constexpr (Dim == 2) {
+      p[1] = static_cast<Real>(y_or_span);
+      (void)z;
+    } else {
+      p[1] = static_cast<Real>(y_or_span);
+      p[2] = static_cast<Real>(z);
+    }
+    cloud.push_back(p);
+  };
+  (void)up;
+  if constexpr (Dim == 2) {
+    for (long i = 0; i < nx; ++i)
+      for (long j = 0; j < nv; ++j) put(double(i + 1) * d, double(j + 1) * d, 0);
+  } else {
+    const long ns = std::lround(g.channel_width / d) - 1;
+    for (long i = 0; i < nx; ++i)
+      for (long s = 0; s < ns; ++s)
+        for (long j = 0; j < nv; ++j) put(double(i + 1) * d, double(s + 1) * d, double(j + 1) * d);
+  }
+  cloud.n_moving = cloud.size();
+
+  const double L = g.channel_length, H = g.wall_height, W = g.channel_width;
+  for (int l = 0; l < g.boundary_layers; ++l) {
+    const double o = 0.5 * d * l;  // behind the face, and the stagger along it
+    const long kl = steps(L + 2 * o, d);
+    const long kh = steps(H + o, d);
+    if constexpr (Dim == 2) {
+      for (long k = 0; k <= kl; ++k) put(-o + double(k) * d, -o, 0);  // floor
+      for (long k = 1; k <= kh; ++k) {                                 // end walls
+        put(-o, -o + double(k) * d, 0);
+        put(L + o, -o + double(k) * d, 0);
+      }
+    } else {
+      const long kw = steps(W + 2 * o, d);
+      for (long k = 0; k <= kl; ++k)
+        for (long m = 0; m <= kw; ++m) put(-o + double(k) * d, -o + double(m) * d, -o);
+      for (long k = 1; k <= kh; ++k) {
+        const double z = -o + double(k) * d;
+        for (long m = 0; m <= kw; ++m) {  // end walls
+          put(-o, -o + double(m) * d, z);
+          put(L + o, -o + double(m) * d, z);
+        }
+        for (long q = 1; q < kl; ++q) {  // side walls
+          put(-o + double(q) * d, -o, z);
+          put(-o + double(q) * d, W + o, z);
+        }
+      }
+    }
+  }
+  return cloud;
+}
+
+namespace {
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+double uniform_pm1(std::uint64_t& state) {
+  return double(splitmix64(state) >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+}
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+PointCloud<Dim, Real> make_jittered_lattice(const std::array<std::size_t, Dim>& n, Real spacing,
+                                            Real jitter, std::uint64_t seed) {
+  PointCloud<Dim, Real> cloud;
+  std::uint64_t state = seed;
+  std::size_t total = 1;
+  for (int k = 0; k < Dim; ++k) total *= n[k];
+  for (int k = 0; k < Dim; ++k) cloud.coord[k].reserve(total);
+  std::array<std::size_t, Dim> idx{};
+  for (std::size_t c = 0; c < total; ++c) {
+    std::size_t rem = c;
+    for (int k = Dim - 1; k >= 0; --k) {
+      idx[k] = rem % n[k];
+      rem /= n[k];
+    }
+    std::array<Real, Dim> p{};
+    for (int k = 0; k < Dim; ++k) {
+      p[k] = static_cast<Real>((double(idx[k]) + double(jitter) * uniform_pm1(state)) *
+                               double(spacing));
+    }
+    cloud.push_back(p);
+  }
+  cloud.n_moving = cloud.size();
+  return cloud;
+}
+
+#define SPHNS_INST(D, R)                                                                   \
+  template PointCloud<D, R> make_dam_break<D, R>(const DamBreakGeometry&);                 \
+  template PointCloud<D, R> make_jittered_lattice<D, R>(const std::array<std::size_t, D>&, \
+                                                        R, R, std::uint64_t);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns

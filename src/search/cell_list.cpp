@@ -1,0 +1,77 @@
+#include "sphns/search/cell_list.hpp"
+
+#include "instantiate.hpp"
+
+namespace sphns {
+
+template <int Dim, std::floating_point Real>
+void maintain_grid(SparseCellGrid<Dim, Real>& grid, bool& built, std::size_t& built_size,
+                   const Positions<Dim, Real>& positions, Real reach_radius,
+                   const GridOptions<Dim, Real>& options, SearchStats& stats) {
+  if (!built || positions.size() != built_size) {
+    grid.build(positions, reach_radius, options);
+    built = true;
+    built_size = positions.size();
+    ++stats.grid_rebuilds;
+  } else {
+    const bool inside = options.update == CellUpdate::incremental ? grid.update(positions)
+                                                                   : grid.rebin(positions);
+    if (inside) {
+      stats.cell_migrations += grid.last_migrations();
+    } else {
+      // A particle left the box. With a fixed domain build() throws the error naming it;
+      // otherwise the grid is re-laid over the grown bounding box.
+      built = false;
+      grid.build(positions, reach_radius, options);
+      built = true;
+      ++stats.grid_rebuilds;
+    }
+  }
+  stats.filled_cells = grid.filled_cells();
+  stats.grid_cells = grid.grid_cells();
+}
+
+template <int Dim, std::floating_point Real>
+CellListSearch<Dim, Real>::CellListSearch(const SearchParams<Dim, Real>& params)
+    : NeighbourSearch<Dim, Real>(params) {}
+
+template <int Dim, std::floating_point Real>
+void CellListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
+                                                NeighbourList& out) {
+  check_positions(positions);
+  const auto& p = this->params_;
+  auto& stats = this->stats_;
+  maintain_grid(grid_, built_, built_size_, positions, p.radius, p.grid, stats);
+
+  const Real radius2 = p.radius * p.radius;
+  const bool half = p.list_kind == ListKind::half;
+  out.clear(p.list_kind);
+  std::uint64_t evaluations = 0;
+  using Grid = SparseCellGrid<Dim, Real>;
+  for (std::size_t i = 0; i < positions.n_moving; ++i) {
+    // Surrounding particles (Fig. 3): own cell and adjoining cells via NeiCel/PosCel.
+    for (const std::uint32_t cell : grid_.adjoining(grid_.cell_of(i))) {
+      const std::uint32_t k = grid_.filled_index(cell);
+      if (k == Grid::empty) continue;
+      for (const Index j : grid_.particles_of(k)) {
+        if (j == i || (half && j < i)) continue;
+        ++evaluations;
+        if (squared_distance(positions, i, j) < radius2) out.indices.push_back(j);
+      }
+    }
+    out.close_row();
+  }
+  stats.distance_evaluations += evaluations;
+  ++stats.searches;
+  stats.bytes = grid_.bytes();
+}
+
+#define SPHNS_INST(D, R)                                                                    \
+  template class CellListSearch<D, R>;                                                      \
+  template void maintain_grid<D, R>(SparseCellGrid<D, R>&, bool&, std::size_t&,             \
+                                    const Positions<D, R>&, R, const GridOptions<D, R>&,    \
+                                    SearchStats&);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns

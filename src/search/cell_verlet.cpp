@@ -1,0 +1,81 @@
+#include "sphns/search/cell_verlet.hpp"
+
+#include <cmath>
+
+#include "instantiate.hpp"
+#include "sphns/search/cell_list.hpp"
+
+namespace sphns {
+
+template <int Dim, std::floating_point Real>
+CellVerletSearch<Dim, Real>::CellVerletSearch(const SearchParams<Dim, Real>& params)
+    : NeighbourSearch<Dim, Real>(params) {}
+
+template <int Dim, std::floating_point Real>
+void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions, std::size_t i,
+                                           std::vector<Index>& row) {
+  using Grid = SparseCellGrid<Dim, Real>;
+  const Real rl = list_radius_;
+  std::array<Real, Dim> xi;
+  for (int k = 0; k < Dim; ++k) xi[k] = positions.coord[k][i];
+  std::uint64_t tests = 0;
+  for (const std::uint32_t cell : grid_.adjoining(grid_.cell_of(i))) {
+    const std::uint32_t k = grid_.filled_index(cell);
+    if (k == Grid::empty) continue;
+    for (const Index j : grid_.particles_of(k)) {
+      if (j == i) continue;
+      ++tests;
+      // Fig. 7: a surrounding particle is a potential neighbour when every coordinate
+      // difference is below rv; no distance is computed.
+      bool inside = true;
+      for (int a = 0; a < Dim; ++a) inside &= std::abs(positions.coord[a][j] - xi[a]) < rl;
+      if (inside) row.push_back(j);
+    }
+  }
+  this->stats_.axis_tests += tests;
+}
+
+template <int Dim, std::floating_point Real>
+void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
+                                                  NeighbourList& out) {
+  check_positions(positions);
+  const auto& p = this->params_;
+  auto& stats = this->stats_;
+  using State = detail::VerletState<Dim, Real>;
+
+  auto decision = state_.decide(positions, p.verlet, refresh_);
+  // The cell list is kept up to date every step (Fig. 10, O(Nf)); the list radius with its
+  // rounding margin is fixed whenever the grid is laid, since the grid's reach depends on it.
+  const auto relays = stats.grid_rebuilds;
+  if (!built_ || positions.size() != built_size_) {
+    list_radius_ = State::list_radius(positions, p.verlet_radius());
+  }
+  maintain_grid(grid_, built_, built_size_, positions, list_radius_, p.grid, stats);
+  if (stats.grid_rebuilds != relays) decision = State::Decision::all;
+
+  if (decision == State::Decision::all) {
+    NeighbourList& pot = state_.potential();
+    pot.clear(ListKind::full);
+    for (std::size_t i = 0; i < positions.n_moving; ++i) {
+      fill_row(positions, i, pot.indices);
+      pot.close_row();
+    }
+    state_.mark_all_built(positions);
+    ++stats.full_rebuilds;
+    stats.refreshed_particles += positions.n_moving;
+  } else if (decision == State::Decision::some) {
+    state_.refresh_rows(
+        refresh_, [&](std::size_t i, std::vector<Index>& r) { fill_row(positions, i, r); },
+        row_);
+    stats.refreshed_particles += refresh_.size();
+  }
+  stats.distance_evaluations += state_.filter(positions, p.radius, p.list_kind, out);
+  ++stats.searches;
+  stats.bytes = grid_.bytes() + state_.bytes();
+}
+
+#define SPHNS_INST(D, R) template class CellVerletSearch<D, R>;
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns

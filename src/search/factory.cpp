@@ -1,0 +1,171 @@
+// Parameter validation, names, position checks and the method factory.
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "instantiate.hpp"
+#include "sphns/core/error.hpp"
+#include "sphns/search/brute_force.hpp"
+#include "sphns/search/cell_list.hpp"
+#include "sphns/search/cell_verlet.hpp"
+#include "sphns/search/verlet_list.hpp"
+
+namespace sphns {
+
+namespace {
+template <class T>
+std::string str(T v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+std::string_view to_string(Method m) noexcept {
+  switch (m) {
+    case Method::brute_force: return "brute-force";
+    case Method::verlet_list: return "verlet-list";
+    case Method::cell_list: return "cell-list";
+    case Method::cell_verlet: return "cell-verlet";
+  }
+  return "?";
+}
+std::string_view to_string(RefreshPolicy p) noexcept {
+  return p == RefreshPolicy::paper ? "paper" : "safe";
+}
+std::string_view to_string(CellUpdate u) noexcept {
+  return u == CellUpdate::incremental ? "incremental" : "rebuild";
+}
+std::string_view to_string(ListKind k) noexcept { return k == ListKind::full ? "full" : "half"; }
+
+Method parse_method(std::string_view name) {
+  for (Method m : {Method::brute_force, Method::verlet_list, Method::cell_list,
+                   Method::cell_verlet}) {
+    if (name == to_string(m)) return m;
+  }
+  throw InvalidParameter("unknown search method '" + std::string(name) +
+                         "' (expected brute-force, verlet-list, cell-list or cell-verlet)");
+}
+RefreshPolicy parse_refresh_policy(std::string_view name) {
+  if (name == "paper") return RefreshPolicy::paper;
+  if (name == "safe") return RefreshPolicy::safe;
+  throw InvalidParameter("unknown refresh policy '" + std::string(name) +
+                         "' (expected paper or safe)");
+}
+CellUpdate parse_cell_update(std::string_view name) {
+  if (name == "incremental") return CellUpdate::incremental;
+  if (name == "rebuild") return CellUpdate::rebuild;
+  throw InvalidParameter("unknown cell update '" + std::string(name) +
+                         "' (expected incremental or rebuild)");
+}
+ListKind parse_list_kind(std::string_view name) {
+  if (name == "full") return ListKind::full;
+  if (name == "half") return ListKind::half;
+  throw InvalidParameter("unknown list kind '" + std::string(name) + "' (expected full or half)");
+}
+
+template <int Dim, std::floating_point Real>
+void Box<Dim, Real>::validate(std::string_view name) const {
+  for (int k = 0; k < Dim; ++k) {
+    if (!std::isfinite(lower[k]) || !std::isfinite(upper[k])) {
+      throw InvalidParameter(std::string(name) + ": bound on axis " + str(k) +
+                             " is not finite");
+    }
+    if (lower[k] > upper[k]) {
+      throw InvalidParameter(std::string(name) + ": lower bound " + str(lower[k]) +
+                             " exceeds upper bound " + str(upper[k]) + " on axis " + str(k));
+    }
+  }
+}
+
+template <std::floating_point Real>
+void VerletOptions<Real>::validate() const {
+  if (!std::isfinite(skin) || skin < 0) {
+    throw InvalidParameter("verlet.skin must be finite and >= 0 (got " + str(skin) + ")");
+  }
+  if (!std::isfinite(paper_factor) || paper_factor <= 0) {
+    throw InvalidParameter("verlet.paper_factor must be finite and > 0 (got " +
+                           str(paper_factor) + ")");
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void GridOptions<Dim, Real>::validate() const {
+  if (!std::isfinite(cell_size) || cell_size < 0) {
+    throw InvalidParameter("grid.cell_size must be finite and >= 0 (got " + str(cell_size) +
+                           "; 0 means the search radius)");
+  }
+  if (domain) domain->validate("grid.domain");
+  if (memory_limit_bytes == 0) throw InvalidParameter("grid.memory_limit_bytes must be > 0");
+}
+
+template <int Dim, std::floating_point Real>
+void SearchParams<Dim, Real>::validate() const {
+  if (!std::isfinite(radius) || radius <= 0) {
+    throw InvalidParameter("radius must be finite and > 0 (got " + str(radius) + ")");
+  }
+  verlet.validate();
+  if (uses_verlet() && !(verlet.skin > 0)) {
+    throw InvalidParameter(std::string("method ") + std::string(to_string(method)) +
+                           " needs verlet.skin > 0 (alpha = rv/rc > 1); got skin " +
+                           str(verlet.skin));
+  }
+  if (!std::isfinite(radius + verlet.skin)) {
+    throw InvalidParameter("radius + skin overflows");
+  }
+  grid.validate();
+}
+
+template <int Dim, std::floating_point Real>
+void check_positions(const Positions<Dim, Real>& positions) {
+  const std::size_t n = positions.size();
+  for (int k = 1; k < Dim; ++k) {
+    if (positions.coord[k].size() != n) {
+      throw InvalidInput("positions: axis " + str(k) + " has " +
+                         str(positions.coord[k].size()) + " values but axis 0 has " + str(n));
+    }
+  }
+  if (positions.n_moving > n) {
+    throw InvalidInput("positions: n_moving = " + str(positions.n_moving) +
+                       " exceeds the particle count " + str(n));
+  }
+  if (n >= std::numeric_limits<Index>::max()) {
+    throw InvalidInput("positions: " + str(n) + " particles exceed the 32-bit index limit");
+  }
+  for (int k = 0; k < Dim; ++k) {
+    const Real* x = positions.coord[k].data();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(x[i])) {
+        throw InvalidInput("positions: particle " + str(i) + " has a non-finite coordinate " +
+                           str(x[i]) + " on axis " + str(k));
+      }
+    }
+  }
+}
+
+template <int Dim, std::floating_point Real>
+std::unique_ptr<NeighbourSearch<Dim, Real>> make_search(const SearchParams<Dim, Real>& params) {
+  params.validate();
+  switch (params.method) {
+    case Method::brute_force: return std::make_unique<BruteForceSearch<Dim, Real>>(params);
+    case Method::verlet_list: return std::make_unique<VerletListSearch<Dim, Real>>(params);
+    case Method::cell_list: return std::make_unique<CellListSearch<Dim, Real>>(params);
+    case Method::cell_verlet: return std::make_unique<CellVerletSearch<Dim, Real>>(params);
+  }
+  throw InvalidParameter("unknown search method");
+}
+
+template struct VerletOptions<float>;
+template struct VerletOptions<double>;
+#define SPHNS_INST(D, R)                                                                 \
+  template struct Box<D, R>;                                                             \
+  template struct GridOptions<D, R>;                                                     \
+  template struct SearchParams<D, R>;                                                    \
+  template void check_positions<D, R>(const Positions<D, R>&);                           \
+  template std::unique_ptr<NeighbourSearch<D, R>> make_search<D, R>(const SearchParams<D, R>&);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns

@@ -1,0 +1,406 @@
+#include "sphns/search/sparse_cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "instantiate.hpp"
+#include "sphns/core/error.hpp"
+
+namespace sphns {
+
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+// Spare slots given to a cell's block when binning, so that a few arrivals need no move.
+std::uint32_t spare_for(std::uint32_t count) { return count / 8 + 2; }
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Real reach_radius,
+                                      const GridOptions<Dim, Real>& options) {
+  options.validate();
+  check_positions(positions);
+  if (!std::isfinite(reach_radius) || reach_radius <= 0) {
+    throw InvalidParameter("cell grid: reach radius must be finite and > 0 (got " +
+                           num(reach_radius) + ")");
+  }
+  const std::size_t n = positions.size();
+  const double reach = reach_radius;
+  const double requested = options.cell_size > 0 ? double(options.cell_size) : reach;
+
+  // The box: the fixed domain, or the particles' bounding box padded by an eighth of its extent
+  // and one cell on each side, so that a spreading flow does not force a re-lay every step.
+  if (options.domain) {
+    for (int k = 0; k < Dim; ++k) {
+      lower_[k] = options.domain->lower[k];
+      upper_[k] = options.domain->upper[k];
+    }
+    for (int k = 0; k < Dim; ++k) {
+      const Real* x = positions.coord[k].data();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (double(x[i]) < lower_[k] || double(x[i]) > upper_[k]) {
+          throw InvalidInput("particle " + std::to_string(i) + " lies outside the domain: " +
+                             "coordinate " + num(double(x[i])) + " on axis " +
+                             std::to_string(k) + " is not in [" + num(lower_[k]) + ", " +
+                             num(upper_[k]) + "]");
+        }
+      }
+    }
+  } else {
+    for (int k = 0; k < Dim; ++k) {
+      double lo = 0, hi = 0;
+      if (n > 0) {
+        const auto [mn, mx] = std::minmax_element(positions.coord[k].begin(),
+                                                  positions.coord[k].end());
+        lo = *mn;
+        hi = *mx;
+      }
+      const double pad = std::max(requested, 0.125 * (hi - lo));
+      lower_[k] = lo - pad;
+      upper_[k] = hi + pad;
+    }
+  }
+
+  // Stencil reach and effective side. Let delta1 bound the relative amount by which a pair's
+  // true axis distance can exceed the reach radius while its working-precision squared distance
+  // is still below reach^2, and delta2 the absolute rounding error of a computed cell coordinate
+  // (x - lower) / side in double. Two particles closer than the reach then differ in cell
+  // coordinate by less than T = reach (1 + delta1) / side + 2 delta2, hence in cell index by at
+  // most ceil(T). Choosing side >= reach (1 + delta1) / (m - 2 delta2) makes T <= m: an
+  // m-cell stencil is exact even for cell sides that divide the radius exactly (L = rc, rc/2).
+  double extent = 0;
+  for (int k = 0; k < Dim; ++k) extent = std::max(extent, upper_[k] - lower_[k]);
+  const double t = reach / requested;
+  const double m = std::max(1.0, std::ceil(t * (1.0 - 1e-12)));
+  if (m > 1000) {
+    throw ResourceLimit("cell grid: cell side " + num(requested) + " is " + num(t) +
+                        " times smaller than the search radius " + num(reach) +
+                        "; the stencil would span more than 1000 cells each way");
+  }
+  const double eps_d = std::numeric_limits<double>::epsilon();
+  const double delta1 = 8.0 * double(std::numeric_limits<Real>::epsilon());
+  const double delta2 = 4.0 * eps_d * (2.0 + extent / requested);
+  double side = std::max(requested, reach * (1.0 + delta1) / (m - 2.0 * delta2));
+  side *= 1.0 + 4.0 * eps_d;
+  side_ = side;
+  inv_side_ = 1.0 / side;
+  reach_ = static_cast<int>(m);
+
+  double cells = 1;
+  for (int k = 0; k < Dim; ++k) {
+    const double per_axis = std::floor((upper_[k] - lower_[k]) * inv_side_) + 1.0;
+    n_axis_[k] = static_cast<std::int64_t>(std::min(per_axis, 9.0e18));
+    cells *= per_axis;
+  }
+  double stencil = 1;
+  for (int k = 0; k < Dim; ++k) stencil *= std::min(2.0 * m + 1.0, double(n_axis_[k]));
+  const double bytes_needed =
+      cells * (2.0 * sizeof(std::uint32_t) + stencil * sizeof(std::uint32_t)) +
+      double(n) * 5.0 * sizeof(std::uint32_t);
+  std::string shape;
+  for (int k = 0; k < Dim; ++k) shape += (k ? " x " : "") + num(double(n_axis_[k]));
+  if (cells >= double(empty) || cells * stencil >= double(empty)) {
+    throw ResourceLimit("cell grid: cell size " + num(requested) + " over the box gives " + shape +
+                        " cells, beyond the 32-bit cell index");
+  }
+  if (bytes_needed > double(options.memory_limit_bytes)) {
+    throw ResourceLimit("cell grid: cell size " + num(requested) + " gives " + shape + " = " +
+                        num(cells) + " cells needing about " + num(bytes_needed / 1048576.0) +
+                        " MiB, above the memory limit of " +
+                        num(double(options.memory_limit_bytes) / 1048576.0) + " MiB");
+  }
+
+  // The adjoining-cell table (Fig. 6), built once per layout.
+  const std::size_t n_cells = static_cast<std::size_t>(cells);
+  pos_cel_.assign(n_cells, empty);
+  po_nei_cel_.resize(n_cells + 1);
+  nei_cel_.clear();
+  nei_cel_.reserve(static_cast<std::size_t>(cells * stencil));
+  const std::int64_t r = reach_;
+  std::array<std::int64_t, Dim> idx{};
+  for (std::size_t c = 0; c < n_cells; ++c) {
+    po_nei_cel_[c] = static_cast<std::uint32_t>(nei_cel_.size());
+    std::size_t rem = c;
+    for (int k = Dim - 1; k >= 0; --k) {
+      idx[k] = static_cast<std::int64_t>(rem % static_cast<std::size_t>(n_axis_[k]));
+      rem /= static_cast<std::size_t>(n_axis_[k]);
+    }
+    std::array<std::int64_t, Dim> lo{}, hi{};
+    for (int k = 0; k < Dim; ++k) {
+      lo[k] = std::max<std::int64_t>(0, idx[k] - r);
+      hi[k] = std::min<std::int64_t>(n_axis_[k] - 1, idx[k] + r);
+    }
+    if constexpr (Dim == 2) {
+      for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
+        for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
+          nei_cel_.push_back(static_cast<std::uint32_t>(a * n_axis_[1] + b));
+    } else {
+      for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
+        for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
+          for (std::int64_t d = lo[2]; d <= hi[2]; ++d)
+            nei_cel_.push_back(
+                static_cast<std::uint32_t>((a * n_axis_[1] + b) * n_axis_[2] + d));
+    }
+  }
+  po_nei_cel_[n_cells] = static_cast<std::uint32_t>(nei_cel_.size());
+
+  filled_.clear();
+  particle_cell_.assign(n, empty);
+  particle_slot_.assign(n, 0);
+  if (!bin_all(positions)) {
+    // Unreachable: the box contains every particle by construction or by the check above.
+    throw std::logic_error("cell grid: a particle fell outside a freshly laid box");
+  }
+}
+
+template <int Dim, std::floating_point Real>
+std::uint32_t SparseCellGrid<Dim, Real>::locate(const std::array<Real, Dim>& x) const noexcept {
+  std::uint64_t c = 0;
+  for (int k = 0; k < Dim; ++k) {
+    const double v = x[k];
+    if (!(v >= lower_[k] && v <= upper_[k])) return empty;  // NaN lands here too
+    // Eq. 4: INT((x - x_lo) / D_cell), computed in double; clamped because a point on the upper
+    // face, or rounding, can give n_axis.
+    std::int64_t i = static_cast<std::int64_t>((v - lower_[k]) * inv_side_);
+    i = std::min(i, n_axis_[k] - 1);
+    c = c * static_cast<std::uint64_t>(n_axis_[k]) + static_cast<std::uint64_t>(i);
+  }
+  return static_cast<std::uint32_t>(c);
+}
+
+template <int Dim, std::floating_point Real>
+std::uint32_t SparseCellGrid<Dim, Real>::locate_particle(const Positions<Dim, Real>& positions,
+                                                         std::size_t i) const {
+  std::array<Real, Dim> x;
+  for (int k = 0; k < Dim; ++k) x[k] = positions.coord[k][i];
+  const std::uint32_t c = locate(x);
+  if (c == empty) {
+    for (int k = 0; k < Dim; ++k) {
+      if (!std::isfinite(x[k])) {
+        throw InvalidInput("positions: particle " + std::to_string(i) +
+                           " has a non-finite coordinate on axis " + std::to_string(k));
+      }
+    }
+  }
+  return c;
+}
+
+template <int Dim, std::floating_point Real>
+bool SparseCellGrid<Dim, Real>::bin_all(const Positions<Dim, Real>& positions) {
+  const std::size_t n = positions.size();
+  scratch_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch_[i] = locate_particle(positions, i);
+    if (scratch_[i] == empty) return false;
+  }
+  // Clear PosCel only where it is set (sparse: O(filled cells), not O(grid cells)).
+  for (const FilledCell& f : filled_) pos_cel_[f.grid_cell] = empty;
+  filled_.clear();
+  // Counting sort: filled cells in order of first appearance, counts in `end`.
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t& k = pos_cel_[scratch_[i]];
+    if (k == empty) {
+      k = static_cast<std::uint32_t>(filled_.size());
+      filled_.push_back(FilledCell{scratch_[i], 0, 0, 0});
+    }
+    ++filled_[k].end;
+  }
+  std::uint32_t cursor = 0;
+  for (FilledCell& f : filled_) {
+    const std::uint32_t count = f.end;
+    f.start = cursor;
+    f.end = cursor;
+    f.capacity = cursor + count + spare_for(count);
+    cursor = f.capacity;
+  }
+  slots_.assign(cursor, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    FilledCell& f = filled_[pos_cel_[scratch_[i]]];
+    slots_[f.end] = static_cast<Index>(i);
+    particle_slot_[i] = f.end++;
+    particle_cell_[i] = scratch_[i];
+  }
+  holes_ = 0;
+  last_migrations_ = 0;
+  return true;
+}
+
+template <int Dim, std::floating_point Real>
+bool SparseCellGrid<Dim, Real>::rebin(const Positions<Dim, Real>& positions) {
+  if (positions.size() != particle_cell_.size()) {
+    throw std::logic_error("cell grid: rebin with a particle count different from build()");
+  }
+  // Locate first so that the grid is unchanged when a particle is outside.
+  const std::size_t n = positions.size();
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t c = locate_particle(positions, i);
+    if (c == empty) return false;
+    moved += c != particle_cell_[i];
+  }
+  const bool ok = bin_all(positions);
+  last_migrations_ = moved;
+  return ok;
+}
+
+template <int Dim, std::floating_point Real>
+bool SparseCellGrid<Dim, Real>::update(const Positions<Dim, Real>& positions) {
+  if (positions.size() != particle_cell_.size()) {
+    throw std::logic_error("cell grid: update with a particle count different from build()");
+  }
+  const std::size_t n = positions.size();
+  scratch_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch_[i] = locate_particle(positions, i);
+    if (scratch_[i] == empty) return false;
+  }
+  // Fig. 10: move only the migrants.
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (scratch_[i] != particle_cell_[i]) {
+      remove_from_cell(static_cast<Index>(i));
+      insert_into_cell(static_cast<Index>(i), scratch_[i]);
+      ++moved;
+    }
+  }
+  last_migrations_ = moved;
+  if (holes_ > 64 && 2 * holes_ > slots_.size()) compact();
+  return true;
+}
+
+template <int Dim, std::floating_point Real>
+void SparseCellGrid<Dim, Real>::remove_from_cell(Index particle) {
+  const std::uint32_t c = particle_cell_[particle];
+  const std::uint32_t k = pos_cel_[c];
+  FilledCell& f = filled_[k];
+  const std::uint32_t s = particle_slot_[particle];
+  const std::uint32_t last = f.end - 1;
+  const Index moved = slots_[last];
+  slots_[s] = moved;
+  particle_slot_[moved] = s;
+  f.end = last;
+  if (f.end == f.start) {
+    // The cell emptied: drop it from the filled list; the last filled cell takes its place.
+    holes_ += f.capacity - f.start;
+    pos_cel_[c] = empty;
+    const std::uint32_t back = static_cast<std::uint32_t>(filled_.size() - 1);
+    if (k != back) {
+      filled_[k] = filled_[back];
+      pos_cel_[filled_[k].grid_cell] = k;
+    }
+    filled_.pop_back();
+  }
+  particle_cell_[particle] = empty;
+}
+
+template <int Dim, std::floating_point Real>
+void SparseCellGrid<Dim, Real>::insert_into_cell(Index particle, std::uint32_t grid_cell) {
+  std::uint32_t k = pos_cel_[grid_cell];
+  if (k == empty) {
+    // A newly occupied cell: appended to the filled list with a small block at the end.
+    k = static_cast<std::uint32_t>(filled_.size());
+    const auto start = static_cast<std::uint32_t>(slots_.size());
+    slots_.resize(slots_.size() + 4);
+    filled_.push_back(FilledCell{grid_cell, start, start, start + 4});
+    pos_cel_[grid_cell] = k;
+  }
+  FilledCell& f = filled_[k];
+  if (f.end == f.capacity) {
+    // Block full: move it to the end of the array with twice the room.
+    const std::uint32_t size = f.end - f.start;
+    const auto start = static_cast<std::uint32_t>(slots_.size());
+    const std::uint32_t room = 2 * size + 2;
+    slots_.resize(slots_.size() + room);
+    for (std::uint32_t q = 0; q < size; ++q) {
+      const Index p = slots_[f.start + q];
+      slots_[start + q] = p;
+      particle_slot_[p] = start + q;
+    }
+    holes_ += f.capacity - f.start;
+    f.start = start;
+    f.end = start + size;
+    f.capacity = start + room;
+  }
+  slots_[f.end] = particle;
+  particle_slot_[particle] = f.end;
+  ++f.end;
+  particle_cell_[particle] = grid_cell;
+}
+
+template <int Dim, std::floating_point Real>
+void SparseCellGrid<Dim, Real>::compact() {
+  std::vector<Index> packed;
+  std::size_t total = 0;
+  for (const FilledCell& f : filled_) {
+    total += (f.end - f.start) + spare_for(f.end - f.start);
+  }
+  packed.resize(total);
+  std::uint32_t cursor = 0;
+  for (FilledCell& f : filled_) {
+    const std::uint32_t size = f.end - f.start;
+    for (std::uint32_t q = 0; q < size; ++q) {
+      const Index p = slots_[f.start + q];
+      packed[cursor + q] = p;
+      particle_slot_[p] = cursor + q;
+    }
+    f.start = cursor;
+    f.end = cursor + size;
+    f.capacity = cursor + size + spare_for(size);
+    cursor = f.capacity;
+  }
+  slots_.swap(packed);
+  holes_ = 0;
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t SparseCellGrid<Dim, Real>::bytes() const noexcept {
+  return pos_cel_.capacity() * sizeof(std::uint32_t) + filled_.capacity() * sizeof(FilledCell) +
+         slots_.capacity() * sizeof(Index) +
+         (particle_cell_.capacity() + particle_slot_.capacity() + po_nei_cel_.capacity() +
+          nei_cel_.capacity() + scratch_.capacity()) *
+             sizeof(std::uint32_t);
+}
+
+template <int Dim, std::floating_point Real>
+void SparseCellGrid<Dim, Real>::check_invariants() const {
+  auto fail = [](const std::string& what) { throw std::logic_error("cell grid: " + what); };
+  std::size_t members = 0;
+  for (std::uint32_t k = 0; k < filled_.size(); ++k) {
+    const FilledCell& f = filled_[k];
+    if (pos_cel_[f.grid_cell] != k) fail("PosCel does not point back to filled cell");
+    if (f.end <= f.start) fail("an empty cell is in the filled list");
+    if (f.capacity < f.end || f.capacity > slots_.size()) fail("block beyond the slot array");
+    for (std::uint32_t s = f.start; s < f.end; ++s) {
+      const Index p = slots_[s];
+      if (p >= particle_cell_.size()) fail("slot holds an invalid particle");
+      if (particle_cell_[p] != f.grid_cell) fail("particle binned in the wrong cell");
+      if (particle_slot_[p] != s) fail("particle slot out of date");
+    }
+    members += f.end - f.start;
+  }
+  if (members != particle_cell_.size()) fail("particles missing from or repeated in cells");
+  std::size_t set = 0;
+  for (const std::uint32_t k : pos_cel_) set += k != empty;
+  if (set != filled_.size()) fail("PosCel marks cells that are not in the filled list");
+  // Blocks must not overlap.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> blocks;
+  for (const FilledCell& f : filled_) blocks.emplace_back(f.start, f.capacity);
+  std::sort(blocks.begin(), blocks.end());
+  for (std::size_t b = 1; b < blocks.size(); ++b) {
+    if (blocks[b].first < blocks[b - 1].second) fail("blocks overlap");
+  }
+}
+
+#define SPHNS_INST(D, R) template class SparseCellGrid<D, R>;
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns
