@@ -34,16 +34,9 @@ endif()
 
 find_package(OpenMP COMPONENTS CXX)
 
-add_library(sphns
-  src/search/brute_force.cpp
-  src/search/verlet_list.cpp
-  src/search/sparse_cell_grid.cpp
-  src/search/cell_list.cpp
-  src/search/cell_verlet.cpp
-  src/search/factory.cpp
-  src/search/neighbour_list.cpp
-  src/cases/dam_break.cpp
-)
+# Every .cpp under src/ belongs to the library (src/search, src/cases, src/io, src/sph, ...).
+file(GLOB_RECURSE SPHNS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(sphns ${SPHNS_SOURCES})
 add_library(sphns::sphns ALIAS sphns)
 target_include_directories(sphns PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -1,0 +1,1 @@
+# tests for cli: see the folder's sources

@@ -1,0 +1,1 @@
+# tests for consumer: see the folder's sources

@@ -1,0 +1,1 @@
+# conformance tests: being written

@@ -1,0 +1,1 @@
+# tests for sph: see the folder's sources
