@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   }
   try {
     for (auto& [name, action] : actions) {
-      if (app.got_subcommand(name)) return action();
+      if (app.got_subcommand(name))
+        return action();
     }
   } catch (const sphns::Error& e) {
     std::cerr << "sphns: error: " << e.what() << "\n";

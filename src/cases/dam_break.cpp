@@ -32,12 +32,15 @@ void DamBreakGeometry::validate() const {
                            std::to_string(boundary_layers) + ")");
   }
   const double cells = (channel_length / spacing) * (wall_height / spacing);
-  if (cells > 1e9) throw InvalidParameter("dam break: spacing too small for the channel");
+  if (cells > 1e9)
+    throw InvalidParameter("dam break: spacing too small for the channel");
 }
 
 namespace {
 // Number of lattice points of step d in [0, length] (a guard against rounding of length / d).
-long steps(double length, double d) { return static_cast<long>(std::floor(length / d + 1e-9)); }
+long steps(double length, double d) {
+  return static_cast<long>(std::floor(length / d + 1e-9));
+}
 }  // namespace
 
 template <int Dim, std::floating_point Real>
@@ -63,12 +66,14 @@ PointCloud<Dim, Real> make_dam_break(const DamBreakGeometry& g) {
   (void)up;
   if constexpr (Dim == 2) {
     for (long i = 0; i < nx; ++i)
-      for (long j = 0; j < nv; ++j) put(double(i + 1) * d, double(j + 1) * d, 0);
+      for (long j = 0; j < nv; ++j)
+        put(double(i + 1) * d, double(j + 1) * d, 0);
   } else {
     const long ns = std::lround(g.channel_width / d) - 1;
     for (long i = 0; i < nx; ++i)
       for (long s = 0; s < ns; ++s)
-        for (long j = 0; j < nv; ++j) put(double(i + 1) * d, double(s + 1) * d, double(j + 1) * d);
+        for (long j = 0; j < nv; ++j)
+          put(double(i + 1) * d, double(s + 1) * d, double(j + 1) * d);
   }
   cloud.n_moving = cloud.size();
 
@@ -78,15 +83,17 @@ PointCloud<Dim, Real> make_dam_break(const DamBreakGeometry& g) {
     const long kl = steps(L + 2 * o, d);
     const long kh = steps(H + o, d);
     if constexpr (Dim == 2) {
-      for (long k = 0; k <= kl; ++k) put(-o + double(k) * d, -o, 0);  // floor
-      for (long k = 1; k <= kh; ++k) {                                 // end walls
+      for (long k = 0; k <= kl; ++k)
+        put(-o + double(k) * d, -o, 0);  // floor
+      for (long k = 1; k <= kh; ++k) {   // end walls
         put(-o, -o + double(k) * d, 0);
         put(L + o, -o + double(k) * d, 0);
       }
     } else {
       const long kw = steps(W + 2 * o, d);
       for (long k = 0; k <= kl; ++k)
-        for (long m = 0; m <= kw; ++m) put(-o + double(k) * d, -o + double(m) * d, -o);
+        for (long m = 0; m <= kw; ++m)
+          put(-o + double(k) * d, -o + double(m) * d, -o);
       for (long k = 1; k <= kh; ++k) {
         const double z = -o + double(k) * d;
         for (long m = 0; m <= kw; ++m) {  // end walls
@@ -121,8 +128,10 @@ PointCloud<Dim, Real> make_jittered_lattice(const std::array<std::size_t, Dim>& 
   PointCloud<Dim, Real> cloud;
   std::uint64_t state = seed;
   std::size_t total = 1;
-  for (int k = 0; k < Dim; ++k) total *= n[k];
-  for (int k = 0; k < Dim; ++k) cloud.coord[k].reserve(total);
+  for (int k = 0; k < Dim; ++k)
+    total *= n[k];
+  for (int k = 0; k < Dim; ++k)
+    cloud.coord[k].reserve(total);
   std::array<std::size_t, Dim> idx{};
   for (std::size_t c = 0; c < total; ++c) {
     std::size_t rem = c;
@@ -141,10 +150,10 @@ PointCloud<Dim, Real> make_jittered_lattice(const std::array<std::size_t, Dim>& 
   return cloud;
 }
 
-#define SPHNS_INST(D, R)                                                                   \
-  template PointCloud<D, R> make_dam_break<D, R>(const DamBreakGeometry&);                 \
-  template PointCloud<D, R> make_jittered_lattice<D, R>(const std::array<std::size_t, D>&, \
-                                                        R, R, std::uint64_t);
+#define SPHNS_INST(D, R)                                                                         \
+  template PointCloud<D, R> make_dam_break<D, R>(const DamBreakGeometry&);                       \
+  template PointCloud<D, R> make_jittered_lattice<D, R>(const std::array<std::size_t, D>&, R, R, \
+                                                        std::uint64_t);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST
 

@@ -48,9 +48,9 @@ void BruteForceSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
   this->stats_.bytes = (first_.capacity() + second_.capacity()) * sizeof(Index);
 }
 
-#define SPHNS_INST(D, R)                                                                     \
-  template class BruteForceSearch<D, R>;                                                     \
-  template std::uint64_t brute_force_pairs<D, R>(const Positions<D, R>&, R, bool,            \
+#define SPHNS_INST(D, R)                                                          \
+  template class BruteForceSearch<D, R>;                                          \
+  template std::uint64_t brute_force_pairs<D, R>(const Positions<D, R>&, R, bool, \
                                                  std::vector<Index>&, std::vector<Index>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

@@ -14,8 +14,8 @@ void maintain_grid(SparseCellGrid<Dim, Real>& grid, bool& built, std::size_t& bu
     built_size = positions.size();
     ++stats.grid_rebuilds;
   } else {
-    const bool inside = options.update == CellUpdate::incremental ? grid.update(positions)
-                                                                   : grid.rebin(positions);
+    const bool inside =
+        options.update == CellUpdate::incremental ? grid.update(positions) : grid.rebin(positions);
     if (inside) {
       stats.cell_migrations += grid.last_migrations();
     } else {
@@ -52,11 +52,14 @@ void CellListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& posi
     // Surrounding particles (Fig. 3): own cell and adjoining cells via NeiCel/PosCel.
     for (const std::uint32_t cell : grid_.adjoining(grid_.cell_of(i))) {
       const std::uint32_t k = grid_.filled_index(cell);
-      if (k == Grid::empty) continue;
+      if (k == Grid::empty)
+        continue;
       for (const Index j : grid_.particles_of(k)) {
-        if (j == i || (half && j < i)) continue;
+        if (j == i || (half && j < i))
+          continue;
         ++evaluations;
-        if (squared_distance(positions, i, j) < radius2) out.indices.push_back(j);
+        if (squared_distance(positions, i, j) < radius2)
+          out.indices.push_back(j);
       }
     }
     out.close_row();
@@ -66,10 +69,10 @@ void CellListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& posi
   stats.bytes = grid_.bytes();
 }
 
-#define SPHNS_INST(D, R)                                                                    \
-  template class CellListSearch<D, R>;                                                      \
-  template void maintain_grid<D, R>(SparseCellGrid<D, R>&, bool&, std::size_t&,             \
-                                    const Positions<D, R>&, R, const GridOptions<D, R>&,    \
+#define SPHNS_INST(D, R)                                                                 \
+  template class CellListSearch<D, R>;                                                   \
+  template void maintain_grid<D, R>(SparseCellGrid<D, R>&, bool&, std::size_t&,          \
+                                    const Positions<D, R>&, R, const GridOptions<D, R>&, \
                                     SearchStats&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

@@ -17,19 +17,24 @@ void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions
   using Grid = SparseCellGrid<Dim, Real>;
   const Real rl = list_radius_;
   std::array<Real, Dim> xi;
-  for (int k = 0; k < Dim; ++k) xi[k] = positions.coord[k][i];
+  for (int k = 0; k < Dim; ++k)
+    xi[k] = positions.coord[k][i];
   std::uint64_t tests = 0;
   for (const std::uint32_t cell : grid_.adjoining(grid_.cell_of(i))) {
     const std::uint32_t k = grid_.filled_index(cell);
-    if (k == Grid::empty) continue;
+    if (k == Grid::empty)
+      continue;
     for (const Index j : grid_.particles_of(k)) {
-      if (j == i) continue;
+      if (j == i)
+        continue;
       ++tests;
       // Fig. 7: a surrounding particle is a potential neighbour when every coordinate
       // difference is below rv; no distance is computed.
       bool inside = true;
-      for (int a = 0; a < Dim; ++a) inside &= std::abs(positions.coord[a][j] - xi[a]) < rl;
-      if (inside) row.push_back(j);
+      for (int a = 0; a < Dim; ++a)
+        inside &= std::abs(positions.coord[a][j] - xi[a]) < rl;
+      if (inside)
+        row.push_back(j);
     }
   }
   this->stats_.axis_tests += tests;
@@ -51,7 +56,8 @@ void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
     list_radius_ = State::list_radius(positions, p.verlet_radius());
   }
   maintain_grid(grid_, built_, built_size_, positions, list_radius_, p.grid, stats);
-  if (stats.grid_rebuilds != relays) decision = State::Decision::all;
+  if (stats.grid_rebuilds != relays)
+    decision = State::Decision::all;
 
   if (decision == State::Decision::all) {
     NeighbourList& pot = state_.potential();
@@ -65,8 +71,7 @@ void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
     stats.refreshed_particles += positions.n_moving;
   } else if (decision == State::Decision::some) {
     state_.refresh_rows(
-        refresh_, [&](std::size_t i, std::vector<Index>& r) { fill_row(positions, i, r); },
-        row_);
+        refresh_, [&](std::size_t i, std::vector<Index>& r) { fill_row(positions, i, r); }, row_);
     stats.refreshed_particles += refresh_.size();
   }
   stats.distance_evaluations += state_.filter(positions, p.radius, p.list_kind, out);

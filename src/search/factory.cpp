@@ -25,10 +25,14 @@ std::string str(T v) {
 
 std::string_view to_string(Method m) noexcept {
   switch (m) {
-    case Method::brute_force: return "brute-force";
-    case Method::verlet_list: return "verlet-list";
-    case Method::cell_list: return "cell-list";
-    case Method::cell_verlet: return "cell-verlet";
+    case Method::brute_force:
+      return "brute-force";
+    case Method::verlet_list:
+      return "verlet-list";
+    case Method::cell_list:
+      return "cell-list";
+    case Method::cell_verlet:
+      return "cell-verlet";
   }
   return "?";
 }
@@ -38,31 +42,40 @@ std::string_view to_string(RefreshPolicy p) noexcept {
 std::string_view to_string(CellUpdate u) noexcept {
   return u == CellUpdate::incremental ? "incremental" : "rebuild";
 }
-std::string_view to_string(ListKind k) noexcept { return k == ListKind::full ? "full" : "half"; }
+std::string_view to_string(ListKind k) noexcept {
+  return k == ListKind::full ? "full" : "half";
+}
 
 Method parse_method(std::string_view name) {
-  for (Method m : {Method::brute_force, Method::verlet_list, Method::cell_list,
-                   Method::cell_verlet}) {
-    if (name == to_string(m)) return m;
+  for (Method m :
+       {Method::brute_force, Method::verlet_list, Method::cell_list, Method::cell_verlet}) {
+    if (name == to_string(m))
+      return m;
   }
   throw InvalidParameter("unknown search method '" + std::string(name) +
                          "' (expected brute-force, verlet-list, cell-list or cell-verlet)");
 }
 RefreshPolicy parse_refresh_policy(std::string_view name) {
-  if (name == "paper") return RefreshPolicy::paper;
-  if (name == "safe") return RefreshPolicy::safe;
+  if (name == "paper")
+    return RefreshPolicy::paper;
+  if (name == "safe")
+    return RefreshPolicy::safe;
   throw InvalidParameter("unknown refresh policy '" + std::string(name) +
                          "' (expected paper or safe)");
 }
 CellUpdate parse_cell_update(std::string_view name) {
-  if (name == "incremental") return CellUpdate::incremental;
-  if (name == "rebuild") return CellUpdate::rebuild;
+  if (name == "incremental")
+    return CellUpdate::incremental;
+  if (name == "rebuild")
+    return CellUpdate::rebuild;
   throw InvalidParameter("unknown cell update '" + std::string(name) +
                          "' (expected incremental or rebuild)");
 }
 ListKind parse_list_kind(std::string_view name) {
-  if (name == "full") return ListKind::full;
-  if (name == "half") return ListKind::half;
+  if (name == "full")
+    return ListKind::full;
+  if (name == "half")
+    return ListKind::half;
   throw InvalidParameter("unknown list kind '" + std::string(name) + "' (expected full or half)");
 }
 
@@ -70,8 +83,7 @@ template <int Dim, std::floating_point Real>
 void Box<Dim, Real>::validate(std::string_view name) const {
   for (int k = 0; k < Dim; ++k) {
     if (!std::isfinite(lower[k]) || !std::isfinite(upper[k])) {
-      throw InvalidParameter(std::string(name) + ": bound on axis " + str(k) +
-                             " is not finite");
+      throw InvalidParameter(std::string(name) + ": bound on axis " + str(k) + " is not finite");
     }
     if (lower[k] > upper[k]) {
       throw InvalidParameter(std::string(name) + ": lower bound " + str(lower[k]) +
@@ -86,8 +98,8 @@ void VerletOptions<Real>::validate() const {
     throw InvalidParameter("verlet.skin must be finite and >= 0 (got " + str(skin) + ")");
   }
   if (!std::isfinite(paper_factor) || paper_factor <= 0) {
-    throw InvalidParameter("verlet.paper_factor must be finite and > 0 (got " +
-                           str(paper_factor) + ")");
+    throw InvalidParameter("verlet.paper_factor must be finite and > 0 (got " + str(paper_factor) +
+                           ")");
   }
 }
 
@@ -97,8 +109,10 @@ void GridOptions<Dim, Real>::validate() const {
     throw InvalidParameter("grid.cell_size must be finite and >= 0 (got " + str(cell_size) +
                            "; 0 means the search radius)");
   }
-  if (domain) domain->validate("grid.domain");
-  if (memory_limit_bytes == 0) throw InvalidParameter("grid.memory_limit_bytes must be > 0");
+  if (domain)
+    domain->validate("grid.domain");
+  if (memory_limit_bytes == 0)
+    throw InvalidParameter("grid.memory_limit_bytes must be > 0");
 }
 
 template <int Dim, std::floating_point Real>
@@ -123,8 +137,8 @@ void check_positions(const Positions<Dim, Real>& positions) {
   const std::size_t n = positions.size();
   for (int k = 1; k < Dim; ++k) {
     if (positions.coord[k].size() != n) {
-      throw InvalidInput("positions: axis " + str(k) + " has " +
-                         str(positions.coord[k].size()) + " values but axis 0 has " + str(n));
+      throw InvalidInput("positions: axis " + str(k) + " has " + str(positions.coord[k].size()) +
+                         " values but axis 0 has " + str(n));
     }
   }
   if (positions.n_moving > n) {
@@ -149,21 +163,25 @@ template <int Dim, std::floating_point Real>
 std::unique_ptr<NeighbourSearch<Dim, Real>> make_search(const SearchParams<Dim, Real>& params) {
   params.validate();
   switch (params.method) {
-    case Method::brute_force: return std::make_unique<BruteForceSearch<Dim, Real>>(params);
-    case Method::verlet_list: return std::make_unique<VerletListSearch<Dim, Real>>(params);
-    case Method::cell_list: return std::make_unique<CellListSearch<Dim, Real>>(params);
-    case Method::cell_verlet: return std::make_unique<CellVerletSearch<Dim, Real>>(params);
+    case Method::brute_force:
+      return std::make_unique<BruteForceSearch<Dim, Real>>(params);
+    case Method::verlet_list:
+      return std::make_unique<VerletListSearch<Dim, Real>>(params);
+    case Method::cell_list:
+      return std::make_unique<CellListSearch<Dim, Real>>(params);
+    case Method::cell_verlet:
+      return std::make_unique<CellVerletSearch<Dim, Real>>(params);
   }
   throw InvalidParameter("unknown search method");
 }
 
 template struct VerletOptions<float>;
 template struct VerletOptions<double>;
-#define SPHNS_INST(D, R)                                                                 \
-  template struct Box<D, R>;                                                             \
-  template struct GridOptions<D, R>;                                                     \
-  template struct SearchParams<D, R>;                                                    \
-  template void check_positions<D, R>(const Positions<D, R>&);                           \
+#define SPHNS_INST(D, R)                                       \
+  template struct Box<D, R>;                                   \
+  template struct GridOptions<D, R>;                           \
+  template struct SearchParams<D, R>;                          \
+  template void check_positions<D, R>(const Positions<D, R>&); \
   template std::unique_ptr<NeighbourSearch<D, R>> make_search<D, R>(const SearchParams<D, R>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

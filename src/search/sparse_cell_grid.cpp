@@ -20,7 +20,9 @@ std::string num(double v) {
   return s.str();
 }
 // Spare slots given to a cell's block when binning, so that a few arrivals need no move.
-std::uint32_t spare_for(std::uint32_t count) { return count / 8 + 2; }
+std::uint32_t spare_for(std::uint32_t count) {
+  return count / 8 + 2;
+}
 }  // namespace
 
 template <int Dim, std::floating_point Real>
@@ -48,9 +50,8 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
       for (std::size_t i = 0; i < n; ++i) {
         if (double(x[i]) < lower_[k] || double(x[i]) > upper_[k]) {
           throw InvalidInput("particle " + std::to_string(i) + " lies outside the domain: " +
-                             "coordinate " + num(double(x[i])) + " on axis " +
-                             std::to_string(k) + " is not in [" + num(lower_[k]) + ", " +
-                             num(upper_[k]) + "]");
+                             "coordinate " + num(double(x[i])) + " on axis " + std::to_string(k) +
+                             " is not in [" + num(lower_[k]) + ", " + num(upper_[k]) + "]");
         }
       }
     }
@@ -58,8 +59,8 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
     for (int k = 0; k < Dim; ++k) {
       double lo = 0, hi = 0;
       if (n > 0) {
-        const auto [mn, mx] = std::minmax_element(positions.coord[k].begin(),
-                                                  positions.coord[k].end());
+        const auto [mn, mx] =
+            std::minmax_element(positions.coord[k].begin(), positions.coord[k].end());
         lo = *mn;
         hi = *mx;
       }
@@ -77,7 +78,8 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
   // most ceil(T). Choosing side >= reach (1 + delta1) / (m - 2 delta2) makes T <= m: an
   // m-cell stencil is exact even for cell sides that divide the radius exactly (L = rc, rc/2).
   double extent = 0;
-  for (int k = 0; k < Dim; ++k) extent = std::max(extent, upper_[k] - lower_[k]);
+  for (int k = 0; k < Dim; ++k)
+    extent = std::max(extent, upper_[k] - lower_[k]);
   const double t = reach / requested;
   const double m = std::max(1.0, std::ceil(t * (1.0 - 1e-12)));
   if (m > 1000) {
@@ -101,13 +103,16 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
     cells *= per_axis;
   }
   double stencil = 1;
-  for (int k = 0; k < Dim; ++k) stencil *= std::min(2.0 * m + 1.0, double(n_axis_[k]));
-  const double bytes_needed =
-      cells * (2.0 * sizeof(std::uint32_t) + stencil * sizeof(std::uint32_t)) +
-      double(n) * 5.0 * sizeof(std::uint32_t);
+  for (int k = 0; k < Dim; ++k)
+    stencil *= std::min(2.0 * m + 1.0, double(n_axis_[k]));
+  // PosCel (4 B) and PoNeiCel (8 B) per grid cell, NeiCel for at most min(cells, n) filled
+  // cells, and five 32-bit arrays per particle.
+  const double table_cells = std::min(cells, double(std::max<std::size_t>(n, 1)));
+  const double bytes_needed = cells * 12.0 + table_cells * stencil * 4.0 + double(n) * 20.0;
   std::string shape;
-  for (int k = 0; k < Dim; ++k) shape += (k ? " x " : "") + num(double(n_axis_[k]));
-  if (cells >= double(empty) || cells * stencil >= double(empty)) {
+  for (int k = 0; k < Dim; ++k)
+    shape += (k ? " x " : "") + num(double(n_axis_[k]));
+  if (cells >= double(empty)) {
     throw ResourceLimit("cell grid: cell size " + num(requested) + " over the box gives " + shape +
                         " cells, beyond the 32-bit cell index");
   }
@@ -117,40 +122,14 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
                         " MiB, above the memory limit of " +
                         num(double(options.memory_limit_bytes) / 1048576.0) + " MiB");
   }
+  memory_limit_ = options.memory_limit_bytes;
+  fixed_bytes_ = static_cast<std::size_t>(cells * 12.0 + double(n) * 20.0);
 
-  // The adjoining-cell table (Fig. 6), built once per layout.
   const std::size_t n_cells = static_cast<std::size_t>(cells);
   pos_cel_.assign(n_cells, empty);
-  po_nei_cel_.resize(n_cells + 1);
+  po_nei_cel_.assign(n_cells, CellRange{});
   nei_cel_.clear();
-  nei_cel_.reserve(static_cast<std::size_t>(cells * stencil));
-  const std::int64_t r = reach_;
-  std::array<std::int64_t, Dim> idx{};
-  for (std::size_t c = 0; c < n_cells; ++c) {
-    po_nei_cel_[c] = static_cast<std::uint32_t>(nei_cel_.size());
-    std::size_t rem = c;
-    for (int k = Dim - 1; k >= 0; --k) {
-      idx[k] = static_cast<std::int64_t>(rem % static_cast<std::size_t>(n_axis_[k]));
-      rem /= static_cast<std::size_t>(n_axis_[k]);
-    }
-    std::array<std::int64_t, Dim> lo{}, hi{};
-    for (int k = 0; k < Dim; ++k) {
-      lo[k] = std::max<std::int64_t>(0, idx[k] - r);
-      hi[k] = std::min<std::int64_t>(n_axis_[k] - 1, idx[k] + r);
-    }
-    if constexpr (Dim == 2) {
-      for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
-        for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
-          nei_cel_.push_back(static_cast<std::uint32_t>(a * n_axis_[1] + b));
-    } else {
-      for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
-        for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
-          for (std::int64_t d = lo[2]; d <= hi[2]; ++d)
-            nei_cel_.push_back(
-                static_cast<std::uint32_t>((a * n_axis_[1] + b) * n_axis_[2] + d));
-    }
-  }
-  po_nei_cel_[n_cells] = static_cast<std::uint32_t>(nei_cel_.size());
+  tabulated_ = 0;
 
   filled_.clear();
   particle_cell_.assign(n, empty);
@@ -162,11 +141,52 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
 }
 
 template <int Dim, std::floating_point Real>
+void SparseCellGrid<Dim, Real>::ensure_adjoining(std::uint32_t grid_cell) {
+  CellRange& range = po_nei_cel_[grid_cell];
+  if (range.end != range.begin)
+    return;
+  std::array<std::int64_t, Dim> idx{};
+  std::size_t rem = grid_cell;
+  for (int k = Dim - 1; k >= 0; --k) {
+    idx[k] = static_cast<std::int64_t>(rem % static_cast<std::size_t>(n_axis_[k]));
+    rem /= static_cast<std::size_t>(n_axis_[k]);
+  }
+  std::array<std::int64_t, Dim> lo{}, hi{};
+  std::size_t count = 1;
+  for (int k = 0; k < Dim; ++k) {
+    lo[k] = std::max<std::int64_t>(0, idx[k] - reach_);
+    hi[k] = std::min<std::int64_t>(n_axis_[k] - 1, idx[k] + reach_);
+    count *= static_cast<std::size_t>(hi[k] - lo[k] + 1);
+  }
+  const std::size_t after = nei_cel_.size() + count;
+  if (after >= empty || fixed_bytes_ + after * sizeof(std::uint32_t) > memory_limit_) {
+    throw ResourceLimit("cell grid: the adjoining-cell table would exceed the memory limit of " +
+                        num(double(memory_limit_) / 1048576.0) + " MiB (" +
+                        std::to_string(tabulated_) + " cells tabulated); use larger cells");
+  }
+  const auto begin = static_cast<std::uint32_t>(nei_cel_.size());
+  if constexpr (Dim == 2) {
+    for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
+      for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
+        nei_cel_.push_back(static_cast<std::uint32_t>(a * n_axis_[1] + b));
+  } else {
+    for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
+      for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
+        for (std::int64_t d = lo[2]; d <= hi[2]; ++d)
+          nei_cel_.push_back(static_cast<std::uint32_t>((a * n_axis_[1] + b) * n_axis_[2] + d));
+  }
+  range.begin = begin;
+  range.end = static_cast<std::uint32_t>(nei_cel_.size());
+  ++tabulated_;
+}
+
+template <int Dim, std::floating_point Real>
 std::uint32_t SparseCellGrid<Dim, Real>::locate(const std::array<Real, Dim>& x) const noexcept {
   std::uint64_t c = 0;
   for (int k = 0; k < Dim; ++k) {
     const double v = x[k];
-    if (!(v >= lower_[k] && v <= upper_[k])) return empty;  // NaN lands here too
+    if (!(v >= lower_[k] && v <= upper_[k]))
+      return empty;  // NaN lands here too
     // Eq. 4: INT((x - x_lo) / D_cell), computed in double; clamped because a point on the upper
     // face, or rounding, can give n_axis.
     std::int64_t i = static_cast<std::int64_t>((v - lower_[k]) * inv_side_);
@@ -180,7 +200,8 @@ template <int Dim, std::floating_point Real>
 std::uint32_t SparseCellGrid<Dim, Real>::locate_particle(const Positions<Dim, Real>& positions,
                                                          std::size_t i) const {
   std::array<Real, Dim> x;
-  for (int k = 0; k < Dim; ++k) x[k] = positions.coord[k][i];
+  for (int k = 0; k < Dim; ++k)
+    x[k] = positions.coord[k][i];
   const std::uint32_t c = locate(x);
   if (c == empty) {
     for (int k = 0; k < Dim; ++k) {
@@ -199,10 +220,12 @@ bool SparseCellGrid<Dim, Real>::bin_all(const Positions<Dim, Real>& positions) {
   scratch_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     scratch_[i] = locate_particle(positions, i);
-    if (scratch_[i] == empty) return false;
+    if (scratch_[i] == empty)
+      return false;
   }
   // Clear PosCel only where it is set (sparse: O(filled cells), not O(grid cells)).
-  for (const FilledCell& f : filled_) pos_cel_[f.grid_cell] = empty;
+  for (const FilledCell& f : filled_)
+    pos_cel_[f.grid_cell] = empty;
   filled_.clear();
   // Counting sort: filled cells in order of first appearance, counts in `end`.
   for (std::size_t i = 0; i < n; ++i) {
@@ -210,6 +233,7 @@ bool SparseCellGrid<Dim, Real>::bin_all(const Positions<Dim, Real>& positions) {
     if (k == empty) {
       k = static_cast<std::uint32_t>(filled_.size());
       filled_.push_back(FilledCell{scratch_[i], 0, 0, 0});
+      ensure_adjoining(scratch_[i]);
     }
     ++filled_[k].end;
   }
@@ -243,7 +267,8 @@ bool SparseCellGrid<Dim, Real>::rebin(const Positions<Dim, Real>& positions) {
   std::size_t moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = locate_particle(positions, i);
-    if (c == empty) return false;
+    if (c == empty)
+      return false;
     moved += c != particle_cell_[i];
   }
   const bool ok = bin_all(positions);
@@ -260,7 +285,8 @@ bool SparseCellGrid<Dim, Real>::update(const Positions<Dim, Real>& positions) {
   scratch_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     scratch_[i] = locate_particle(positions, i);
-    if (scratch_[i] == empty) return false;
+    if (scratch_[i] == empty)
+      return false;
   }
   // Fig. 10: move only the migrants.
   std::size_t moved = 0;
@@ -272,7 +298,8 @@ bool SparseCellGrid<Dim, Real>::update(const Positions<Dim, Real>& positions) {
     }
   }
   last_migrations_ = moved;
-  if (holes_ > 64 && 2 * holes_ > slots_.size()) compact();
+  if (holes_ > 64 && 2 * holes_ > slots_.size())
+    compact();
   return true;
 }
 
@@ -311,6 +338,7 @@ void SparseCellGrid<Dim, Real>::insert_into_cell(Index particle, std::uint32_t g
     slots_.resize(slots_.size() + 4);
     filled_.push_back(FilledCell{grid_cell, start, start, start + 4});
     pos_cel_[grid_cell] = k;
+    ensure_adjoining(grid_cell);
   }
   FilledCell& f = filled_[k];
   if (f.end == f.capacity) {
@@ -363,9 +391,9 @@ void SparseCellGrid<Dim, Real>::compact() {
 template <int Dim, std::floating_point Real>
 std::size_t SparseCellGrid<Dim, Real>::bytes() const noexcept {
   return pos_cel_.capacity() * sizeof(std::uint32_t) + filled_.capacity() * sizeof(FilledCell) +
-         slots_.capacity() * sizeof(Index) +
-         (particle_cell_.capacity() + particle_slot_.capacity() + po_nei_cel_.capacity() +
-          nei_cel_.capacity() + scratch_.capacity()) *
+         slots_.capacity() * sizeof(Index) + po_nei_cel_.capacity() * sizeof(CellRange) +
+         (particle_cell_.capacity() + particle_slot_.capacity() + nei_cel_.capacity() +
+          scratch_.capacity()) *
              sizeof(std::uint32_t);
 }
 
@@ -375,27 +403,38 @@ void SparseCellGrid<Dim, Real>::check_invariants() const {
   std::size_t members = 0;
   for (std::uint32_t k = 0; k < filled_.size(); ++k) {
     const FilledCell& f = filled_[k];
-    if (pos_cel_[f.grid_cell] != k) fail("PosCel does not point back to filled cell");
-    if (f.end <= f.start) fail("an empty cell is in the filled list");
-    if (f.capacity < f.end || f.capacity > slots_.size()) fail("block beyond the slot array");
+    if (pos_cel_[f.grid_cell] != k)
+      fail("PosCel does not point back to filled cell");
+    if (f.end <= f.start)
+      fail("an empty cell is in the filled list");
+    if (f.capacity < f.end || f.capacity > slots_.size())
+      fail("block beyond the slot array");
     for (std::uint32_t s = f.start; s < f.end; ++s) {
       const Index p = slots_[s];
-      if (p >= particle_cell_.size()) fail("slot holds an invalid particle");
-      if (particle_cell_[p] != f.grid_cell) fail("particle binned in the wrong cell");
-      if (particle_slot_[p] != s) fail("particle slot out of date");
+      if (p >= particle_cell_.size())
+        fail("slot holds an invalid particle");
+      if (particle_cell_[p] != f.grid_cell)
+        fail("particle binned in the wrong cell");
+      if (particle_slot_[p] != s)
+        fail("particle slot out of date");
     }
     members += f.end - f.start;
   }
-  if (members != particle_cell_.size()) fail("particles missing from or repeated in cells");
+  if (members != particle_cell_.size())
+    fail("particles missing from or repeated in cells");
   std::size_t set = 0;
-  for (const std::uint32_t k : pos_cel_) set += k != empty;
-  if (set != filled_.size()) fail("PosCel marks cells that are not in the filled list");
+  for (const std::uint32_t k : pos_cel_)
+    set += k != empty;
+  if (set != filled_.size())
+    fail("PosCel marks cells that are not in the filled list");
   // Blocks must not overlap.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> blocks;
-  for (const FilledCell& f : filled_) blocks.emplace_back(f.start, f.capacity);
+  for (const FilledCell& f : filled_)
+    blocks.emplace_back(f.start, f.capacity);
   std::sort(blocks.begin(), blocks.end());
   for (std::size_t b = 1; b < blocks.size(); ++b) {
-    if (blocks[b].first < blocks[b - 1].second) fail("blocks overlap");
+    if (blocks[b].first < blocks[b - 1].second)
+      fail("blocks overlap");
   }
 }
 

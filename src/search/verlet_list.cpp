@@ -14,7 +14,8 @@ template <int Dim, std::floating_point Real>
 Real VerletState<Dim, Real>::list_radius(const Positions<Dim, Real>& positions, Real rv) {
   Real largest = 0;
   for (int k = 0; k < Dim; ++k) {
-    for (const Real x : positions.coord[k]) largest = std::max(largest, std::abs(x));
+    for (const Real x : positions.coord[k])
+      largest = std::max(largest, std::abs(x));
   }
   const Real eps = std::numeric_limits<Real>::epsilon();
   return rv + Real(32) * eps * (rv + largest);
@@ -53,7 +54,8 @@ typename VerletState<Dim, Real>::Decision VerletState<Dim, Real>::decide(
       previous_[k][i] = positions.coord[k][i];
     }
     travelled_[i] += std::sqrt(d2);
-    if (travelled_[i] >= threshold) to_refresh.push_back(static_cast<Index>(i));
+    if (travelled_[i] >= threshold)
+      to_refresh.push_back(static_cast<Index>(i));
   }
   return to_refresh.empty() ? Decision::none : Decision::some;
 }
@@ -81,9 +83,11 @@ std::uint64_t VerletState<Dim, Real>::filter(const Positions<Dim, Real>& positio
   const bool half = kind == ListKind::half;
   for (std::size_t i = 0; i < potential_.size(); ++i) {
     for (const Index j : potential_.neighbours(i)) {
-      if (half && j <= i) continue;
+      if (half && j <= i)
+        continue;
       ++evaluations;
-      if (squared_distance(positions, i, j) < radius2) out.indices.push_back(j);
+      if (squared_distance(positions, i, j) < radius2)
+        out.indices.push_back(j);
     }
     out.close_row();
   }
@@ -145,7 +149,7 @@ void VerletListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
   stats.bytes = state_.bytes() + (first_.capacity() + second_.capacity()) * sizeof(Index);
 }
 
-#define SPHNS_INST(D, R)                 \
+#define SPHNS_INST(D, R)                    \
   template class detail::VerletState<D, R>; \
   template class VerletListSearch<D, R>;
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)

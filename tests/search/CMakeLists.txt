@@ -1,1 +1,8 @@
-# conformance tests: being written
+add_executable(search_tests
+  conformance_test.cpp
+  cell_grid_test.cpp
+  verlet_refresh_test.cpp
+  params_test.cpp
+)
+target_link_libraries(search_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+gtest_discover_tests(search_tests DISCOVERY_TIMEOUT 60)

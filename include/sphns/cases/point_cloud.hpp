@@ -20,11 +20,13 @@ struct PointCloud {
 
   [[nodiscard]] std::size_t size() const noexcept { return coord[0].size(); }
   void push_back(const std::array<Real, Dim>& x) {
-    for (int k = 0; k < Dim; ++k) coord[k].push_back(x[k]);
+    for (int k = 0; k < Dim; ++k)
+      coord[k].push_back(x[k]);
   }
   [[nodiscard]] Positions<Dim, Real> positions() const noexcept {
     Positions<Dim, Real> p;
-    for (int k = 0; k < Dim; ++k) p.coord[k] = coord[k];
+    for (int k = 0; k < Dim; ++k)
+      p.coord[k] = coord[k];
     p.n_moving = n_moving;
     return p;
   }

@@ -22,9 +22,12 @@ namespace sphns {
 ///  - `PosCel` (Fig. 5): one entry per grid cell, the cell's place in the filled list or `empty`.
 ///  - the filled list (NuHeCels entries, Fig. 5): per filled cell its grid id and the pair of
 ///    pointers (start, end) into the array of particles ordered by cell.
-///  - `NeiCel` / `PoNeiCel` (Fig. 6): the adjoining-cell table, built once per grid layout, every
-///    grid cell within `reach()` cells on each axis (itself included), at most (2 reach + 1)^Dim
-///    entries per cell.
+///  - `NeiCel` / `PoNeiCel` (Fig. 6): the adjoining-cell table, every grid cell within `reach()`
+///    cells on each axis (itself included), at most (2 reach + 1)^Dim entries per cell, reached
+///    through a pair of pointers per grid cell. Each cell's entry is built once, when the cell is
+///    first filled, rather than for every grid cell at start-up (Fig. 9c): the same table, but its
+///    memory follows the cells the particles visit. In 3D with L = rc/3 a full table holds 343
+///    entries per grid cell, which for a sparse flow in a large box would dwarf everything else.
 ///
 /// Incremental update (Fig. 10): a particle that changes cell is moved from the old cell's subset
 /// to the new one's in O(1): each filled cell owns a block of the particle array with some spare
@@ -86,10 +89,14 @@ class SparseCellGrid {
     return {slots_.data() + c.start, c.end - c.start};
   }
   /// NeiCel through PoNeiCel: the grid cells adjoining `grid_cell`, itself included.
+  /// Valid for every cell that holds or held a particle (the only cells a search asks about);
+  /// empty for a cell never filled.
   [[nodiscard]] std::span<const std::uint32_t> adjoining(std::uint32_t grid_cell) const noexcept {
-    return {nei_cel_.data() + po_nei_cel_[grid_cell],
-            po_nei_cel_[grid_cell + 1] - po_nei_cel_[grid_cell]};
+    const CellRange r = po_nei_cel_[grid_cell];
+    return {nei_cel_.data() + r.begin, r.end - r.begin};
   }
+  /// Grid cells whose adjoining-cell entry has been built.
+  [[nodiscard]] std::size_t tabulated_cells() const noexcept { return tabulated_; }
   /// The grid cell particle i was binned into by the last build/update.
   [[nodiscard]] std::uint32_t cell_of(std::size_t i) const noexcept { return particle_cell_[i]; }
   /// The grid cell of a point, or `empty` if it is outside the box. Throws on NaN.
@@ -107,21 +114,29 @@ class SparseCellGrid {
   void remove_from_cell(Index particle);
   void insert_into_cell(Index particle, std::uint32_t grid_cell);
   void compact();
+  void ensure_adjoining(std::uint32_t grid_cell);
+
+  struct CellRange {
+    std::uint32_t begin = 0, end = 0;  // begin == end: not built yet (a stencil is never empty)
+  };
 
   std::array<double, Dim> lower_{}, upper_{};
   std::array<std::int64_t, Dim> n_axis_{};
   double side_ = 0, inv_side_ = 0;
   int reach_ = 1;
 
-  std::vector<std::uint32_t> pos_cel_;     // PosCel: grid cell -> filled index or empty
-  std::vector<FilledCell> filled_;         // the NuHeCels filled cells
-  std::vector<Index> slots_;               // particles ordered by cell (blocks with spare room)
+  std::vector<std::uint32_t> pos_cel_;        // PosCel: grid cell -> filled index or empty
+  std::vector<FilledCell> filled_;            // the NuHeCels filled cells
+  std::vector<Index> slots_;                  // particles ordered by cell (blocks with spare room)
   std::vector<std::uint32_t> particle_cell_;  // grid cell of each particle
   std::vector<std::uint32_t> particle_slot_;  // slot of each particle in slots_
-  std::vector<std::uint32_t> po_nei_cel_;     // PoNeiCel: offsets into NeiCel, grid_cells() + 1
+  std::vector<CellRange> po_nei_cel_;         // PoNeiCel: pair of pointers into NeiCel per cell
   std::vector<std::uint32_t> nei_cel_;        // NeiCel: adjoining grid cells
   std::vector<std::uint32_t> scratch_;        // per-particle new cell during update
   std::size_t holes_ = 0;                     // slots owned by no filled cell
+  std::size_t tabulated_ = 0;                 // cells with a NeiCel entry
+  std::size_t memory_limit_ = 0;              // GridOptions::memory_limit_bytes
+  std::size_t fixed_bytes_ = 0;               // bytes of the per-cell and per-particle arrays
   std::size_t last_migrations_ = 0;
 };
 
