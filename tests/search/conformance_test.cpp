@@ -226,7 +226,7 @@ TYPED_TEST(Conformance, FarOutlierInsideTheDomain) {
   using Real = typename TypeParam::real;
   auto c = uniform_random<Dim, Real>(400, Real(2), 3);
   std::array<Real, Dim> far;
-  const Real top = Real(Dim == 2 ? 100 : 30);
+  const Real top = Real(Dim == 2 ? 100 : 12);
   far.fill(top - 2);
   c.push_back(far);
   c.n_moving = c.size();
@@ -324,6 +324,58 @@ TYPED_TEST(Conformance, InvalidParametersAreRejected) {
   box.lower.fill(Real(1));
   p.grid.domain = box;  // lower > upper
   EXPECT_THROW((void)make_search(p), InvalidParameter);
+}
+
+}  // namespace
+}  // namespace sphns::test
+
+namespace sphns::test {
+namespace {
+
+TYPED_TEST(Conformance, PairsAtTheCutOffStraddlingCellFaces) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  // Pairs whose working-precision distance is the largest value below rc, with one particle
+  // within a few ulps of a cell face (cell side = rc or rc/2 over a fixed domain starting at 0):
+  // the cases where rounding of cell coordinates could push the partner one cell too far.
+  const Real rc = Real(0.1);
+  Real d = rc;
+  while (d * d >= rc * rc)
+    d = std::nextafter(d, Real(0));
+  PointCloud<Dim, Real> c;
+  std::mt19937_64 rng(77);
+  std::uniform_int_distribution<int> face(1, 60), ulps(-6, 6);
+  for (int q = 0; q < 400; ++q) {
+    Real x = Real(face(rng)) * rc * (q % 2 ? Real(0.5) : Real(1));
+    for (int u = ulps(rng); u != 0; u += u > 0 ? -1 : 1) {
+      x = std::nextafter(x, u > 0 ? Real(10) : Real(0));
+    }
+    std::array<Real, Dim> a{}, b{};
+    a.fill(Real(0.05) + Real(0.3) * Real(q % 20));
+    b = a;
+    a[q % Dim] = x;
+    b[q % Dim] = x + d;  // may round; the oracle decides what is a neighbour
+    c.push_back(a);
+    c.push_back(b);
+  }
+  c.n_moving = c.size();
+  Box<Dim, Real> box;
+  box.upper.fill(Real(8));
+  const auto rows = oracle(c.positions(), rc);
+  ASSERT_GT(count_pairs(rows), c.size() / 2);
+  for (double cell : {1.0, 0.5}) {
+    for (Method m : {Method::cell_list, Method::cell_verlet}) {
+      SearchParams<Dim, Real> p;
+      p.method = m;
+      p.radius = rc;
+      p.verlet.skin = m == Method::cell_verlet ? rc / 4 : Real(0);
+      p.grid.cell_size = static_cast<Real>(cell * double(p.verlet_radius()));
+      p.grid.domain = box;
+      NeighbourList list;
+      make_search(p)->find_neighbours(c.positions(), list);
+      EXPECT_EQ(compare_with_oracle(list, rows, describe(p)), 0u);
+    }
+  }
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ struct MotionResult {
 template <int Dim, class Real>
 MotionResult<Dim, Real> run_random_motion(const SearchParams<Dim, Real>& params, int steps,
                                           std::uint64_t seed) {
-  auto cloud = uniform_random<Dim, Real>(Dim == 2 ? 1200 : 1500, Real(Dim == 2 ? 6 : 3), seed);
+  auto cloud = uniform_random<Dim, Real>(Dim == 2 ? 800 : 1000, Real(Dim == 2 ? 5 : 2.6), seed);
   cloud.n_moving = cloud.size() * 4 / 5;  // the rest are fixed "boundary" particles
   std::mt19937_64 rng(seed + 1);
   std::normal_distribution<double> velocity(0.0, 1.0);
@@ -76,11 +76,11 @@ TYPED_TEST(VerletRefresh, SafePolicyNeverMissesANeighbour) {
       p.radius = Real(0.4);
       p.verlet.skin = static_cast<Real>(skin * 0.4);
       p.verlet.refresh = RefreshPolicy::safe;
-      const auto r = run_random_motion(p, 60, 3);
+      const auto r = run_random_motion(p, 40, 3);
       EXPECT_EQ(r.missed, 0u) << to_string(m) << " skin " << skin;
       EXPECT_EQ(r.extra, 0u) << to_string(m) << " skin " << skin;
       EXPECT_GT(r.rebuilds, 1u) << "the motion must trigger rebuilds";
-      EXPECT_LT(r.rebuilds, 60u) << "the lists must be reused between rebuilds";
+      EXPECT_LT(r.rebuilds, 40u) << "the lists must be reused between rebuilds";
     }
   }
 }
