@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs everything sphns needs to build, test, benchmark and plot, from Debian's packages.
+# Run as root on Debian 12 (bookworm). Idempotent.
+set -euo pipefail
+packages=(
+  build-essential g++ cmake ninja-build git
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libnanoflann-dev
+  clang-format
+  python3 python3-matplotlib
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "setup: all ${#packages[@]} packages present"
