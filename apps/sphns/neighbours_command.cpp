@@ -1,16 +1,497 @@
-// `sphns neighbours`: placeholder, replaced by the real command (issue 2).
+// `sphns neighbours`: exact neighbour search of the points of a CSV file, timed the way a
+// simulation step would use the search (a kept search object, full builds and steady-state
+// queries). Usage, output formats and errors: docs/cli.md.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "commands.hpp"
+#include "sphns/core/error.hpp"
+#include "sphns/io/csv_points.hpp"
+#include "sphns/search/cell_list.hpp"
+#include "sphns/search/cell_verlet.hpp"
+#include "sphns/search/neighbour_search.hpp"
 
 namespace sphns::cli {
 
+namespace {
+
+// Every option is taken as text and converted here, strictly and with messages naming the
+// option, rather than by CLI11 (which would, for instance, read "--moving -1" as 2^64 - 1).
+struct RawOptions {
+  std::string input;
+  std::string radius;
+  std::string method = "cell-list";
+  std::string cell_size;
+  std::string skin;
+  std::string alpha;
+  std::string moving;
+  std::string dim;
+  std::string precision = "double";
+  std::string repeat = "1";
+  std::string output;
+  std::string refresh = "safe";
+  std::string max_memory = "4096";
+  bool summary = false;
+  bool half = false;
+};
+
+// The validated request.
+struct Request {
+  std::string input;
+  std::string output;  // empty: no pairs file
+  bool summary = false;
+  Method method = Method::cell_list;
+  ListKind list_kind = ListKind::full;
+  RefreshPolicy refresh = RefreshPolicy::safe;
+  double radius = 0;
+  double cell_size = 0;  // 0: the method's default (the reach radius)
+  double skin = 0;       // 0 for the methods without Verlet lists
+  std::optional<std::uint64_t> moving;
+  int dim = 0;  // 0: the file's column count
+  bool single_precision = false;
+  std::size_t repeat = 1;
+  std::size_t memory_limit_bytes = 0;
+};
+
+constexpr std::size_t max_repeat = 1'000'000;
+
+std::string quote(std::string_view s) {
+  return "'" + std::string(s) + "'";
+}
+
+// Shortest text that reads back as v.
+std::string num(double v) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  return std::string(buffer, end);
+}
+
+// A finite decimal number; the whole value must parse.
+double real_option(std::string_view option, const std::string& text) {
+  double v = 0;
+  const char* const last = text.data() + text.size();
+  const char* first = text.data();
+  if (first != last && *first == '+')
+    ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, v, std::chars_format::general);
+  if (text.empty() || ec == std::errc::invalid_argument || ptr != last) {
+    throw InvalidParameter(std::string(option) + ": " + quote(text) + " is not a number");
+  }
+  if (ec == std::errc::result_out_of_range || !std::isfinite(v)) {
+    throw InvalidParameter(std::string(option) + ": " + quote(text) + " is not a finite number");
+  }
+  return v;
+}
+
+// A non-negative decimal integer.
+std::uint64_t count_option(std::string_view option, const std::string& text) {
+  std::uint64_t v = 0;
+  const char* const last = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), last, v, 10);
+  if (text.empty() || ec == std::errc::invalid_argument || ptr != last) {
+    throw InvalidParameter(std::string(option) + ": " + quote(text) +
+                           " is not a non-negative integer");
+  }
+  if (ec == std::errc::result_out_of_range) {
+    throw InvalidParameter(std::string(option) + ": " + quote(text) + " is too large");
+  }
+  return v;
+}
+
+Request validate(const RawOptions& raw) {
+  Request r;
+  r.input = raw.input;
+  r.output = raw.output;
+  r.summary = raw.summary;
+  r.list_kind = raw.half ? ListKind::half : ListKind::full;
+  try {
+    r.method = parse_method(raw.method);
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter(std::string("--method: ") + e.what());
+  }
+  try {
+    r.refresh = parse_refresh_policy(raw.refresh);
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter(std::string("--refresh: ") + e.what());
+  }
+  if (raw.precision == "float") {
+    r.single_precision = true;
+  } else if (raw.precision != "double") {
+    throw InvalidParameter("--precision: " + quote(raw.precision) + " is not float or double");
+  }
+  if (!raw.dim.empty()) {
+    if (raw.dim != "2" && raw.dim != "3") {
+      throw InvalidParameter("--dim: " + quote(raw.dim) + " is not 2 or 3");
+    }
+    r.dim = raw.dim == "2" ? 2 : 3;
+  }
+
+  r.radius = real_option("--radius", raw.radius);
+  if (!(r.radius > 0))
+    throw InvalidParameter("--radius must be > 0 (got " + raw.radius + ")");
+
+  const bool verlet = r.method == Method::verlet_list || r.method == Method::cell_verlet;
+  const bool grid = r.method == Method::cell_list || r.method == Method::cell_verlet;
+  if (!raw.cell_size.empty()) {
+    r.cell_size = real_option("--cell-size", raw.cell_size);
+    if (r.cell_size < 0) {
+      throw InvalidParameter("--cell-size must be >= 0 (got " + raw.cell_size +
+                             "; 0 means the method's default)");
+    }
+    if (!grid) {
+      std::cerr << "sphns: note: --cell-size is ignored by method " << to_string(r.method)
+                << " (no cell list)\n";
+    }
+  }
+  double skin = 0;
+  if (!raw.skin.empty()) {
+    skin = real_option("--skin", raw.skin);
+    if (skin < 0)
+      throw InvalidParameter("--skin must be >= 0 (got " + raw.skin + ")");
+  } else if (!raw.alpha.empty()) {
+    const double alpha = real_option("--alpha", raw.alpha);
+    if (alpha < 1) {
+      throw InvalidParameter("--alpha must be >= 1 (alpha = rv/rc; got " + raw.alpha + ")");
+    }
+    skin = (alpha - 1) * r.radius;
+    if (!std::isfinite(skin))
+      throw InvalidParameter("--alpha: skin (alpha - 1) * R overflows");
+  }
+  if (verlet) {
+    if (!(skin > 0)) {
+      throw InvalidParameter("--method " + std::string(to_string(r.method)) +
+                             " keeps Verlet lists and needs a skin > 0: give --skin S > 0 or "
+                             "--alpha A > 1" +
+                             (raw.skin.empty() && raw.alpha.empty() ? "" : " (got skin 0)"));
+    }
+    r.skin = skin;
+  } else if (!raw.skin.empty() || !raw.alpha.empty() || raw.refresh != "safe") {
+    std::cerr << "sphns: note: --skin, --alpha and --refresh are ignored by method "
+              << to_string(r.method) << " (no Verlet lists)\n";
+  }
+
+  if (!raw.moving.empty())
+    r.moving = count_option("--moving", raw.moving);
+
+  const std::uint64_t repeat = count_option("--repeat", raw.repeat);
+  if (repeat < 1 || repeat > max_repeat) {
+    throw InvalidParameter("--repeat must be between 1 and " + std::to_string(max_repeat) +
+                           " (got " + raw.repeat + ")");
+  }
+  r.repeat = static_cast<std::size_t>(repeat);
+
+  const double mib = real_option("--max-memory", raw.max_memory);
+  const double bytes = std::floor(mib * 1048576.0);
+  if (!(bytes >= 1) || bytes >= 0x1p63) {
+    throw InvalidParameter("--max-memory must be a positive number of MiB below 2^43 (got " +
+                           raw.max_memory + ")");
+  }
+  r.memory_limit_bytes = static_cast<std::size_t>(bytes);
+  return r;
+}
+
+// A length option in the working precision: it must stay finite, and nonzero if it was.
+template <std::floating_point Real>
+Real working(double v, std::string_view option) {
+  const auto r = static_cast<Real>(v);
+  if (!std::isfinite(r) || (v != 0 && r == 0)) {
+    throw InvalidParameter(std::string(option) + " " + num(v) + " is out of the range of " +
+                           (sizeof(Real) == sizeof(float) ? "float" : "double"));
+  }
+  return r;
+}
+
+// The pairs file, written to a temporary file beside the target and renamed over it only when
+// complete, so that a failed run leaves the output path as it was.
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::string path) : path_(std::move(path)) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path_, ec)) {
+      throw Error("--output " + quote(path_) + " is a directory");
+    }
+    for (int attempt = 0;; ++attempt) {
+      temp_ = path_ + ".tmp" + std::to_string(::getpid()) +
+              (attempt > 0 ? "-" + std::to_string(attempt) : "");
+      const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd >= 0) {
+        file_ = ::fdopen(fd, "wb");
+        if (file_ == nullptr) {
+          const int err = errno;
+          ::close(fd);
+          ::unlink(temp_.c_str());
+          throw Error("--output " + quote(path_) + ": " + std::strerror(err));
+        }
+        return;
+      }
+      if (errno != EEXIST || attempt >= 100) {
+        throw Error("--output " + quote(path_) +
+                    ": cannot create a file in its directory: " + std::strerror(errno));
+      }
+    }
+  }
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+  ~AtomicOutput() {
+    if (file_ != nullptr)
+      std::fclose(file_);
+    if (!committed_)
+      ::unlink(temp_.c_str());
+  }
+
+  void write(std::string_view bytes) {
+    if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
+      fail("write");
+  }
+  // Closes the file and renames it to the output path.
+  void commit() {
+    std::FILE* f = file_;
+    file_ = nullptr;
+    if (std::fclose(f) != 0)
+      fail("write");
+    if (std::rename(temp_.c_str(), path_.c_str()) != 0)
+      fail("rename the temporary file for");
+    committed_ = true;
+  }
+
+ private:
+  [[noreturn]] void fail(std::string_view what) const {
+    throw Error("--output: cannot " + std::string(what) + " " + quote(path_) + ": " +
+                std::strerror(errno));
+  }
+
+  std::string path_;
+  std::string temp_;
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
+};
+
+void write_pairs(const NeighbourList& list, AtomicOutput& out) {
+  std::string buffer = "i,j\n";
+  constexpr std::size_t flush_at = std::size_t{1} << 20;
+  buffer.reserve(flush_at + 64);
+  char number[2][24];
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const auto ni = std::to_chars(number[0], number[0] + sizeof number[0], i).ptr - number[0];
+    for (const Index j : list.neighbours(i)) {
+      const auto nj = std::to_chars(number[1], number[1] + sizeof number[1], j).ptr - number[1];
+      buffer.append(number[0], static_cast<std::size_t>(ni));
+      buffer += ',';
+      buffer.append(number[1], static_cast<std::size_t>(nj));
+      buffer += '\n';
+      if (buffer.size() >= flush_at) {
+        out.write(buffer);
+        buffer.clear();
+      }
+    }
+  }
+  out.write(buffer);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+template <int Dim, std::floating_point Real>
+double effective_cell_side(const NeighbourSearch<Dim, Real>& search) {
+  if (const auto* c = dynamic_cast<const CellListSearch<Dim, Real>*>(&search)) {
+    return c->grid().cell_side();
+  }
+  if (const auto* c = dynamic_cast<const CellVerletSearch<Dim, Real>*>(&search)) {
+    return c->grid().cell_side();
+  }
+  return 0;
+}
+
+template <int Dim, std::floating_point Real>
+int run(const Request& r, std::string_view text) {
+  PointCloud<Dim, Real> cloud = parse_points_csv<Dim, Real>(text, r.input);
+  const std::size_t points = cloud.size();
+  if (r.moving) {
+    if (*r.moving < 1 || *r.moving > points) {
+      throw InvalidParameter("--moving " + std::to_string(*r.moving) +
+                             " is out of range: " + r.input + " has " + std::to_string(points) +
+                             " points, so N must be between 1 and " + std::to_string(points));
+    }
+    cloud.n_moving = static_cast<std::size_t>(*r.moving);
+  }
+
+  SearchParams<Dim, Real> params;
+  params.method = r.method;
+  params.radius = working<Real>(r.radius, "--radius");
+  params.list_kind = r.list_kind;
+  params.verlet.skin = working<Real>(r.skin, "--skin");
+  params.verlet.refresh = r.refresh;
+  params.grid.cell_size = working<Real>(r.cell_size, "--cell-size");
+  params.grid.memory_limit_bytes = r.memory_limit_bytes;
+
+  // Created before the search so that an unwritable output fails at once; removed on any error.
+  std::optional<AtomicOutput> output;
+  if (!r.output.empty())
+    output.emplace(r.output);
+
+  const auto search = make_search(params);
+  const Positions<Dim, Real> positions = cloud.positions();
+  NeighbourList list;
+  std::vector<double> build_times(r.repeat), query_times(r.repeat);
+  SearchStats build_stats, query_stats;
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  try {
+    // Full builds: every structure laid again, the buffers of the previous build kept.
+    for (std::size_t k = 0; k < r.repeat; ++k) {
+      search->invalidate();
+      const auto t0 = Clock::now();
+      search->find_neighbours(positions, list);
+      build_times[k] = seconds(t0, Clock::now());
+      if (k == 0)
+        build_stats = search->stats();
+    }
+    // Steady state: the positions have not moved, as in a step with no refresh due.
+    search->reset_counters();
+    for (std::size_t k = 0; k < r.repeat; ++k) {
+      const auto t0 = Clock::now();
+      search->find_neighbours(positions, list);
+      query_times[k] = seconds(t0, Clock::now());
+      if (k == 0)
+        query_stats = search->stats();
+    }
+  } catch (const ResourceLimit& e) {
+    throw ResourceLimit(std::string(e.what()) + " (see --cell-size and --max-memory)");
+  }
+  list.sort_rows();
+  if (output) {
+    write_pairs(list, *output);
+    output->commit();
+  }
+
+  const SearchStats& final_stats = search->stats();
+  const double build_seconds = median(build_times);
+  const double query_seconds = median(query_times);
+  const bool grid = params.uses_grid();
+  const bool verlet = params.uses_verlet();
+  if (r.summary) {
+    nlohmann::ordered_json j;
+    j["method"] = std::string(to_string(r.method));
+    j["dimension"] = Dim;
+    j["precision"] = sizeof(Real) == sizeof(float) ? "float" : "double";
+    j["points"] = points;
+    j["queries"] = cloud.n_moving;
+    j["list"] = std::string(to_string(r.list_kind));
+    j["pairs"] = list.pair_count();
+    j["radius"] = r.radius;
+    j["cell_size"] = grid ? nlohmann::ordered_json(r.cell_size > 0 ? r.cell_size
+                                                                   : double(params.verlet_radius()))
+                          : nlohmann::ordered_json(nullptr);
+    j["cell_side"] = grid ? nlohmann::ordered_json(effective_cell_side(*search))
+                          : nlohmann::ordered_json(nullptr);
+    j["skin"] = verlet ? nlohmann::ordered_json(r.skin) : nlohmann::ordered_json(nullptr);
+    j["refresh"] = verlet ? nlohmann::ordered_json(std::string(to_string(r.refresh)))
+                          : nlohmann::ordered_json(nullptr);
+    j["repeat"] = r.repeat;
+    j["build_seconds"] = build_seconds;
+    j["query_seconds"] = query_seconds;
+    j["distance_evaluations"] = build_stats.distance_evaluations;
+    j["query_distance_evaluations"] = query_stats.distance_evaluations;
+    j["axis_tests"] = build_stats.axis_tests;
+    j["filled_cells"] =
+        grid ? nlohmann::ordered_json(final_stats.filled_cells) : nlohmann::ordered_json(nullptr);
+    j["grid_cells"] =
+        grid ? nlohmann::ordered_json(final_stats.grid_cells) : nlohmann::ordered_json(nullptr);
+    j["bytes"] = final_stats.bytes;
+    j["list_bytes"] = list.bytes();
+    j["input"] = r.input;
+    j["output"] =
+        r.output.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.output);
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << to_string(r.method) << ", " << Dim << "D "
+              << (sizeof(Real) == sizeof(float) ? "float" : "double") << ": " << points
+              << " points, " << cloud.n_moving << " queries, " << list.pair_count() << " pairs ("
+              << to_string(r.list_kind) << " list) within radius " << num(r.radius) << "\n"
+              << "build " << build_seconds * 1e3 << " ms, query " << query_seconds * 1e3
+              << " ms (median of " << r.repeat << "), " << build_stats.distance_evaluations
+              << " distance evaluations per build, " << final_stats.bytes << " bytes\n";
+    if (output)
+      std::cout << "wrote " << list.pair_count() << " pairs to " << r.output << "\n";
+  }
+  std::cout.flush();
+  return std::cout ? 0 : 2;
+}
+
+}  // namespace
+
 Action add_neighbours_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("neighbours", "Find neighbours of points in a CSV file");
-  cmd->allow_extras();
-  return [] {
-    std::cerr << "sphns: error: 'sphns neighbours' is not implemented yet\n";
-    return 2;
+  auto* cmd = app.add_subcommand("neighbours",
+                                 "Find the neighbours of points in a CSV file and time the search");
+  auto raw = std::make_shared<RawOptions>();
+  cmd->add_option("--input", raw->input, "CSV file of points: x,y[,z] per line")
+      ->required()
+      ->type_name("FILE");
+  cmd->add_option("--radius", raw->radius, "Cut-off radius R (neighbours: distance < R)")
+      ->required()
+      ->type_name("R");
+  cmd->add_option("--method", raw->method,
+                  "brute-force, verlet-list, cell-list or cell-verlet (default cell-list)")
+      ->type_name("METHOD");
+  cmd->add_option("--cell-size", raw->cell_size,
+                  "Cell side L (default 0: R for cell-list, R + skin for cell-verlet)")
+      ->type_name("L");
+  auto* skin = cmd->add_option("--skin", raw->skin, "Verlet skin S = rv - R")->type_name("S");
+  auto* alpha = cmd->add_option("--alpha", raw->alpha, "Verlet ratio A = rv / R (skin (A-1) R)")
+                    ->type_name("A");
+  skin->excludes(alpha);
+  alpha->excludes(skin);
+  cmd->add_option("--refresh", raw->refresh, "Verlet refresh policy: paper or safe (default)")
+      ->type_name("POLICY");
+  cmd->add_option("--moving", raw->moving, "The first N points are the queries (default all)")
+      ->type_name("N");
+  cmd->add_option("--dim", raw->dim, "2 or 3 (default: the file's column count)")->type_name("D");
+  cmd->add_option("--precision", raw->precision, "float or double (default)")->type_name("P");
+  cmd->add_option("--repeat", raw->repeat, "Timed builds and queries, K each (default 1)")
+      ->type_name("K");
+  cmd->add_option("--max-memory", raw->max_memory, "Memory cap of the cell grid in MiB (4096)")
+      ->type_name("MIB");
+  cmd->add_option("--output", raw->output, "Write the pairs i,j (sorted) to this CSV file")
+      ->type_name("PAIRS.csv");
+  cmd->add_flag("--half", raw->half, "Half lists: each pair once, j > i");
+  cmd->add_flag("--summary", raw->summary, "Print one JSON object with counts and timings");
+
+  return [raw]() -> int {
+    const Request request = validate(*raw);
+    const std::string text = read_text_file(request.input);
+    const int columns = points_csv_columns(text, request.input);
+    if (request.dim != 0 && request.dim != columns) {
+      throw InvalidParameter("--dim " + std::to_string(request.dim) + " disagrees with " +
+                             request.input + ", which has " + std::to_string(columns) + " columns");
+    }
+    if (columns == 2) {
+      return request.single_precision ? run<2, float>(request, text)
+                                      : run<2, double>(request, text);
+    }
+    return request.single_precision ? run<3, float>(request, text) : run<3, double>(request, text);
   };
 }
 

@@ -1,1 +1,222 @@
-# tests for cli: see the folder's sources
+# Tests of the points CSV reader (GoogleTest) and of the `sphns neighbours` program (CTest cases
+# driven by run_cli.cmake; see its header for the modes and what each checks).
+
+add_executable(csv_points_tests csv_points_test.cpp)
+target_link_libraries(csv_points_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+target_compile_definitions(csv_points_tests
+                           PRIVATE SPHNS_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(csv_points_tests DISCOVERY_TIMEOUT 60)
+
+if(NOT TARGET sphns_cli)
+  return()  # the program is not built (SPHNS_BUILD_APPS=OFF)
+endif()
+
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# sphns_cli_test(<name> MODE pairs|summary|text|error ARGS <arg>...
+#                [EXPECTED_FILE <file>] [ERROR_REGEX <regex>] [STDOUT_REGEX <regex>]
+#                [SUMMARY_EXPECT <key>=<value>...] [NO_OUTPUT] [NO_SENTINEL]
+#                [OUTPUT_PATH <path>] [MAKE_DIRECTORIES <dir>...])
+# adds the CTest test cli.neighbours.<name>, run in its own folder under this build folder.
+# ARGS follow `sphns`; `--output <work>/pairs.csv` is appended unless NO_OUTPUT.
+function(sphns_cli_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 T "NO_OUTPUT;NO_SENTINEL"
+                        "MODE;EXPECTED_FILE;ERROR_REGEX;STDOUT_REGEX;OUTPUT_PATH"
+                        "ARGS;SUMMARY_EXPECT;MAKE_DIRECTORIES")
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+  set(flags "")
+  if(T_NO_OUTPUT)
+    list(APPEND flags -DWITH_OUTPUT=OFF)
+  endif()
+  if(T_NO_SENTINEL)
+    list(APPEND flags -DNO_SENTINEL=ON)
+  endif()
+  # Passed one by one, quoted: list values (ARGS, ...) must reach the driver whole.
+  add_test(NAME cli.neighbours.${name}
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sphns_cli> "-DWORK_DIR=${work}"
+                   "-DMODE=${T_MODE}" "-DARGS=${T_ARGS}" "-DEXPECTED_FILE=${T_EXPECTED_FILE}"
+                   "-DERROR_REGEX=${T_ERROR_REGEX}" "-DSTDOUT_REGEX=${T_STDOUT_REGEX}"
+                   "-DOUTPUT_PATH=${T_OUTPUT_PATH}" "-DSUMMARY_EXPECT=${T_SUMMARY_EXPECT}"
+                   "-DMAKE_DIRECTORIES=${T_MAKE_DIRECTORIES}" ${flags}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  set_tests_properties(cli.neighbours.${name} PROPERTIES TIMEOUT 60 LABELS cli)
+endfunction()
+
+# --- exact pair files, every method --------------------------------------------------------------
+# small2d.csv / small3d.csv hold pairs exactly at the radius, which must not appear.
+foreach(method brute-force verlet-list cell-list cell-verlet)
+  set(method_args --method ${method})
+  if(method MATCHES "verlet")
+    list(APPEND method_args --skin 0.5)
+  endif()
+  foreach(precision double float)
+    set(common neighbours --radius 1 ${method_args} --precision ${precision})
+    sphns_cli_test(${method}.${precision}.2d_full MODE pairs
+                   ARGS ${common} --input ${data}/small2d.csv
+                   EXPECTED_FILE ${data}/small2d_full.expected.csv)
+    sphns_cli_test(${method}.${precision}.3d_full MODE pairs
+                   ARGS ${common} --input ${data}/small3d.csv
+                   EXPECTED_FILE ${data}/small3d_full.expected.csv)
+    sphns_cli_test(${method}.${precision}.2d_half MODE pairs
+                   ARGS ${common} --input ${data}/small2d.csv --half
+                   EXPECTED_FILE ${data}/small2d_half.expected.csv)
+    sphns_cli_test(${method}.${precision}.3d_half MODE pairs
+                   ARGS ${common} --input ${data}/small3d.csv --half
+                   EXPECTED_FILE ${data}/small3d_half.expected.csv)
+  endforeach()
+  set(common neighbours --radius 1 ${method_args})
+  sphns_cli_test(${method}.2d_moving5 MODE pairs
+                 ARGS ${common} --input ${data}/small2d.csv --moving 5
+                 EXPECTED_FILE ${data}/small2d_moving5.expected.csv)
+  # The search object is reused: K builds after invalidate() and K steady-state queries.
+  sphns_cli_test(${method}.3d_repeat3 MODE pairs
+                 ARGS ${common} --input ${data}/small3d.csv --repeat 3
+                 EXPECTED_FILE ${data}/small3d_full.expected.csv)
+  sphns_cli_test(${method}.summary MODE summary NO_OUTPUT
+                 ARGS ${common} --input ${data}/small2d.csv --summary
+                 SUMMARY_EXPECT method=${method} dimension=2 precision=double points=9 queries=9
+                                pairs=20 radius=1 repeat=1 list=full)
+endforeach()
+
+# Options that change how, not what: cell sides below, between and above rc; alpha; the paper's
+# refresh policy; an explicit --dim; a small memory cap that the default grid still fits.
+foreach(side 0.5 0.3 2.5)
+  sphns_cli_test(cell-list.cell_size_${side} MODE pairs
+                 ARGS neighbours --input ${data}/small2d.csv --radius 1 --cell-size ${side}
+                 EXPECTED_FILE ${data}/small2d_full.expected.csv)
+  sphns_cli_test(cell-verlet.cell_size_${side} MODE pairs
+                 ARGS neighbours --input ${data}/small3d.csv --radius 1 --method cell-verlet
+                      --skin 0.25 --cell-size ${side}
+                 EXPECTED_FILE ${data}/small3d_full.expected.csv)
+endforeach()
+foreach(method verlet-list cell-verlet)
+  sphns_cli_test(${method}.alpha_paper_refresh MODE pairs
+                 ARGS neighbours --input ${data}/small2d.csv --radius 1 --method ${method}
+                      --alpha 1.3 --refresh paper --repeat 2
+                 EXPECTED_FILE ${data}/small2d_full.expected.csv)
+endforeach()
+sphns_cli_test(cell-list.explicit_dim_small_cap MODE pairs
+               ARGS neighbours --input ${data}/small3d.csv --radius 1 --dim 3 --max-memory 1
+               EXPECTED_FILE ${data}/small3d_full.expected.csv)
+
+# --- summaries and the human-readable line -------------------------------------------------------
+sphns_cli_test(summary.3d_float_half_moving MODE summary
+               ARGS neighbours --input ${data}/small3d.csv --radius 1 --method cell-verlet
+                    --alpha 1.5 --half --moving 3 --precision float --repeat 3 --summary
+               SUMMARY_EXPECT method=cell-verlet dimension=3 precision=float points=8 queries=3
+                              pairs=8 skin=0.5 cell_size=1.5 refresh=safe repeat=3 list=half)
+sphns_cli_test(summary.not_applicable_keys_null MODE summary NO_OUTPUT
+               ARGS neighbours --input ${data}/small2d.csv --radius 1 --method brute-force
+                    --summary
+               SUMMARY_EXPECT skin= cell_size= filled_cells= distance_evaluations=36 pairs=20)
+# 1e39 overflows float but not double: the same file is accepted in double.
+sphns_cli_test(summary.overflow_float_file_in_double MODE summary NO_OUTPUT
+               ARGS neighbours --input ${data}/overflow_float.csv --radius 1 --method brute-force
+                    --summary
+               SUMMARY_EXPECT points=3 pairs=2 precision=double)
+sphns_cli_test(text.default_cell_list MODE text NO_OUTPUT
+               ARGS neighbours --input ${data}/small2d.csv --radius 1
+               STDOUT_REGEX "^cell-list, 2D double: 9 points, 9 queries, 20 pairs \\(full list\\)")
+sphns_cli_test(text.with_output MODE text
+               ARGS neighbours --input ${data}/small2d.csv --radius 1 --half
+               STDOUT_REGEX "wrote 10 pairs to ")
+
+# --- bad input: exit 2, a message that says what and where, no output file -----------------------
+set(ok2d neighbours --input ${data}/small2d.csv)
+function(bad name regex)
+  sphns_cli_test(error.${name} MODE error ERROR_REGEX "${regex}" ARGS ${ARGN})
+endfunction()
+# The file.
+bad(missing_file [[cannot open '.*no_such_file\.csv': No such file or directory]]
+    neighbours --input ${data}/no_such_file.csv --radius 1)
+bad(input_is_directory [[cannot read '.*data': it is a directory]]
+    neighbours --input ${data} --radius 1)
+bad(non_numeric_field [[bad_field\.csv:5: column 2: 'abc' is not a number]]
+    neighbours --input ${data}/bad_field.csv --radius 1)
+bad(wrong_column_count [[bad_columns\.csv:6: 3 columns, expected 2 as on line 2]]
+    neighbours --input ${data}/bad_columns.csv --radius 1)
+bad(empty_field [[empty_field\.csv:4: column 1: empty field]]
+    neighbours --input ${data}/empty_field.csv --radius 1)
+bad(nan_coordinate [[nan\.csv:3: column 2: 'nan' is not a finite number]]
+    neighbours --input ${data}/nan.csv --radius 1)
+bad(infinite_coordinate [[inf\.csv:2: column 1: '-inf' is not a finite number]]
+    neighbours --input ${data}/inf.csv --radius 1)
+bad(overflow_double [[overflow_double\.csv:3: column 1: '1e400' overflows double]]
+    neighbours --input ${data}/overflow_double.csv --radius 1)
+bad(overflow_float [[overflow_float\.csv:3: column 1: '1e39' overflows float]]
+    neighbours --input ${data}/overflow_float.csv --radius 1 --precision float)
+bad(no_points [[empty\.csv: no points]]
+    neighbours --input ${data}/empty.csv --radius 1)
+bad(header_only [[header_only\.csv: no points \(only a header on line 1\)]]
+    neighbours --input ${data}/header_only.csv --radius 1)
+bad(one_column [[one_column\.csv:1: 1 column; a points file has 2]]
+    neighbours --input ${data}/one_column.csv --radius 1)
+bad(four_columns [[four_columns\.csv:1: 4 columns; a points file has 2]]
+    neighbours --input ${data}/four_columns.csv --radius 1)
+bad(late_header [[late_header\.csv:3: column 1: 'x' is not a number]]
+    neighbours --input ${data}/late_header.csv --radius 1)
+# The radius.
+bad(radius_zero [[--radius must be > 0 \(got 0\)]] ${ok2d} --radius 0)
+bad(radius_negative [[--radius must be > 0 \(got -1\)]] ${ok2d} --radius -1)
+bad(radius_not_a_number [[--radius: 'abc' is not a number]] ${ok2d} --radius abc)
+bad(radius_trailing_junk [[--radius: '1x' is not a number]] ${ok2d} --radius 1x)
+bad(radius_nan [[--radius: 'nan' is not a finite number]] ${ok2d} --radius nan)
+bad(radius_overflows_float [[--radius 1e\+39 is out of the range of float]]
+    ${ok2d} --radius 1e39 --precision float)
+bad(radius_missing [[--radius is required]] ${ok2d})
+bad(input_missing [[--input is required]] neighbours --radius 1)
+# Cells and skins.
+bad(cell_size_negative [[--cell-size must be >= 0 \(got -0.5]] ${ok2d} --radius 1 --cell-size -0.5)
+bad(cell_size_not_a_number [[--cell-size: 'big' is not a number]]
+    ${ok2d} --radius 1 --cell-size big)
+bad(alpha_below_one [[--alpha must be >= 1 \(alpha = rv/rc; got 0.5\)]]
+    ${ok2d} --radius 1 --method verlet-list --alpha 0.5)
+bad(alpha_one_verlet [[--method cell-verlet keeps Verlet lists and needs a skin > 0.*got skin 0]]
+    ${ok2d} --radius 1 --method cell-verlet --alpha 1)
+bad(verlet_list_no_skin [[--method verlet-list keeps Verlet lists and needs a skin > 0: give --skin]]
+    ${ok2d} --radius 1 --method verlet-list)
+bad(cell_verlet_no_skin [[--method cell-verlet keeps Verlet lists and needs a skin > 0]]
+    ${ok2d} --radius 1 --method cell-verlet)
+bad(skin_negative [[--skin must be >= 0 \(got -0.1\)]]
+    ${ok2d} --radius 1 --method verlet-list --skin -0.1)
+bad(skin_and_alpha [[--skin excludes --alpha]]
+    ${ok2d} --radius 1 --method verlet-list --skin 0.5 --alpha 1.5)
+# Memory: the library's ResourceLimit message, under an explicit and under the default cap.
+bad(max_memory_exceeded [[cell grid: cell size 0.01 .*above the memory limit of 1 MiB.*--max-memory]]
+    ${ok2d} --radius 1 --cell-size 0.01 --max-memory 1)
+bad(default_memory_cap [[cell grid: cell size 0.0003 .*above the memory limit of 4096 MiB]]
+    ${ok2d} --radius 0.1 --cell-size 0.0003)
+bad(max_memory_zero [[--max-memory must be a positive number of MiB]]
+    ${ok2d} --radius 1 --max-memory 0)
+# Queries, dimension, repeat and the other options.
+bad(moving_zero [[--moving 0 is out of range: .*small2d\.csv has 9 points]]
+    ${ok2d} --radius 1 --moving 0)
+bad(moving_too_many [[--moving 10 is out of range: .*N must be between 1 and 9]]
+    ${ok2d} --radius 1 --moving 10)
+bad(moving_negative [[--moving: '-1' is not a non-negative integer]] ${ok2d} --radius 1 --moving -1)
+bad(moving_not_integer [[--moving: '2.5' is not a non-negative integer]]
+    ${ok2d} --radius 1 --moving 2.5)
+bad(unknown_option [[--frobnicate]] ${ok2d} --radius 1 --frobnicate)
+bad(stray_argument [[not expected: .*extra]] ${ok2d} --radius 1 extra)
+bad(dim_four [[--dim: '4' is not 2 or 3]] ${ok2d} --radius 1 --dim 4)
+bad(dim_disagrees [[--dim 3 disagrees with .*small2d\.csv, which has 2 columns]]
+    ${ok2d} --radius 1 --dim 3)
+bad(repeat_zero [[--repeat must be between 1 and]] ${ok2d} --radius 1 --repeat 0)
+bad(repeat_not_integer [[--repeat: 'many' is not a non-negative integer]]
+    ${ok2d} --radius 1 --repeat many)
+bad(method_unknown [[--method: unknown search method 'kd-tree']]
+    ${ok2d} --radius 1 --method kd-tree)
+bad(precision_unknown [[--precision: 'half' is not float or double]]
+    ${ok2d} --radius 1 --precision half)
+bad(refresh_unknown [[--refresh: unknown refresh policy 'never']]
+    ${ok2d} --radius 1 --method verlet-list --skin 0.5 --refresh never)
+# Output paths that cannot be written.
+sphns_cli_test(error.output_directory_missing MODE error NO_SENTINEL
+               ERROR_REGEX [[--output '.*no/such/dir/pairs\.csv': cannot create]]
+               OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/error.output_directory_missing/no/such/dir/pairs.csv
+               ARGS ${ok2d} --radius 1)
+sphns_cli_test(error.output_is_directory MODE error NO_SENTINEL
+               ERROR_REGEX [[--output '.*outdir' is a directory]]
+               MAKE_DIRECTORIES outdir
+               OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/error.output_is_directory/outdir
+               ARGS ${ok2d} --radius 1)
