@@ -9,6 +9,7 @@
 
 #include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/search/detail/grid_geometry.hpp"
 
 namespace sphns {
 
@@ -70,38 +71,16 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
     }
   }
 
-  // Stencil reach and effective side. Let delta1 bound the relative amount by which a pair's
-  // true axis distance can exceed the reach radius while its working-precision squared distance
-  // is still below reach^2, and delta2 the absolute rounding error of a computed cell coordinate
-  // (x - lower) / side in double. Two particles closer than the reach then differ in cell
-  // coordinate by less than T = reach (1 + delta1) / side + 2 delta2, hence in cell index by at
-  // most ceil(T). Choosing side >= reach (1 + delta1) / (m - 2 delta2) makes T <= m: an
-  // m-cell stencil is exact even for cell sides that divide the radius exactly (L = rc, rc/2).
-  double extent = 0;
-  for (int k = 0; k < Dim; ++k)
-    extent = std::max(extent, upper_[k] - lower_[k]);
-  const double t = reach / requested;
-  const double m = std::max(1.0, std::ceil(t * (1.0 - 1e-12)));
-  if (m > 1000) {
-    throw ResourceLimit("cell grid: cell side " + num(requested) + " is " + num(t) +
-                        " times smaller than the search radius " + num(reach) +
-                        "; the stencil would span more than 1000 cells each way");
-  }
-  const double eps_d = std::numeric_limits<double>::epsilon();
-  const double delta1 = 8.0 * double(std::numeric_limits<Real>::epsilon());
-  const double delta2 = 4.0 * eps_d * (2.0 + extent / requested);
-  double side = std::max(requested, reach * (1.0 + delta1) / (m - 2.0 * delta2));
-  side *= 1.0 + 4.0 * eps_d;
-  side_ = side;
-  inv_side_ = 1.0 / side;
-  reach_ = static_cast<int>(m);
+  // Stencil reach and effective side: exact under rounding (docs/design.md).
+  const auto geometry = detail::lay_grid<Dim>(lower_, upper_, requested, reach,
+                                              double(std::numeric_limits<Real>::epsilon()));
+  side_ = geometry.side;
+  inv_side_ = geometry.inv_side;
+  reach_ = geometry.reach;
+  n_axis_ = geometry.n_axis;
+  const double cells = geometry.cells;
+  const double m = geometry.reach;
 
-  double cells = 1;
-  for (int k = 0; k < Dim; ++k) {
-    const double per_axis = std::floor((upper_[k] - lower_[k]) * inv_side_) + 1.0;
-    n_axis_[k] = static_cast<std::int64_t>(std::min(per_axis, 9.0e18));
-    cells *= per_axis;
-  }
   double stencil = 1;
   for (int k = 0; k < Dim; ++k)
     stencil *= std::min(2.0 * m + 1.0, double(n_axis_[k]));

@@ -1,0 +1,59 @@
+#include "sphns/search/detail/grid_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "sphns/core/error.hpp"
+
+namespace sphns::detail {
+
+template <int Dim>
+GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
+                           const std::array<double, Dim>& upper, double requested_side,
+                           double reach_radius, double eps_real) {
+  GridGeometry<Dim> g;
+  g.lower = lower;
+  g.upper = upper;
+  // With delta1 bounding how far a pair's true axis distance may exceed the reach while its
+  // computed squared distance is below reach^2, and delta2 the absolute error of a computed
+  // cell coordinate, two such points differ by less than T = reach (1 + delta1) / side +
+  // 2 delta2 cell coordinates, hence by at most ceil(T) cells. side >= reach (1 + delta1) /
+  // (m - 2 delta2) makes T <= m, also when the side divides the reach exactly.
+  double extent = 0;
+  for (int k = 0; k < Dim; ++k)
+    extent = std::max(extent, upper[k] - lower[k]);
+  const double t = reach_radius / requested_side;
+  const double m = std::max(1.0, std::ceil(t * (1.0 - 1e-12)));
+  if (m > 1000) {
+    std::ostringstream s;
+    s << "cell grid: cell side " << requested_side << " is " << t
+      << " times smaller than the search radius " << reach_radius
+      << "; the stencil would span more than 1000 cells each way";
+    throw ResourceLimit(s.str());
+  }
+  const double eps_d = std::numeric_limits<double>::epsilon();
+  const double delta1 = 8.0 * eps_real;
+  const double delta2 = 4.0 * eps_d * (2.0 + extent / requested_side);
+  double side = std::max(requested_side, reach_radius * (1.0 + delta1) / (m - 2.0 * delta2));
+  side *= 1.0 + 4.0 * eps_d;
+  g.side = side;
+  g.inv_side = 1.0 / side;
+  g.reach = static_cast<int>(m);
+  g.cells = 1;
+  for (int k = 0; k < Dim; ++k) {
+    const double per_axis = std::floor((upper[k] - lower[k]) * g.inv_side) + 1.0;
+    g.n_axis[k] = static_cast<std::int64_t>(std::min(per_axis, 9.0e18));
+    g.cells *= per_axis;
+  }
+  return g;
+}
+
+template GridGeometry<2> lay_grid<2>(const std::array<double, 2>&, const std::array<double, 2>&,
+                                     double, double, double);
+template GridGeometry<3> lay_grid<3>(const std::array<double, 3>&, const std::array<double, 3>&,
+                                     double, double, double);
+
+}  // namespace sphns::detail
