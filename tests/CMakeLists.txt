@@ -1,8 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One folder per part of the project; each adds its own test executables.
-add_subdirectory(search)    # neighbour-search conformance (issue 2)
-add_subdirectory(cli)       # the sphns program (issues 2, 3)
-add_subdirectory(consumer)  # find_package(sphns) against an install
-add_subdirectory(sph)       # kernels, solver, validation (issue 3)
+# One folder per part of the project; each adds its own test executables:
+#   search   neighbour-search conformance (issues 2, 5)
+#   cli      the sphns program (issues 2, 3)
+#   consumer find_package(sphns) against an install
+#   sph      kernels, solver, validation (issue 3)
+# A developer working on one part may configure with -DSPHNS_TEST_FOLDERS=search.
+set(SPHNS_TEST_FOLDERS search cli consumer sph CACHE STRING "Test folders to build")
+foreach(folder IN LISTS SPHNS_TEST_FOLDERS)
+  add_subdirectory(${folder})
+endforeach()

@@ -9,6 +9,7 @@
 #include "sphns/search/brute_force.hpp"
 #include "sphns/search/cell_list.hpp"
 #include "sphns/search/cell_verlet.hpp"
+#include "sphns/search/sorted_cells.hpp"
 #include "sphns/search/verlet_list.hpp"
 
 namespace sphns {
@@ -33,6 +34,10 @@ std::string_view to_string(Method m) noexcept {
       return "cell-list";
     case Method::cell_verlet:
       return "cell-verlet";
+    case Method::sorted_cells:
+      return "sorted-cells";
+    case Method::sorted_verlet:
+      return "sorted-verlet";
   }
   return "?";
 }
@@ -47,13 +52,13 @@ std::string_view to_string(ListKind k) noexcept {
 }
 
 Method parse_method(std::string_view name) {
-  for (Method m :
-       {Method::brute_force, Method::verlet_list, Method::cell_list, Method::cell_verlet}) {
+  for (Method m : all_methods) {
     if (name == to_string(m))
       return m;
   }
   throw InvalidParameter("unknown search method '" + std::string(name) +
-                         "' (expected brute-force, verlet-list, cell-list or cell-verlet)");
+                         "' (expected brute-force, verlet-list, cell-list, cell-verlet, "
+                         "sorted-cells or sorted-verlet)");
 }
 RefreshPolicy parse_refresh_policy(std::string_view name) {
   if (name == "paper")
@@ -130,6 +135,11 @@ void SearchParams<Dim, Real>::validate() const {
     throw InvalidParameter("radius + skin overflows");
   }
   grid.validate();
+  if (threads < 0)
+    throw InvalidParameter("threads must be >= 0 (0 = OpenMP's default)");
+  if (method == Method::sorted_verlet && verlet.refresh != RefreshPolicy::safe) {
+    throw InvalidParameter("method sorted-verlet supports only refresh = safe");
+  }
 }
 
 template <int Dim, std::floating_point Real>
@@ -171,6 +181,10 @@ std::unique_ptr<NeighbourSearch<Dim, Real>> make_search(const SearchParams<Dim, 
       return std::make_unique<CellListSearch<Dim, Real>>(params);
     case Method::cell_verlet:
       return std::make_unique<CellVerletSearch<Dim, Real>>(params);
+    case Method::sorted_cells:
+      return std::make_unique<SortedCellsSearch<Dim, Real>>(params);
+    case Method::sorted_verlet:
+      return std::make_unique<SortedVerletSearch<Dim, Real>>(params);
   }
   throw InvalidParameter("unknown search method");
 }

@@ -3,6 +3,8 @@ add_executable(search_tests
   cell_grid_test.cpp
   verlet_refresh_test.cpp
   params_test.cpp
+  sorted_cells_test.cpp
 )
 target_link_libraries(search_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
-gtest_discover_tests(search_tests DISCOVERY_TIMEOUT 60)
+# Passive OpenMP waiting: the 2-thread cases must not spin against a loaded CI machine.
+gtest_discover_tests(search_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -60,6 +60,27 @@ std::vector<SearchParams<Dim, Real>> configurations(Real radius, bool fine = tru
     }
     p.verlet = {};
     p.grid = {};
+    // Beyond the paper: sorted cells with both kernels and 1 or 2 threads, and Verlet on top.
+    std::vector<double> sorted_cells = {0.0, 1.0, 2.4};
+    if (fine)
+      sorted_cells.insert(sorted_cells.end(), {0.5, 1.0 / 3.0});
+    for (double cell : sorted_cells) {
+      for (int threads : {1, 2}) {
+        for (bool simd : {true, false}) {
+          p.method = Method::sorted_cells;
+          p.grid.cell_size = static_cast<Real>(cell * double(radius));
+          p.threads = threads;
+          p.simd = simd;
+          out.push_back(p);
+        }
+      }
+    }
+    p.grid = {};
+    p.method = Method::sorted_verlet;
+    p.verlet.skin = static_cast<Real>(0.2 * double(radius));
+    p.threads = 2;
+    out.push_back(p);
+    p = SearchParams<Dim, Real>{};
   }
   return out;
 }
@@ -123,8 +144,7 @@ TYPED_TEST(Conformance, HalfListHoldsEachPairOnce) {
   using Real = typename TypeParam::real;
   auto cloud = uniform_random<Dim, Real>(500, Real(4), 8);
   const auto pos = cloud.positions();
-  for (Method m :
-       {Method::brute_force, Method::verlet_list, Method::cell_list, Method::cell_verlet}) {
+  for (Method m : all_methods) {
     SearchParams<Dim, Real> p;
     p.method = m;
     p.radius = Real(0.6);

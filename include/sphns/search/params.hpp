@@ -21,6 +21,13 @@ enum class Method : std::uint8_t {
   verlet_list,  ///< Lists within rv = rc + skin built by brute force, reused (Fig. 2, Eq. 3).
   cell_list,    ///< Sparse cell-linked list (Figs. 3-6), neighbours from adjoining cells.
   cell_verlet,  ///< Verlet lists filled from the cell list with the axis pre-filter (Fig. 7).
+  /// Beyond the paper: cells rebuilt each search by counting sort into a dense grid, particles
+  /// copied in cell order, contiguous runs of cells scanned as ranges by a branch-free
+  /// (AVX-512 where available) distance filter, OpenMP threads. The fastest exact method.
+  sorted_cells,
+  /// Beyond the paper: Verlet lists built by sorted_cells at rv, with the safe (or paper)
+  /// refresh policy, filtered to rc each search.
+  sorted_verlet,
 };
 
 /// When the Verlet lists of the `verlet_list` and `cell_verlet` methods are refreshed.
@@ -43,13 +50,18 @@ enum class CellUpdate : std::uint8_t {
   rebuild,      ///< Re-bin every particle from scratch each search (counting sort).
 };
 
+/// Every method, in the order above.
+inline constexpr Method all_methods[] = {Method::brute_force,  Method::verlet_list,
+                                         Method::cell_list,    Method::cell_verlet,
+                                         Method::sorted_cells, Method::sorted_verlet};
+
 [[nodiscard]] std::string_view to_string(Method m) noexcept;
 [[nodiscard]] std::string_view to_string(RefreshPolicy p) noexcept;
 [[nodiscard]] std::string_view to_string(CellUpdate u) noexcept;
 [[nodiscard]] std::string_view to_string(ListKind k) noexcept;
 /// Parse the names printed by to_string ("brute-force", "verlet-list", "cell-list",
-/// "cell-verlet"; "paper", "safe"; "incremental", "rebuild"; "full", "half"). Throw
-/// InvalidParameter naming the accepted values.
+/// "cell-verlet", "sorted-cells", "sorted-verlet"; "paper", "safe"; "incremental", "rebuild";
+/// "full", "half"). Throw InvalidParameter naming the accepted values.
 Method parse_method(std::string_view name);
 RefreshPolicy parse_refresh_policy(std::string_view name);
 CellUpdate parse_cell_update(std::string_view name);
@@ -107,11 +119,20 @@ struct SearchParams {
   [[nodiscard]] Real verlet_radius() const noexcept {
     return uses_verlet() ? radius + verlet.skin : radius;
   }
+  /// sorted_cells / sorted_verlet: threads to use (0 = OpenMP's default). Output is identical
+  /// for any thread count.
+  int threads = 0;
+  /// sorted_cells / sorted_verlet: use the AVX-512 kernel when compiled in (false = the plain
+  /// branch-free reference kernel, kept beside it and tested against it).
+  bool simd = true;
+
   [[nodiscard]] bool uses_verlet() const noexcept {
-    return method == Method::verlet_list || method == Method::cell_verlet;
+    return method == Method::verlet_list || method == Method::cell_verlet ||
+           method == Method::sorted_verlet;
   }
   [[nodiscard]] bool uses_grid() const noexcept {
-    return method == Method::cell_list || method == Method::cell_verlet;
+    return method == Method::cell_list || method == Method::cell_verlet ||
+           method == Method::sorted_cells || method == Method::sorted_verlet;
   }
   /// Throws InvalidParameter naming the first invalid field (radius not finite or <= 0, skin
   /// <= 0 for a Verlet method, a negative cell size, an invalid domain, ...).

@@ -1,0 +1,89 @@
+#pragma once
+/// \file
+/// Beyond the paper: the fast exact search (issue 5), and Verlet lists on top of it.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "sphns/search/detail/grid_geometry.hpp"
+#include "sphns/search/detail/verlet_state.hpp"
+#include "sphns/search/neighbour_search.hpp"
+
+namespace sphns {
+
+/// Cells rebuilt every search by counting sort into a dense grid over the particles' bounding
+/// box (or a fixed domain), the particles' coordinates copied in cell order, and for each query
+/// the (2m+1)^(Dim-1) contiguous runs of 2m+1 cells along the last axis scanned as plain slot
+/// ranges by a branch-free filter (compute the mask, write the candidate unconditionally,
+/// advance by the mask), with an AVX-512 compress-store kernel where compiled in.
+///
+/// - Cell side: GridOptions::cell_size (0 = rc / 2, the measured best on the dam break; see
+///   docs/performance.md), any positive side works. If the box is so sparse that the dense grid
+///   would exceed max(4 N, 4096) cells the side is enlarged (still exact, just more candidates).
+/// - Queries are processed in cell order; each thread fills its own buffer (padded against
+///   false sharing), then rows are copied to the caller's numbering. When the queries already are
+///   in cell order (a solver that reorders its particles), the copy is a plain concatenation.
+/// - Output is identical for any thread count: a row's content and order depend only on the
+///   grid, never on the thread schedule.
+/// - Steady state allocates nothing: every buffer keeps its capacity.
+template <int Dim, std::floating_point Real>
+class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
+ public:
+  explicit SortedCellsSearch(const SearchParams<Dim, Real>& params);
+  ~SortedCellsSearch() override;
+  void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
+  /// Same as find_neighbours with another radius (<= the one the grid is laid for): used by
+  /// SortedVerletSearch to build lists at rv with the same machinery.
+  void find_within(const Positions<Dim, Real>& positions, Real radius, ListKind kind,
+                   NeighbourList& out);
+  void invalidate() override {}
+
+  /// The permutation of the last search: slot s of the cell-ordered arrays holds particle
+  /// cell_order()[s]. A solver reorders its particle fields by it for locality.
+  [[nodiscard]] const std::vector<Index>& cell_order() const noexcept { return order_; }
+  /// The side and cell counts of the last search's grid.
+  [[nodiscard]] const detail::GridGeometry<Dim>& geometry() const noexcept { return geometry_; }
+
+ private:
+  struct alignas(64) ThreadBuffer {
+    std::vector<Index> indices;
+    std::uint64_t evaluations = 0;
+    std::size_t first_query = 0, end_query = 0;  // slot range of this thread's queries
+  };
+
+  void bin(const Positions<Dim, Real>& positions, Real radius);
+  template <bool Simd, bool Half>
+  void scan_queries(ThreadBuffer& buffer, Real radius2, std::size_t n_moving);
+
+  detail::GridGeometry<Dim> geometry_{};
+  std::array<std::vector<Real>, Dim> sorted_{};  // coordinates in cell order
+  std::vector<Index> order_;                     // slot -> particle
+  std::vector<std::uint32_t> key_;               // particle -> cell
+  std::vector<std::uint32_t> cell_start_;        // cell -> first slot (cells + 1 entries)
+  std::vector<std::uint32_t> row_count_;         // query particle -> neighbours
+  std::vector<std::size_t> row_source_;          // query particle -> position in its buffer
+  std::vector<std::uint8_t> row_thread_;         // query particle -> buffer
+  std::vector<ThreadBuffer> buffers_;
+  bool queries_in_order_ = false;
+};
+
+/// Verlet lists within rv built by SortedCellsSearch, reused by the refresh policy (safe by
+/// default) and filtered to rc each search: for steps where reuse beats rebuilding.
+template <int Dim, std::floating_point Real>
+class SortedVerletSearch final : public NeighbourSearch<Dim, Real> {
+ public:
+  explicit SortedVerletSearch(const SearchParams<Dim, Real>& params);
+  void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
+  void invalidate() override { state_.invalidate(); }
+  [[nodiscard]] const NeighbourList* potential_list() const noexcept override {
+    return &state_.potential();
+  }
+
+ private:
+  SortedCellsSearch<Dim, Real> cells_;
+  detail::VerletState<Dim, Real> state_;
+  std::vector<Index> refresh_, row_;
+};
+
+}  // namespace sphns
