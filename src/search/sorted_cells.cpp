@@ -243,55 +243,66 @@ void SortedCellsSearch<Dim, Real>::scan_queries(ThreadBuffer& buffer, Real radiu
   const std::int64_t m = g.reach;
   std::size_t w = 0;
   std::uint64_t evaluations = 0;
-  for (std::size_t s = buffer.first_query; s < buffer.end_query; ++s) {
-    const Index i = order[s];
-    if (i >= n_moving)
+  const std::int64_t last = g.n_axis[Dim - 1];
+  auto& ranges = buffer.ranges;
+  for (std::size_t cell = buffer.first_cell; cell < buffer.end_cell; ++cell) {
+    if (start[cell] == start[cell + 1])
       continue;
-    std::array<Real, Dim> xi;
-    for (int k = 0; k < Dim; ++k)
-      xi[k] = xs[k][s];
+    // The surrounding cells of this cell as (2m+1)^(Dim-1) contiguous slot ranges, one per
+    // column along the last axis: computed once per cell, used by all its queries.
     std::array<std::int64_t, Dim> c;
-    std::uint64_t rem = key_[i];
+    std::uint64_t rem = cell;
     for (int k = Dim - 1; k >= 0; --k) {
       c[k] = static_cast<std::int64_t>(rem % static_cast<std::uint64_t>(g.n_axis[k]));
       rem /= static_cast<std::uint64_t>(g.n_axis[k]);
     }
-    const std::int64_t last = g.n_axis[Dim - 1];
     const std::int64_t z0 = std::max<std::int64_t>(c[Dim - 1] - m, 0);
     const std::int64_t z1 = std::min<std::int64_t>(c[Dim - 1] + m, last - 1);
-    const std::size_t row_begin = w;
-    // One contiguous slot range per (Dim - 1)-tuple of the other axes' cells.
-    auto scan = [&](std::int64_t column) {
-      const std::size_t b = start[column * last + z0];
-      const std::size_t e = start[column * last + z1 + 1];
-      if (b == e)
-        return;
-      reserve_room(buffer.indices, w, e - b);
-      evaluations += e - b;
-#if SPHNS_HAVE_AVX512
-      if constexpr (Simd) {
-        w += filter_range_simd<Dim, Half>(xs, order, b, e, s, i, xi, radius2,
-                                          buffer.indices.data() + w);
-        return;
+    ranges.clear();
+    std::size_t candidates = 0;
+    auto add = [&](std::int64_t column) {
+      const std::uint32_t rb = start[column * last + z0];
+      const std::uint32_t re = start[column * last + z1 + 1];
+      if (rb != re) {
+        ranges.emplace_back(rb, re);
+        candidates += re - rb;
       }
-#endif
-      w += filter_range_scalar<Dim, Real, Half>(xs, order, b, e, s, i, xi, radius2,
-                                                buffer.indices.data() + w);
     };
     const std::int64_t a0 = std::max<std::int64_t>(c[0] - m, 0);
     const std::int64_t a1 = std::min<std::int64_t>(c[0] + m, g.n_axis[0] - 1);
     if constexpr (Dim == 2) {
       for (std::int64_t a = a0; a <= a1; ++a)
-        scan(a);
+        add(a);
     } else {
       const std::int64_t y0 = std::max<std::int64_t>(c[1] - m, 0);
       const std::int64_t y1 = std::min<std::int64_t>(c[1] + m, g.n_axis[1] - 1);
       for (std::int64_t a = a0; a <= a1; ++a)
         for (std::int64_t y = y0; y <= y1; ++y)
-          scan(a * g.n_axis[1] + y);
+          add(a * g.n_axis[1] + y);
     }
-    row_source_[i] = row_begin;
-    row_count_[i] = static_cast<std::uint32_t>(w - row_begin);
+    for (std::size_t s = start[cell]; s < start[cell + 1]; ++s) {
+      const Index i = order[s];
+      if (i >= n_moving)
+        continue;
+      std::array<Real, Dim> xi;
+      for (int k = 0; k < Dim; ++k)
+        xi[k] = xs[k][s];
+      reserve_room(buffer.indices, w, candidates);
+      evaluations += candidates;
+      const std::size_t row_begin = w;
+      Index* out = buffer.indices.data();
+      for (const auto& [rb, re] : ranges) {
+#if SPHNS_HAVE_AVX512
+        if constexpr (Simd) {
+          w += filter_range_simd<Dim, Half>(xs, order, rb, re, s, i, xi, radius2, out + w);
+          continue;
+        }
+#endif
+        w += filter_range_scalar<Dim, Real, Half>(xs, order, rb, re, s, i, xi, radius2, out + w);
+      }
+      row_source_[i] = row_begin;
+      row_count_[i] = static_cast<std::uint32_t>(w - row_begin);
+    }
   }
   buffer.evaluations = evaluations;
   buffer.indices.resize(std::max(buffer.indices.size(), w));  // keep room; used part is [0, w)
@@ -312,9 +323,22 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   const Real radius2 = radius * radius;
   const bool simd = this->params_.simd;
   const bool half = kind == ListKind::half;
+  // Threads take contiguous runs of cells holding about n / threads particles each.
+  const std::size_t cells = static_cast<std::size_t>(geometry_.cells);
+  auto first_cell_of = [&](int t) -> std::size_t {
+    if (t == 0)
+      return 0;
+    if (t == threads)
+      return cells;
+    const auto slot = static_cast<std::uint32_t>(n * static_cast<std::size_t>(t) /
+                                                 static_cast<std::size_t>(threads));
+    return static_cast<std::size_t>(
+        std::lower_bound(cell_start_.begin(), cell_start_.begin() + cells, slot) -
+        cell_start_.begin());
+  };
   for (int t = 0; t < threads; ++t) {
-    buffers_[t].first_query = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-    buffers_[t].end_query = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+    buffers_[t].first_cell = first_cell_of(t);
+    buffers_[t].end_cell = first_cell_of(t + 1);
   }
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
   for (int t = 0; t < threads; ++t) {
@@ -326,7 +350,7 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
       half ? scan_queries<false, true>(buffer, radius2, nm)
            : scan_queries<false, false>(buffer, radius2, nm);
     }
-    for (std::size_t s = buffer.first_query; s < buffer.end_query; ++s) {
+    for (std::size_t s = cell_start_[buffer.first_cell]; s < cell_start_[buffer.end_cell]; ++s) {
       if (order_[s] < nm)
         row_thread_[order_[s]] = static_cast<std::uint8_t>(t);
     }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sphns/search/detail/grid_geometry.hpp"
@@ -49,7 +50,8 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   struct alignas(64) ThreadBuffer {
     std::vector<Index> indices;
     std::uint64_t evaluations = 0;
-    std::size_t first_query = 0, end_query = 0;  // slot range of this thread's queries
+    std::size_t first_cell = 0, end_cell = 0;                     // this thread's cells
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  // slot ranges of one cell
   };
 
   void bin(const Positions<Dim, Real>& positions, Real radius);
