@@ -1,1 +1,23 @@
+# Google Benchmark programs (Debian: libbenchmark-dev). nanoflann (libnanoflann-dev) is an optional
+# peer built into the same program, so that both are measured in one run on the same machine.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "sphns: Google Benchmark not found; the benchmarks are not built")
+  return()
+endif()
 
+option(SPHNS_BENCH_NANOFLANN "Measure nanoflann beside the sphns methods when it is found" ON)
+
+add_executable(sphns_search_bench search_bench.cpp)
+target_link_libraries(sphns_search_bench PRIVATE sphns::sphns sphns_warnings benchmark::benchmark)
+
+if(SPHNS_BENCH_NANOFLANN)
+  find_package(nanoflann QUIET)
+  if(nanoflann_FOUND)
+    target_link_libraries(sphns_search_bench PRIVATE nanoflann::nanoflann)
+    target_compile_definitions(sphns_search_bench PRIVATE SPHNS_BENCH_HAVE_NANOFLANN=1)
+    message(STATUS "sphns: benchmarking nanoflann ${nanoflann_VERSION} as a peer")
+  else()
+    message(STATUS "sphns: nanoflann not found; the benchmark runs without the k-d tree peer")
+  endif()
+endif()
