@@ -9,6 +9,7 @@
 #include "sphns/cases/point_cloud.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/search/neighbour_search.hpp"
+#include "sphns/search/params.hpp"
 
 namespace {
 
@@ -37,9 +38,6 @@ std::size_t count_pairs(const sphns::PointCloud<Dim, Real>& cloud, sphns::Method
   return list.pair_count();
 }
 
-constexpr sphns::Method all_methods[] = {sphns::Method::brute_force, sphns::Method::verlet_list,
-                                         sphns::Method::cell_list, sphns::Method::cell_verlet};
-
 /// Unit square lattice, n x n, rc = 1.5: neighbours at distance 1 (axes) and sqrt 2 (diagonals).
 /// Unordered pairs: 2 n (n - 1) + 2 (n - 1)^2.
 void square_lattice() {
@@ -51,7 +49,7 @@ void square_lattice() {
   }
   cloud.n_moving = cloud.size();
   constexpr std::size_t unordered = 2 * n * (n - 1) + 2 * (n - 1) * (n - 1);  // 342
-  for (const auto m : all_methods) {
+  for (const auto m : sphns::all_methods) {
     const std::string name = "2D double lattice " + std::string(sphns::to_string(m));
     expect(name + " full", count_pairs(cloud, m, 1.5, sphns::ListKind::full), 2 * unordered);
     expect(name + " half", count_pairs(cloud, m, 1.5, sphns::ListKind::half), unordered);
@@ -71,7 +69,7 @@ void cubic_lattice() {
   }
   cloud.n_moving = cloud.size();
   constexpr std::size_t unordered = 3 * n * n * (n - 1) + 6 * n * (n - 1) * (n - 1);  // 780
-  for (const auto m : all_methods) {
+  for (const auto m : sphns::all_methods) {
     const std::string name = "3D float lattice " + std::string(sphns::to_string(m));
     expect(name + " full", count_pairs(cloud, m, 1.5F, sphns::ListKind::full), 2 * unordered);
   }
@@ -94,7 +92,7 @@ void small_dam_break() {
                 reference, cloud.size());
     ++failures;
   }
-  for (const auto m : all_methods) {
+  for (const auto m : sphns::all_methods) {
     expect("small dam break " + std::string(sphns::to_string(m)),
            count_pairs(cloud, m, rc, sphns::ListKind::full), reference);
   }
