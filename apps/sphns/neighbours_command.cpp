@@ -25,8 +25,6 @@
 #include "commands.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/csv_points.hpp"
-#include "sphns/search/cell_list.hpp"
-#include "sphns/search/cell_verlet.hpp"
 #include "sphns/search/neighbour_search.hpp"
 
 namespace sphns::cli {
@@ -38,7 +36,7 @@ namespace {
 struct RawOptions {
   std::string input;
   std::string radius;
-  std::string method = "cell-list";
+  std::string method = "sorted-cells";
   std::string cell_size;
   std::string skin;
   std::string alpha;
@@ -49,6 +47,7 @@ struct RawOptions {
   std::string output;
   std::string refresh = "safe";
   std::string max_memory = "4096";
+  std::string threads = "1";
   bool summary = false;
   bool half = false;
 };
@@ -58,7 +57,7 @@ struct Request {
   std::string input;
   std::string output;  // empty: no pairs file
   bool summary = false;
-  Method method = Method::cell_list;
+  Method method = Method::sorted_cells;
   ListKind list_kind = ListKind::full;
   RefreshPolicy refresh = RefreshPolicy::safe;
   double radius = 0;
@@ -69,6 +68,7 @@ struct Request {
   bool single_precision = false;
   std::size_t repeat = 1;
   std::size_t memory_limit_bytes = 0;
+  int threads = 1;
 };
 
 constexpr std::size_t max_repeat = 1'000'000;
@@ -148,8 +148,10 @@ Request validate(const RawOptions& raw) {
   if (!(r.radius > 0))
     throw InvalidParameter("--radius must be > 0 (got " + raw.radius + ")");
 
-  const bool verlet = r.method == Method::verlet_list || r.method == Method::cell_verlet;
-  const bool grid = r.method == Method::cell_list || r.method == Method::cell_verlet;
+  SearchParams<2, double> kind_of;
+  kind_of.method = r.method;
+  const bool verlet = kind_of.uses_verlet();
+  const bool grid = kind_of.uses_grid();
   if (!raw.cell_size.empty()) {
     r.cell_size = real_option("--cell-size", raw.cell_size);
     if (r.cell_size < 0) {
@@ -205,6 +207,11 @@ Request validate(const RawOptions& raw) {
                            raw.max_memory + ")");
   }
   r.memory_limit_bytes = static_cast<std::size_t>(bytes);
+  const std::uint64_t threads = count_option("--threads", raw.threads);
+  if (threads > 256) {
+    throw InvalidParameter("--threads must be between 0 and 256 (got " + raw.threads + ")");
+  }
+  r.threads = static_cast<int>(threads);
   return r;
 }
 
@@ -314,13 +321,7 @@ double median(std::vector<double> v) {
 
 template <int Dim, std::floating_point Real>
 double effective_cell_side(const NeighbourSearch<Dim, Real>& search) {
-  if (const auto* c = dynamic_cast<const CellListSearch<Dim, Real>*>(&search)) {
-    return c->grid().cell_side();
-  }
-  if (const auto* c = dynamic_cast<const CellVerletSearch<Dim, Real>*>(&search)) {
-    return c->grid().cell_side();
-  }
-  return 0;
+  return search.cell_side();
 }
 
 template <int Dim, std::floating_point Real>
@@ -344,6 +345,7 @@ int run(const Request& r, std::string_view text) {
   params.verlet.refresh = r.refresh;
   params.grid.cell_size = working<Real>(r.cell_size, "--cell-size");
   params.grid.memory_limit_bytes = r.memory_limit_bytes;
+  params.threads = r.threads;
 
   // Created before the search so that an unwritable output fails at once; removed on any error.
   std::optional<AtomicOutput> output;
@@ -402,9 +404,13 @@ int run(const Request& r, std::string_view text) {
     j["list"] = std::string(to_string(r.list_kind));
     j["pairs"] = list.pair_count();
     j["radius"] = r.radius;
-    j["cell_size"] = grid ? nlohmann::ordered_json(r.cell_size > 0 ? r.cell_size
-                                                                   : double(params.verlet_radius()))
+    const bool sorted =
+        params.method == Method::sorted_cells || params.method == Method::sorted_verlet;
+    const double default_cell =
+        sorted ? 0.5 * double(params.verlet_radius()) : double(params.verlet_radius());
+    j["cell_size"] = grid ? nlohmann::ordered_json(r.cell_size > 0 ? r.cell_size : default_cell)
                           : nlohmann::ordered_json(nullptr);
+    j["threads"] = r.threads;
     j["cell_side"] = grid ? nlohmann::ordered_json(effective_cell_side(*search))
                           : nlohmann::ordered_json(nullptr);
     j["skin"] = verlet ? nlohmann::ordered_json(r.skin) : nlohmann::ordered_json(nullptr);
@@ -454,10 +460,12 @@ Action add_neighbours_command(CLI::App& app) {
       ->required()
       ->type_name("R");
   cmd->add_option("--method", raw->method,
-                  "brute-force, verlet-list, cell-list or cell-verlet (default cell-list)")
+                  "brute-force, verlet-list, cell-list, cell-verlet (the paper's four), "
+                  "sorted-cells (default) or sorted-verlet")
       ->type_name("METHOD");
   cmd->add_option("--cell-size", raw->cell_size,
-                  "Cell side L (default 0: R for cell-list, R + skin for cell-verlet)")
+                  "Cell side L (default 0: R for cell-list, R + skin for cell-verlet, "
+                  "R / 2 for sorted-cells)")
       ->type_name("L");
   auto* skin = cmd->add_option("--skin", raw->skin, "Verlet skin S = rv - R")->type_name("S");
   auto* alpha = cmd->add_option("--alpha", raw->alpha, "Verlet ratio A = rv / R (skin (A-1) R)")
@@ -472,6 +480,9 @@ Action add_neighbours_command(CLI::App& app) {
   cmd->add_option("--precision", raw->precision, "float or double (default)")->type_name("P");
   cmd->add_option("--repeat", raw->repeat, "Timed builds and queries, K each (default 1)")
       ->type_name("K");
+  cmd->add_option("--threads", raw->threads,
+                  "Threads for sorted-cells / sorted-verlet (default 1; 0: OpenMP's default)")
+      ->type_name("N");
   cmd->add_option("--max-memory", raw->max_memory, "Memory cap of the cell grid in MiB (4096)")
       ->type_name("MIB");
   cmd->add_option("--output", raw->output, "Write the pairs i,j (sorted) to this CSV file")

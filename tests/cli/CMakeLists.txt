@@ -44,7 +44,7 @@ endfunction()
 
 # --- exact pair files, every method --------------------------------------------------------------
 # small2d.csv / small3d.csv hold pairs exactly at the radius, which must not appear.
-foreach(method brute-force verlet-list cell-list cell-verlet)
+foreach(method brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet)
   set(method_args --method ${method})
   if(method MATCHES "verlet")
     list(APPEND method_args --skin 0.5)
@@ -82,7 +82,12 @@ endforeach()
 # refresh policy; an explicit --dim; a small memory cap that the default grid still fits.
 foreach(side 0.5 0.3 2.5)
   sphns_cli_test(cell-list.cell_size_${side} MODE pairs
+                 ARGS neighbours --input ${data}/small2d.csv --radius 1 --method cell-list
+                      --cell-size ${side}
+                 EXPECTED_FILE ${data}/small2d_full.expected.csv)
+  sphns_cli_test(sorted-cells.cell_size_${side}_threads2 MODE pairs
                  ARGS neighbours --input ${data}/small2d.csv --radius 1 --cell-size ${side}
+                      --threads 2
                  EXPECTED_FILE ${data}/small2d_full.expected.csv)
   sphns_cli_test(cell-verlet.cell_size_${side} MODE pairs
                  ARGS neighbours --input ${data}/small3d.csv --radius 1 --method cell-verlet
@@ -96,7 +101,8 @@ foreach(method verlet-list cell-verlet)
                  EXPECTED_FILE ${data}/small2d_full.expected.csv)
 endforeach()
 sphns_cli_test(cell-list.explicit_dim_small_cap MODE pairs
-               ARGS neighbours --input ${data}/small3d.csv --radius 1 --dim 3 --max-memory 1
+               ARGS neighbours --input ${data}/small3d.csv --radius 1 --method cell-list --dim 3
+                    --max-memory 1
                EXPECTED_FILE ${data}/small3d_full.expected.csv)
 
 # --- summaries and the human-readable line -------------------------------------------------------
@@ -114,9 +120,9 @@ sphns_cli_test(summary.overflow_float_file_in_double MODE summary NO_OUTPUT
                ARGS neighbours --input ${data}/overflow_float.csv --radius 1 --method brute-force
                     --summary
                SUMMARY_EXPECT points=3 pairs=2 precision=double)
-sphns_cli_test(text.default_cell_list MODE text NO_OUTPUT
+sphns_cli_test(text.default_sorted_cells MODE text NO_OUTPUT
                ARGS neighbours --input ${data}/small2d.csv --radius 1
-               STDOUT_REGEX "^cell-list, 2D double: 9 points, 9 queries, 20 pairs \\(full list\\)")
+               STDOUT_REGEX "^sorted-cells, 2D double: 9 points, 9 queries, 20 pairs \\(full list\\)")
 sphns_cli_test(text.with_output MODE text
                ARGS neighbours --input ${data}/small2d.csv --radius 1 --half
                STDOUT_REGEX "wrote 10 pairs to ")
@@ -183,9 +189,9 @@ bad(skin_and_alpha [[--skin excludes --alpha]]
     ${ok2d} --radius 1 --method verlet-list --skin 0.5 --alpha 1.5)
 # Memory: the library's ResourceLimit message, under an explicit and under the default cap.
 bad(max_memory_exceeded [[cell grid: cell size 0.01 .*above the memory limit of 1 MiB.*--max-memory]]
-    ${ok2d} --radius 1 --cell-size 0.01 --max-memory 1)
+    ${ok2d} --method cell-list --radius 1 --cell-size 0.01 --max-memory 1)
 bad(default_memory_cap [[cell grid: cell size 0.0003 .*above the memory limit of 4096 MiB]]
-    ${ok2d} --radius 0.1 --cell-size 0.0003)
+    ${ok2d} --method cell-list --radius 0.1 --cell-size 0.0003)
 bad(max_memory_zero [[--max-memory must be a positive number of MiB]]
     ${ok2d} --radius 1 --max-memory 0)
 # Queries, dimension, repeat and the other options.

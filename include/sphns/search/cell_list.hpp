@@ -19,6 +19,7 @@ class CellListSearch final : public NeighbourSearch<Dim, Real> {
   void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
   void invalidate() override { built_ = false; }
   [[nodiscard]] const SparseCellGrid<Dim, Real>& grid() const noexcept { return grid_; }
+  [[nodiscard]] double cell_side() const noexcept override { return grid_.cell_side(); }
 
  private:
   SparseCellGrid<Dim, Real> grid_;

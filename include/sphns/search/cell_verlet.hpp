@@ -29,6 +29,7 @@ class CellVerletSearch final : public NeighbourSearch<Dim, Real> {
     return &state_.potential();
   }
   [[nodiscard]] const SparseCellGrid<Dim, Real>& grid() const noexcept { return grid_; }
+  [[nodiscard]] double cell_side() const noexcept override { return grid_.cell_side(); }
 
  private:
   void fill_row(const Positions<Dim, Real>& positions, std::size_t i, std::vector<Index>& row);

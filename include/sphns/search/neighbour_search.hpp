@@ -44,6 +44,9 @@ class NeighbourSearch {
   /// The potential-neighbour (Verlet) lists within rv, full form, for methods that keep them;
   /// nullptr otherwise. Valid until the next call.
   [[nodiscard]] virtual const NeighbourList* potential_list() const noexcept { return nullptr; }
+  /// The cell side the method's grid actually uses (after the exactness adjustment and any
+  /// coarsening), or 0 for methods without cells or before the first search.
+  [[nodiscard]] virtual double cell_side() const noexcept { return 0; }
 
   [[nodiscard]] Method method() const noexcept { return params_.method; }
   [[nodiscard]] const SearchParams<Dim, Real>& params() const noexcept { return params_; }

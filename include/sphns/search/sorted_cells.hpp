@@ -45,6 +45,7 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   [[nodiscard]] const std::vector<Index>& cell_order() const noexcept { return order_; }
   /// The side and cell counts of the last search's grid.
   [[nodiscard]] const detail::GridGeometry<Dim>& geometry() const noexcept { return geometry_; }
+  [[nodiscard]] double cell_side() const noexcept override { return geometry_.side; }
 
  private:
   struct alignas(64) ThreadBuffer {
@@ -81,6 +82,7 @@ class SortedVerletSearch final : public NeighbourSearch<Dim, Real> {
   [[nodiscard]] const NeighbourList* potential_list() const noexcept override {
     return &state_.potential();
   }
+  [[nodiscard]] double cell_side() const noexcept override { return cells_.cell_side(); }
 
  private:
   SortedCellsSearch<Dim, Real> cells_;
