@@ -100,3 +100,59 @@ TYPED_TEST(SortedCells, SparseBoxIsCoarsenedNotRefused) {
 
 }  // namespace
 }  // namespace sphns::test
+
+namespace sphns::test {
+namespace {
+
+// What float precision means near the cut-off: the float search is exact for its own contract
+// (float squared distance < float rc^2); against real arithmetic on the same coordinates it can
+// only disagree on pairs whose true squared distance lies within a few float ulps of rc^2.
+TEST(FloatAccuracy, DisagreesWithRealArithmeticOnlyWithinAFewUlpsOfTheCutOff) {
+  const float rc = 0.104f;
+  // 20,000 isolated pairs at distances rc (1 + u 1e-6), u uniform in [-1, 1], random
+  // directions, rounded to float coordinates.
+  PointCloud<2, float> cloud;
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), angle(0.0, 6.283185307179586);
+  for (int q = 0; q < 20000; ++q) {
+    const double ax = 0.5 * (q % 200), ay = 0.5 * (q / 200);
+    const double r = double(rc) * (1.0 + 1e-6 * u(rng)), t = angle(rng);
+    cloud.push_back({float(ax), float(ay)});
+    cloud.push_back({float(ax + r * std::cos(t)), float(ay + r * std::sin(t))});
+  }
+  cloud.n_moving = cloud.size();
+  SearchParams<2, float> p;
+  p.method = Method::sorted_cells;
+  p.radius = rc;
+  NeighbourList list;
+  make_search(p)->find_neighbours(cloud.positions(), list);
+  // Real arithmetic on the float coordinates: differences and squares of floats are exact in
+  // double, the sum rounds by at most 1e-16 relative.
+  const double rc2 = double(rc) * double(rc);
+  std::size_t disagreements = 0, near = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < cloud.size(); i += 2) {
+    const double dx = double(cloud.coord[0][i]) - double(cloud.coord[0][i + 1]);
+    const double dy = double(cloud.coord[1][i]) - double(cloud.coord[1][i + 1]);
+    const double d2 = dx * dx + dy * dy;
+    const bool real_neighbour = d2 < rc2;
+    const bool float_neighbour = list.neighbours(i).size() == 1;
+    ASSERT_LE(list.neighbours(i).size(), 1u);
+    near += std::abs(d2 - rc2) / rc2 < 4.0 * 0x1p-23;
+    if (real_neighbour != float_neighbour) {
+      ++disagreements;
+      worst = std::max(worst, std::abs(d2 - rc2) / rc2);
+    }
+  }
+  // Float does differ from real arithmetic for pairs this close to rc ...
+  EXPECT_GT(disagreements, 0u);
+  // ... but only within 4 float ulps of rc^2 (relative 4 * 2^-23 ~ 4.8e-7, i.e. distances
+  // within ~2.4e-7 rc of the cut-off).
+  EXPECT_LT(worst, 4.0 * 0x1p-23);
+  std::cout << "float vs real arithmetic: " << disagreements << " of 20000 pairs within 1e-6 rc of "
+            << "the cut-off differ (" << near << " lie within 4 ulps); worst relative "
+            << "|d^2 - rc^2| / rc^2 = " << worst << "\n";
+}
+
+}  // namespace
+}  // namespace sphns::test
