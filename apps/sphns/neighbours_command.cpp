@@ -407,7 +407,7 @@ int run(const Request& r, std::string_view text) {
     const bool sorted =
         params.method == Method::sorted_cells || params.method == Method::sorted_verlet;
     const double default_cell =
-        sorted ? 0.5 * double(params.verlet_radius()) : double(params.verlet_radius());
+        sorted ? double(params.verlet_radius()) : double(params.verlet_radius());
     j["cell_size"] = grid ? nlohmann::ordered_json(r.cell_size > 0 ? r.cell_size : default_cell)
                           : nlohmann::ordered_json(nullptr);
     j["threads"] = r.threads;
@@ -465,7 +465,7 @@ Action add_neighbours_command(CLI::App& app) {
       ->type_name("METHOD");
   cmd->add_option("--cell-size", raw->cell_size,
                   "Cell side L (default 0: R for cell-list, R + skin for cell-verlet, "
-                  "R / 2 for sorted-cells)")
+                  "R for sorted-cells)")
       ->type_name("L");
   auto* skin = cmd->add_option("--skin", raw->skin, "Verlet skin S = rv - R")->type_name("S");
   auto* alpha = cmd->add_option("--alpha", raw->alpha, "Verlet ratio A = rv / R (skin (A-1) R)")

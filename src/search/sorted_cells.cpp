@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -169,7 +170,7 @@ void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Re
       upper[k] = *mx;
     }
   }
-  double requested = options.cell_size > 0 ? double(options.cell_size) : 0.5 * double(radius);
+  double requested = options.cell_size > 0 ? double(options.cell_size) : double(radius);
   const double eps = double(std::numeric_limits<Real>::epsilon());
   geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps);
   // A dense grid over a sparse box (far outliers) would be mostly empty cells: coarsen it.
@@ -215,19 +216,9 @@ void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Re
     for (std::size_t s = 0; s < n; ++s)
       y[s] = x[order_[s]];
   }
-  // Are the queries already in cell order (a reordered solver)? Then rows need no permutation.
-  queries_in_order_ = true;
-  Index last = 0;
-  bool first = true;
-  for (std::size_t s = 0; s < n && queries_in_order_; ++s) {
-    const Index i = order_[s];
-    if (i >= positions.n_moving)
-      continue;
-    if (!first && i < last)
-      queries_in_order_ = false;
-    last = i;
-    first = false;
-  }
+  slot_of_.resize(n);
+  for (std::size_t q = 0; q < n; ++q)
+    slot_of_[order_[q]] = static_cast<Index>(q);
 }
 
 template <int Dim, std::floating_point Real>
@@ -245,101 +236,100 @@ void SortedCellsSearch<Dim, Real>::scan_queries(ThreadBuffer& buffer, Real radiu
   std::uint64_t evaluations = 0;
   const std::int64_t last = g.n_axis[Dim - 1];
   auto& ranges = buffer.ranges;
-  for (std::size_t cell = buffer.first_cell; cell < buffer.end_cell; ++cell) {
-    if (start[cell] == start[cell + 1])
-      continue;
-    // The surrounding cells of this cell as (2m+1)^(Dim-1) contiguous slot ranges, one per
-    // column along the last axis: computed once per cell, used by all its queries.
-    std::array<std::int64_t, Dim> c;
-    std::uint64_t rem = cell;
-    for (int k = Dim - 1; k >= 0; --k) {
-      c[k] = static_cast<std::int64_t>(rem % static_cast<std::uint64_t>(g.n_axis[k]));
-      rem /= static_cast<std::uint64_t>(g.n_axis[k]);
-    }
-    const std::int64_t z0 = std::max<std::int64_t>(c[Dim - 1] - m, 0);
-    const std::int64_t z1 = std::min<std::int64_t>(c[Dim - 1] + m, last - 1);
-    ranges.clear();
-    std::size_t candidates = 0;
-    auto add = [&](std::int64_t column) {
-      const std::uint32_t rb = start[column * last + z0];
-      const std::uint32_t re = start[column * last + z1 + 1];
-      if (rb != re) {
-        ranges.emplace_back(rb, re);
-        candidates += re - rb;
+  std::size_t candidates = 0;
+  std::uint32_t ranges_cell = std::numeric_limits<std::uint32_t>::max();
+  (void)n_moving;
+  // Queries in the caller's order, so that rows are written where the CSR wants them (no
+  // permutation copy); simulation particles are spatially ordered, so consecutive queries
+  // usually share a cell and its ranges.
+  for (std::size_t i = buffer.first_query; i < buffer.end_query; ++i) {
+    const std::uint32_t cell = key_[i];
+    if (cell != ranges_cell) {
+      // The surrounding cells as (2m+1)^(Dim-1) contiguous slot ranges, one per column along
+      // the last axis.
+      ranges_cell = cell;
+      std::array<std::int64_t, Dim> c;
+      std::uint64_t rem = cell;
+      for (int k = Dim - 1; k >= 0; --k) {
+        c[k] = static_cast<std::int64_t>(rem % static_cast<std::uint64_t>(g.n_axis[k]));
+        rem /= static_cast<std::uint64_t>(g.n_axis[k]);
       }
-    };
-    const std::int64_t a0 = std::max<std::int64_t>(c[0] - m, 0);
-    const std::int64_t a1 = std::min<std::int64_t>(c[0] + m, g.n_axis[0] - 1);
-    if constexpr (Dim == 2) {
-      for (std::int64_t a = a0; a <= a1; ++a)
-        add(a);
-    } else {
-      const std::int64_t y0 = std::max<std::int64_t>(c[1] - m, 0);
-      const std::int64_t y1 = std::min<std::int64_t>(c[1] + m, g.n_axis[1] - 1);
-      for (std::int64_t a = a0; a <= a1; ++a)
-        for (std::int64_t y = y0; y <= y1; ++y)
-          add(a * g.n_axis[1] + y);
-    }
-    for (std::size_t s = start[cell]; s < start[cell + 1]; ++s) {
-      const Index i = order[s];
-      if (i >= n_moving)
-        continue;
-      std::array<Real, Dim> xi;
-      for (int k = 0; k < Dim; ++k)
-        xi[k] = xs[k][s];
-      reserve_room(buffer.indices, w, candidates);
-      evaluations += candidates;
-      const std::size_t row_begin = w;
-      Index* out = buffer.indices.data();
-      for (const auto& [rb, re] : ranges) {
-#if SPHNS_HAVE_AVX512
-        if constexpr (Simd) {
-          w += filter_range_simd<Dim, Half>(xs, order, rb, re, s, i, xi, radius2, out + w);
-          continue;
+      const std::int64_t z0 = std::max<std::int64_t>(c[Dim - 1] - m, 0);
+      const std::int64_t z1 = std::min<std::int64_t>(c[Dim - 1] + m, last - 1);
+      ranges.clear();
+      candidates = 0;
+      auto add = [&](std::int64_t column) {
+        const std::uint32_t rb = start[column * last + z0];
+        const std::uint32_t re = start[column * last + z1 + 1];
+        if (rb != re) {
+          ranges.emplace_back(rb, re);
+          candidates += re - rb;
         }
-#endif
-        w += filter_range_scalar<Dim, Real, Half>(xs, order, rb, re, s, i, xi, radius2, out + w);
+      };
+      const std::int64_t a0 = std::max<std::int64_t>(c[0] - m, 0);
+      const std::int64_t a1 = std::min<std::int64_t>(c[0] + m, g.n_axis[0] - 1);
+      if constexpr (Dim == 2) {
+        for (std::int64_t a = a0; a <= a1; ++a)
+          add(a);
+      } else {
+        const std::int64_t y0 = std::max<std::int64_t>(c[1] - m, 0);
+        const std::int64_t y1 = std::min<std::int64_t>(c[1] + m, g.n_axis[1] - 1);
+        for (std::int64_t a = a0; a <= a1; ++a)
+          for (std::int64_t y = y0; y <= y1; ++y)
+            add(a * g.n_axis[1] + y);
       }
-      row_source_[i] = row_begin;
-      row_count_[i] = static_cast<std::uint32_t>(w - row_begin);
     }
+    const std::size_t s = slot_of_[i];
+    std::array<Real, Dim> xi;
+    for (int k = 0; k < Dim; ++k)
+      xi[k] = xs[k][s];
+    reserve_room(buffer.indices, w, candidates);
+    evaluations += candidates;
+    const std::size_t row_begin = w;
+    Index* out = buffer.indices.data();
+    const auto qi = static_cast<Index>(i);
+    for (const auto& [rb, re] : ranges) {
+#if SPHNS_HAVE_AVX512
+      if constexpr (Simd) {
+        w += filter_range_simd<Dim, Half>(xs, order, rb, re, s, qi, xi, radius2, out + w);
+        continue;
+      }
+#endif
+      w += filter_range_scalar<Dim, Real, Half>(xs, order, rb, re, s, qi, xi, radius2, out + w);
+    }
+    row_count_[i] = static_cast<std::uint32_t>(w - row_begin);
   }
+  buffer.used = w;
   buffer.evaluations = evaluations;
-  buffer.indices.resize(std::max(buffer.indices.size(), w));  // keep room; used part is [0, w)
 }
 
 template <int Dim, std::floating_point Real>
 void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& positions, Real radius,
                                                ListKind kind, NeighbourList& out) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
   bin(positions, radius);
+  const auto t1 = clock::now();
   const std::size_t n = positions.size();
   const std::size_t nm = positions.n_moving;
   const int threads = std::max(1, std::min<int>(thread_count(this->params_.threads), 255));
   if (buffers_.size() < static_cast<std::size_t>(threads))
     buffers_.resize(threads);
   row_count_.resize(nm);
-  row_source_.resize(nm);
-  row_thread_.resize(nm);
   const Real radius2 = radius * radius;
   const bool simd = this->params_.simd;
   const bool half = kind == ListKind::half;
-  // Threads take contiguous runs of cells holding about n / threads particles each.
-  const std::size_t cells = static_cast<std::size_t>(geometry_.cells);
-  auto first_cell_of = [&](int t) -> std::size_t {
-    if (t == 0)
-      return 0;
-    if (t == threads)
-      return cells;
-    const auto slot = static_cast<std::uint32_t>(n * static_cast<std::size_t>(t) /
-                                                 static_cast<std::size_t>(threads));
-    return static_cast<std::size_t>(
-        std::lower_bound(cell_start_.begin(), cell_start_.begin() + cells, slot) -
-        cell_start_.begin());
-  };
+  // Threads take contiguous runs of queries (rows), so that their buffers concatenate into the
+  // CSR in order.
   for (int t = 0; t < threads; ++t) {
-    buffers_[t].first_cell = first_cell_of(t);
-    buffers_[t].end_cell = first_cell_of(t + 1);
+    buffers_[t].first_query = nm * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    buffers_[t].end_query =
+        nm * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
   }
+  (void)n;
+  // With one thread, the buffer is the caller's index vector itself: no copy at all.
+  if (threads == 1)
+    std::swap(buffers_[0].indices, out.indices);
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
   for (int t = 0; t < threads; ++t) {
     ThreadBuffer& buffer = buffers_[t];
@@ -350,37 +340,41 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
       half ? scan_queries<false, true>(buffer, radius2, nm)
            : scan_queries<false, false>(buffer, radius2, nm);
     }
-    for (std::size_t s = cell_start_[buffer.first_cell]; s < cell_start_[buffer.end_cell]; ++s) {
-      if (order_[s] < nm)
-        row_thread_[order_[s]] = static_cast<std::uint8_t>(t);
-    }
   }
-  // Rows to the caller's numbering: offsets by prefix sum, then a copy per row.
+  const auto t2 = clock::now();
   out.kind = kind;
   out.offsets.resize(nm + 1);
   out.offsets[0] = 0;
   for (std::size_t i = 0; i < nm; ++i)
     out.offsets[i + 1] = out.offsets[i] + row_count_[i];
-  out.indices.resize(out.offsets[nm]);
   std::uint64_t evaluations = 0;
   for (int t = 0; t < threads; ++t)
     evaluations += buffers_[t].evaluations;
-  const auto rows = static_cast<std::ptrdiff_t>(nm);
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (std::ptrdiff_t r = 0; r < rows; ++r) {
-    const auto i = static_cast<std::size_t>(r);
-    if (row_count_[i] == 0)
-      continue;
-    std::memcpy(out.indices.data() + out.offsets[i],
-                buffers_[row_thread_[i]].indices.data() + row_source_[i],
-                row_count_[i] * sizeof(Index));
+  if (threads == 1) {
+    std::swap(buffers_[0].indices, out.indices);
+    out.indices.resize(buffers_[0].used);  // shrinks size only; the capacity stays
+    buffers_[0].indices.clear();
+  } else {
+    out.indices.resize(out.offsets[nm]);
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+    for (int t = 0; t < threads; ++t) {
+      const ThreadBuffer& buffer = buffers_[t];
+      if (buffer.used > 0) {
+        std::memcpy(out.indices.data() + out.offsets[buffer.first_query], buffer.indices.data(),
+                    buffer.used * sizeof(Index));
+      }
+    }
   }
+  const auto t3 = clock::now();
+  phases_.bin = std::chrono::duration<double>(t1 - t0).count();
+  phases_.scan = std::chrono::duration<double>(t2 - t1).count();
+  phases_.copy = std::chrono::duration<double>(t3 - t2).count();
   this->stats_.distance_evaluations += evaluations;
   this->stats_.filled_cells = 0;
   this->stats_.grid_cells = static_cast<std::size_t>(geometry_.cells);
-  std::size_t bytes =
-      (order_.capacity() + key_.capacity() + cell_start_.capacity() + row_count_.capacity()) * 4 +
-      row_source_.capacity() * sizeof(std::size_t) + row_thread_.capacity();
+  std::size_t bytes = (order_.capacity() + slot_of_.capacity() + key_.capacity() +
+                       cell_start_.capacity() + row_count_.capacity()) *
+                      4;
   for (int k = 0; k < Dim; ++k)
     bytes += sorted_[k].capacity() * sizeof(Real);
   for (const auto& b : buffers_)

@@ -19,12 +19,14 @@ namespace sphns {
 /// ranges by a branch-free filter (compute the mask, write the candidate unconditionally,
 /// advance by the mask), with an AVX-512 compress-store kernel where compiled in.
 ///
-/// - Cell side: GridOptions::cell_size (0 = rc / 2, the measured best on the dam break; see
-///   docs/performance.md), any positive side works. If the box is so sparse that the dense grid
+/// - Cell side: GridOptions::cell_size (0 = rc, the measured best with the AVX-512 kernel on the
+///   dam break and the 3D block: fewer, longer ranges; see docs/performance.md), any positive
+///   side works. If the box is so sparse that the dense grid
 ///   would exceed max(4 N, 4096) cells the side is enlarged (still exact, just more candidates).
-/// - Queries are processed in cell order; each thread fills its own buffer (padded against
-///   false sharing), then rows are copied to the caller's numbering. When the queries already are
-///   in cell order (a solver that reorders its particles), the copy is a plain concatenation.
+/// - Queries are processed in the caller's order, so rows are written straight into the CSR
+///   (one thread: into the caller's vector itself; several: each into its own buffer, padded
+///   against false sharing, then concatenated); the slot ranges are reused while consecutive
+///   queries share a cell, which is the common case for spatially ordered particles.
 /// - Output is identical for any thread count: a row's content and order depend only on the
 ///   grid, never on the thread schedule.
 /// - Steady state allocates nothing: every buffer keeps its capacity.
@@ -47,11 +49,20 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   [[nodiscard]] const detail::GridGeometry<Dim>& geometry() const noexcept { return geometry_; }
   [[nodiscard]] double cell_side() const noexcept override { return geometry_.side; }
 
+  /// Seconds spent in each phase by the last search (steady_clock): binning (bounding box,
+  /// keys, counting sort, cell-ordered copies), scanning (the distance filter), and copying the
+  /// rows to the caller's numbering.
+  struct PhaseSeconds {
+    double bin = 0, scan = 0, copy = 0;
+  };
+  [[nodiscard]] const PhaseSeconds& last_phases() const noexcept { return phases_; }
+
  private:
   struct alignas(64) ThreadBuffer {
     std::vector<Index> indices;
     std::uint64_t evaluations = 0;
-    std::size_t first_cell = 0, end_cell = 0;                     // this thread's cells
+    std::size_t first_query = 0, end_query = 0;  // this thread's queries (original indices)
+    std::size_t used = 0;                        // entries written
     std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  // slot ranges of one cell
   };
 
@@ -65,10 +76,9 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   std::vector<std::uint32_t> key_;               // particle -> cell
   std::vector<std::uint32_t> cell_start_;        // cell -> first slot (cells + 1 entries)
   std::vector<std::uint32_t> row_count_;         // query particle -> neighbours
-  std::vector<std::size_t> row_source_;          // query particle -> position in its buffer
-  std::vector<std::uint8_t> row_thread_;         // query particle -> buffer
+  std::vector<Index> slot_of_;                   // particle -> slot
   std::vector<ThreadBuffer> buffers_;
-  bool queries_in_order_ = false;
+  PhaseSeconds phases_;
 };
 
 /// Verlet lists within rv built by SortedCellsSearch, reused by the refresh policy (safe by
