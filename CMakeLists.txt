@@ -33,6 +33,8 @@ if(SPHNS_WARNINGS_AS_ERRORS)
 endif()
 
 find_package(OpenMP COMPONENTS CXX)
+# Run configurations (src/sph/run_config.cpp) are TOML files.
+find_package(tomlplusplus REQUIRED)
 
 # Every .cpp under src/ belongs to the library (src/search, src/cases, src/io, src/sph, ...).
 file(GLOB_RECURSE SPHNS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
@@ -45,7 +47,7 @@ target_compile_features(sphns PUBLIC cxx_std_20)
 # The neighbour contract compares squared distances computed exactly as squared_distance()
 # writes them; fused multiply-adds would let vectorized and scalar code round differently.
 target_compile_options(sphns PUBLIC -ffp-contract=off)
-target_link_libraries(sphns PRIVATE $<BUILD_INTERFACE:sphns_warnings>)
+target_link_libraries(sphns PRIVATE $<BUILD_INTERFACE:sphns_warnings> tomlplusplus::tomlplusplus)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(sphns PUBLIC OpenMP::OpenMP_CXX)
 endif()

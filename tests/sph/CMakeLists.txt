@@ -1,1 +1,29 @@
-# tests for sph: see the folder's sources
+# Physics and solver tests (issue 3): kernels, still tank, search equivalence, checkpoints,
+# run configuration and the run driver's outputs.
+add_executable(sph_tests
+  kernel_test.cpp
+  solver_test.cpp
+  run_config_test.cpp
+  run_test.cpp
+)
+target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The command line: error paths exit with status 2 and a message naming the key.
+if(TARGET sphns_cli)
+  set(_run $<TARGET_FILE:sphns_cli> run)
+  add_test(NAME sph.cli.unknown_key COMMAND ${_run} --set case.colum_width=3)
+  set_tests_properties(sph.cli.unknown_key PROPERTIES
+    PASS_REGULAR_EXPRESSION "case.colum_width: unknown key")
+  add_test(NAME sph.cli.bad_value COMMAND ${_run} --set time.step=-1)
+  set_tests_properties(sph.cli.bad_value PROPERTIES PASS_REGULAR_EXPRESSION "time.step: must be > 0")
+  add_test(NAME sph.cli.bad_method COMMAND ${_run} --set search.method=kd-tree)
+  set_tests_properties(sph.cli.bad_method PROPERTIES PASS_REGULAR_EXPRESSION "search.method")
+  add_test(NAME sph.cli.missing_file COMMAND ${_run} /nonexistent/run.toml)
+  set_tests_properties(sph.cli.missing_file PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME sph.cli.print_config COMMAND ${_run} --print-config --set case.spacing=0.05)
+  set_tests_properties(sph.cli.print_config PROPERTIES PASS_REGULAR_EXPRESSION "spacing = 0.05")
+  # The exit status of the error paths is 2 (checked by a script so the status itself is tested).
+  add_test(NAME sph.cli.exit_status COMMAND ${CMAKE_COMMAND} -DSPHNS=$<TARGET_FILE:sphns_cli>
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_status.cmake)
+endif()

@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// Particle snapshots that ParaView opens: VTK XML PolyData (.vtp) files and a .pvd collection.
+
+#include <concepts>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sphns/sph/solver.hpp"
+
+namespace sphns {
+
+/// Writes the particles as a VTK XML PolyData file: one vertex cell per particle, point fields
+/// velocity (3 components, 0 for the missing one in 2D), density, pressure and kind (0 fluid,
+/// 1 boundary), positions padded to 3D, and the simulated time as field data TimeValue. Binary,
+/// appended raw, little endian, Float32 fields and Int32 connectivity (about 40 bytes per
+/// particle). Throws InvalidInput when the file cannot be written.
+template <int Dim, std::floating_point Real>
+void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& particles,
+               double time);
+
+/// A ParaView .pvd collection of snapshots. The file is rewritten completely after each
+/// `add()`, so that it stays valid (and lists every snapshot written) if the run stops.
+class PvdCollection {
+ public:
+  explicit PvdCollection(std::filesystem::path file) : file_(std::move(file)) {}
+  /// Records `snapshot` (a path relative to the .pvd's folder) at `time` and rewrites the file.
+  void add(double time, const std::string& snapshot);
+
+ private:
+  std::filesystem::path file_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace sphns

@@ -1,0 +1,135 @@
+#pragma once
+/// \file
+/// SPH smoothing kernels W(r, h) with support radius 2h and their gradients.
+///
+/// Both kernels are written in q = r / h with compact support q < 2, so that the neighbour
+/// search radius is rc = 2h for either (the paper's Eq. 2 and "r_c = 2h"). Each kernel is a
+/// small value type (no static state): construct it with h, then call `value(r)` and
+/// `gradient_factor(r)`. The gradient of W(|r_i - r_j|) with respect to r_i is
+/// (r_i - r_j) * gradient_factor(|r_i - r_j|); writing it this way avoids a division by r in
+/// the pair loop and is exact at r = 0 (the factor has a finite limit there for both kernels).
+
+#include <concepts>
+#include <numbers>
+#include <string_view>
+
+namespace sphns {
+
+/// The kernels available to the solver (`sph.kernel` in a run configuration).
+enum class KernelKind {
+  cubic_spline,  ///< Monaghan & Lattanzio (1985) B-spline, the paper's Eq. 2 (default).
+  wendland_c2,   ///< Wendland (1995) C2, as used for SPH by Dehnen & Aly (2012).
+};
+
+/// "cubic-spline" / "wendland-c2".
+[[nodiscard]] constexpr std::string_view to_string(KernelKind k) noexcept {
+  return k == KernelKind::cubic_spline ? "cubic-spline" : "wendland-c2";
+}
+
+/// Cubic B-spline of Monaghan & Lattanzio (1985), the paper's Eq. 2 with the first branch as
+/// the B-spline has it (the seed prints "1/2 q^2", a typesetting error; see SPEC 1.2):
+///   W(q) = A_n { 2/3 - q^2 + q^3/2     0 <= q < 1
+///              { (2 - q)^3 / 6          1 <= q < 2
+///              { 0                      q >= 2
+/// with A_n = 15 / (7 pi h^2) in 2D and 3 / (2 pi h^3) in 3D, so that W integrates to 1.
+template <int Dim, std::floating_point Real>
+class CubicSplineKernel {
+  static_assert(Dim == 2 || Dim == 3, "sphns supports 2D and 3D");
+
+ public:
+  /// h > 0 is the smoothing length; the support radius is 2h.
+  explicit CubicSplineKernel(Real h) noexcept
+      : h_(h), inv_h_(Real(1) / h), norm_(normalisation(h)) {}
+
+  [[nodiscard]] Real smoothing_length() const noexcept { return h_; }
+  [[nodiscard]] Real support_radius() const noexcept { return Real(2) * h_; }
+
+  /// W(r); zero for r >= 2h.
+  [[nodiscard]] Real value(Real r) const noexcept {
+    const Real q = r * inv_h_;
+    if (q < Real(1))
+      return norm_ * (Real(2) / Real(3) - q * q + Real(0.5) * q * q * q);
+    if (q < Real(2)) {
+      const Real t = Real(2) - q;
+      return norm_ * t * t * t / Real(6);
+    }
+    return Real(0);
+  }
+
+  /// (dW/dr) / r, so that grad_i W_ij = (r_i - r_j) * gradient_factor(r_ij). Finite at r = 0:
+  /// dW/dr = A_n (-2q + 3q^2/2) / h, divided by r = q h gives A_n (-2 + 3q/2) / h^2.
+  [[nodiscard]] Real gradient_factor(Real r) const noexcept {
+    const Real q = r * inv_h_;
+    const Real s = norm_ * inv_h_ * inv_h_;
+    if (q < Real(1))
+      return s * (Real(-2) + Real(1.5) * q);
+    if (q < Real(2)) {
+      const Real t = Real(2) - q;
+      return -s * Real(0.5) * t * t / q;
+    }
+    return Real(0);
+  }
+
+  [[nodiscard]] static Real normalisation(Real h) noexcept {
+    if constexpr (Dim == 2) {
+      return Real(15) / (Real(7) * std::numbers::pi_v<Real> * h * h);
+    } else {
+      return Real(3) / (Real(2) * std::numbers::pi_v<Real> * h * h * h);
+    }
+  }
+
+ private:
+  Real h_;
+  Real inv_h_;
+  Real norm_;
+};
+
+/// Wendland C2 kernel (Wendland 1995; SPH normalisation of Dehnen & Aly 2012, Table 1, written
+/// in q = r/h with support 2h as in DualSPHysics):
+///   W(q) = a_D (1 - q/2)^4 (2q + 1)   for 0 <= q < 2, 0 beyond,
+/// a_D = 7 / (4 pi h^2) in 2D and 21 / (16 pi h^3) in 3D. Its Fourier transform is
+/// non-negative, so it does not suffer the pairing instability of the B-spline.
+template <int Dim, std::floating_point Real>
+class WendlandC2Kernel {
+  static_assert(Dim == 2 || Dim == 3, "sphns supports 2D and 3D");
+
+ public:
+  explicit WendlandC2Kernel(Real h) noexcept
+      : h_(h), inv_h_(Real(1) / h), norm_(normalisation(h)) {}
+
+  [[nodiscard]] Real smoothing_length() const noexcept { return h_; }
+  [[nodiscard]] Real support_radius() const noexcept { return Real(2) * h_; }
+
+  [[nodiscard]] Real value(Real r) const noexcept {
+    const Real q = r * inv_h_;
+    if (q >= Real(2))
+      return Real(0);
+    const Real t = Real(1) - Real(0.5) * q;
+    const Real t2 = t * t;
+    return norm_ * t2 * t2 * (Real(2) * q + Real(1));
+  }
+
+  /// (dW/dr) / r. dW/dq = a_D (-5 q) (1 - q/2)^3, so (dW/dr)/r = -5 a_D (1 - q/2)^3 / h^2.
+  [[nodiscard]] Real gradient_factor(Real r) const noexcept {
+    const Real q = r * inv_h_;
+    if (q >= Real(2))
+      return Real(0);
+    const Real t = Real(1) - Real(0.5) * q;
+    return Real(-5) * norm_ * inv_h_ * inv_h_ * t * t * t;
+  }
+
+  [[nodiscard]] static Real normalisation(Real h) noexcept {
+    if constexpr (Dim == 2) {
+      return Real(7) / (Real(4) * std::numbers::pi_v<Real> * h * h);
+    } else {
+      return Real(21) / (Real(16) * std::numbers::pi_v<Real> * h * h * h);
+    }
+  }
+
+ private:
+  Real h_;
+  Real inv_h_;
+  Real norm_;
+};
+
+}  // namespace sphns

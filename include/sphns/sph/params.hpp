@@ -1,0 +1,64 @@
+#pragma once
+/// \file
+/// Physical and numerical parameters of the weakly compressible SPH solver (SPEC 1.5).
+///
+/// Everything here is in SI units and in physical quantities (h in metres, c0 in m/s, D in
+/// m^2/s^2): the solver does not know about the dam-break case. The run configuration
+/// (sph/run_config.hpp) derives these from the case: h = h_factor d0, c0 = factor sqrt(g H),
+/// D = 5 g H, r0 = d0.
+
+#include <array>
+#include <cstddef>
+#include <string>
+
+#include "sphns/sph/kernel.hpp"
+
+namespace sphns {
+
+/// Parameters of the WCSPH equations and of the time integration.
+struct SphParams {
+  KernelKind kernel = KernelKind::cubic_spline;
+  double smoothing_length = 0.052;  ///< h [m]; the support radius is 2h.
+  double particle_mass = 1.6;       ///< m [kg per particle in 3D, kg/m per particle in 2D].
+  double reference_density = 1000;  ///< rho0 [kg/m^3] of the Tait equation.
+  double gravity = 9.81;            ///< g [m/s^2], acting along -(last axis).
+  /// c0 [m/s]: the Tait equation p = B((rho/rho0)^7 - 1) with B = c0^2 rho0 / 7 (Monaghan 1994;
+  /// Batchelor 1967 for the exponent 7).
+  double sound_speed = 82.8;
+  /// alpha of Monaghan's artificial viscosity (Monaghan 1992, Eq. 4.1 with beta = 0).
+  double viscosity_alpha = 0.1;
+  /// eta^2 / h^2 in mu_ij = h v_ij.r_ij / (r_ij^2 + eta^2): 0.01 (Monaghan 1992).
+  double viscosity_eta2_factor = 0.01;
+  /// epsilon of XSPH (Monaghan 1989): particles move with v + epsilon * smoothed velocity
+  /// difference. 0 disables it.
+  double xsph_epsilon = 0.5;
+  /// Apply the Shepard density filter (zeroth-order reinitialisation, e.g. Colagrossi & Landrini
+  /// 2003) every this many steps; 0 disables it.
+  int shepard_every = 0;
+  /// The boundary repulsion of Monaghan (1994), Lennard-Jones form: a boundary particle at
+  /// distance r < r0 pushes a fluid particle with acceleration
+  ///   f = D [(r0/r)^p1 - (r0/r)^p2] (r_i - r_b) / r^2.
+  double repulsion_strength = 343;  ///< D [m^2/s^2]; Monaghan's choice is 5 g H.
+  double repulsion_radius = 0.04;   ///< r0 [m]; the initial spacing d0.
+  int repulsion_p1 = 12;            ///< p1 (Monaghan 1994: 12).
+  int repulsion_p2 = 4;             ///< p2 (Monaghan 1994: 4).
+  /// Sort every neighbour row ascending after the search, so that every sum is taken in the same
+  /// order whatever the search method, its history or a restart: all exact methods then give
+  /// bit-identical trajectories and a restored run continues bit for bit.
+  bool sort_neighbours = true;
+  /// Throws InvalidParameter naming the field (prefixed by `prefix`, e.g. "sph.") that is wrong.
+  void validate(const std::string& prefix = "sph.") const;
+};
+
+/// Time integration: Monaghan's (1989) predictor-corrector with a fixed or variable step.
+struct TimeParams {
+  double step = 1e-4;     ///< The fixed step [s] (the paper's 1e-4 s).
+  double end = 1.5;       ///< Simulated end time [s] (15,000 paper steps).
+  bool variable = false;  ///< Use the Monaghan & Kos (1999) CFL-type step instead of `step`.
+  double cfl = 0.3;       ///< The Courant factor of the variable step (Monaghan & Kos: 0.3).
+  /// Upper limit [s] of the variable step; 0 means none.
+  double max_step = 0;
+  void validate(const std::string& prefix = "time.") const;
+};
+
+}  // namespace sphns

@@ -1,0 +1,109 @@
+#pragma once
+/// \file
+/// The configuration of `sphns run`: a TOML file plus `--set section.key=value` overrides, every
+/// key checked before anything runs.
+///
+/// Keys (lengths in metres, times in seconds; defaults are the paper's dam break):
+///   threads                  OpenMP threads for the pair loops (0: OpenMP's default)
+///   [case]    name, dimension (2|3), column_width, column_height, channel_length, wall_height,
+///             channel_width (3D span), spacing (d0), boundary_layers
+///   [time]    step, end, variable, cfl, max_step
+///   [sph]     kernel ("cubic-spline"|"wendland-c2"), h_factor (h / d0), density (rho0),
+///             gravity, viscosity (alpha), eta2_factor, sound_speed_factor (c0 / sqrt(g H)),
+///             xsph (epsilon), shepard_every, repulsion_strength (D [m^2/s^2], default 5 g H),
+///             repulsion_radius (r0 [m], default d0), repulsion_p1, repulsion_p2,
+///             max_lost_fraction, sort_neighbours
+///   [search]  method ("brute-force"|"verlet-list"|"cell-list"|"cell-verlet"), cell_size
+///             (0: the reach radius), alpha (rv / rc), refresh ("paper"|"safe"),
+///             cell_update ("incremental"|"rebuild")
+///   [output]  directory, interval, vtk, progress ("auto"|"bar"|"lines"|"off"), checkpoint
+/// H in the defaults is the column height.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "sphns/cases/dam_break.hpp"
+#include "sphns/search/params.hpp"
+#include "sphns/sph/params.hpp"
+#include "sphns/sph/solver.hpp"
+
+namespace sphns {
+
+/// [sph]: the physics in the units of the case (the solver's SphParams is derived from it).
+struct SphConfig {
+  KernelKind kernel = KernelKind::cubic_spline;
+  double h_factor = 1.3;  ///< h = h_factor d0: rc = 2h = 2.6 d0, the paper's cut-off.
+  double density = 1000;
+  double gravity = 9.81;
+  double viscosity = 0.05;  ///< alpha of the artificial viscosity.
+  double eta2_factor = 0.01;
+  double sound_speed_factor = 10;  ///< c0 = factor sqrt(g H): Mach <= 0.1 (Monaghan 1994).
+  double xsph = 0.5;
+  int shepard_every = 0;
+  std::optional<double> repulsion_strength;  ///< D; unset: 5 g H (Monaghan 1994).
+  std::optional<double> repulsion_radius;    ///< r0; unset: d0.
+  int repulsion_p1 = 12;
+  int repulsion_p2 = 4;
+  double max_lost_fraction = 0.05;
+  bool sort_neighbours = true;
+};
+
+/// [search]
+struct SearchConfig {
+  Method method = Method::cell_list;
+  double cell_size = 0;  ///< L_c [m]; 0: the reach radius (rc, or rv for cell-verlet).
+  double alpha = 1.3;    ///< rv / rc (the paper's sweep variable; 1.3: V_skin = 0.3 rc).
+  RefreshPolicy refresh = RefreshPolicy::safe;
+  CellUpdate cell_update = CellUpdate::incremental;
+};
+
+/// [output]
+struct OutputConfig {
+  std::string directory = "sphns-out";
+  double interval = 0.05;         ///< Simulated seconds between snapshots / series rows.
+  bool vtk = true;                ///< Write .vtp snapshots and the .pvd collection.
+  std::string progress = "auto";  ///< auto: a bar on a terminal, plain lines otherwise.
+  bool checkpoint = false;        ///< Write checkpoint.bin (Solver::save_state) at the end.
+};
+
+/// The whole configuration of a run.
+struct RunConfig {
+  std::string case_name = "dam-break";
+  int dimension = 2;
+  DamBreakGeometry geometry;
+  TimeParams time;
+  SphConfig sph;
+  SearchConfig search;
+  OutputConfig output;
+  int threads = 0;
+  /// Where each key was last set ("run.toml:12" or "--set"), for error messages.
+  std::map<std::string, std::string> origin;
+
+  /// Cross-field checks (and every field's range) with messages naming the key and where it
+  /// was set. Throws InvalidParameter.
+  void validate() const;
+  /// The effective configuration as TOML, derived values (h, c0, D, r0, rv) as comments.
+  [[nodiscard]] std::string to_toml() const;
+
+  /// The fluid depth H used by the defaults (the column height).
+  [[nodiscard]] double depth() const noexcept { return geometry.column_height; }
+  [[nodiscard]] double smoothing_length() const noexcept { return sph.h_factor * geometry.spacing; }
+  [[nodiscard]] double sound_speed() const noexcept;
+  /// The solver's parameters: h = h_factor d0, m = rho0 d0^dim, c0, D, r0.
+  [[nodiscard]] SphParams sph_params() const;
+  /// The search parameters (radius 2h, skin (alpha - 1) rc, full lists).
+  template <int Dim>
+  [[nodiscard]] SearchParams<Dim, double> search_params() const;
+};
+
+/// Reads `file` (if given) and then applies `overrides` ("section.key=value", the value in TOML
+/// syntax or a bare string), then validates. Throws InvalidParameter naming the key and the file
+/// line (or "--set") for unknown sections or keys, wrong types, bad values; InvalidInput when
+/// the file cannot be read or is not valid TOML (with its line and column).
+[[nodiscard]] RunConfig load_run_config(const std::optional<std::filesystem::path>& file,
+                                        std::span<const std::string> overrides);
+
+}  // namespace sphns

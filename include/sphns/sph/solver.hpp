@@ -1,0 +1,211 @@
+#pragma once
+/// \file
+/// The weakly compressible SPH solver (SPEC 1.5): continuity, momentum with Monaghan's
+/// artificial viscosity, Tait equation of state, XSPH, optional Shepard filter, fixed boundary
+/// particles with Monaghan's (1994) repulsive force, predictor-corrector time stepping.
+
+#include <array>
+#include <chrono>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sphns/cases/point_cloud.hpp"
+#include "sphns/core/error.hpp"
+#include "sphns/search/neighbour_search.hpp"
+#include "sphns/sph/params.hpp"
+
+namespace sphns {
+
+/// The run cannot go on: a field became NaN/infinite or too many particles left the domain.
+/// Thrown by Solver::step() after the offending step; the state is that of the failed step.
+class SimulationDiverged : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Particle fields in structure-of-arrays form (the paper's X, V, rho, p; Section 2.1). The
+/// first n_fluid particles are the moving (fluid) block, the rest are fixed boundary particles
+/// whose velocity stays 0, density rho0 and pressure 0.
+template <int Dim, std::floating_point Real>
+struct ParticleSet {
+  std::array<std::vector<Real>, Dim> position{};
+  std::array<std::vector<Real>, Dim> velocity{};
+  std::vector<Real> density;
+  std::vector<Real> pressure;
+  std::size_t n_fluid = 0;
+
+  [[nodiscard]] std::size_t size() const noexcept { return density.size(); }
+  [[nodiscard]] std::size_t n_boundary() const noexcept { return size() - n_fluid; }
+  /// The positions lent to a neighbour search (moving block = fluid).
+  [[nodiscard]] Positions<Dim, Real> positions() const noexcept {
+    Positions<Dim, Real> p;
+    for (int k = 0; k < Dim; ++k)
+      p.coord[k] = position[k];
+    p.n_moving = n_fluid;
+    return p;
+  }
+  /// Bytes held by the fields.
+  [[nodiscard]] std::size_t bytes() const noexcept {
+    return (2 * Dim + 2) * density.capacity() * sizeof(Real);
+  }
+};
+
+/// Particles at rest from a point cloud (fluid block first, as make_dam_break gives it), with the
+/// hydrostatic density of a fluid whose free surface lies `surface` above the floor:
+/// rho = rho0 (1 + rho0 g (surface - z) / B)^(1/7) (the inverse Tait equation), so that the
+/// column starts in equilibrium instead of collapsing onto itself. Boundary particles get rho0.
+template <int Dim, std::floating_point Real>
+[[nodiscard]] ParticleSet<Dim, Real> make_hydrostatic_particles(const PointCloud<Dim, Real>& cloud,
+                                                                const SphParams& params,
+                                                                double surface);
+
+/// Time spent so far, measured with std::chrono::steady_clock (seconds).
+struct SolverTimers {
+  /// tau_s: time inside NeighbourSearch::find_neighbours, the row sort and invalidate() (all
+  /// search maintenance). Kept apart so that the sensitivity study can compare search methods.
+  double search = 0;
+  /// tau_tot: all time inside Solver::step() (search included).
+  double total = 0;
+  /// tau_int = tau_tot - tau_s: the integration proper (the paper's split, Section 1).
+  [[nodiscard]] double integration() const noexcept { return total - search; }
+};
+
+/// The limits of the computation: a fluid particle outside this box is taken out (a splash
+/// over a wall), as SPHysics and DualSPHysics do with particles leaving their domain.
+template <int Dim, std::floating_point Real>
+struct SolverDomain {
+  Box<Dim, Real> box;
+  /// The run stops (SimulationDiverged) once more than this fraction of the initial fluid
+  /// particles has been lost.
+  double max_lost_fraction = 0.05;
+};
+
+/// The WCSPH solver. One object owns the particles and a neighbour search.
+///
+/// Equations (Monaghan 1992, 1994; Gomez-Gesteira et al. 2012 for the same set in SPHysics),
+/// for fluid particle i and neighbours j within 2h, r_ij = r_i - r_j, v_ij = v_i - v_j:
+///  - continuity: d rho_i / dt = sum_j m v_ij . grad_i W_ij (fluid neighbours);
+///  - momentum: d v_i / dt = -sum_j m (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad_i W_ij + g
+///    + sum_b f(r_ib) over boundary particles b within r0;
+///  - Pi_ij = -alpha c_ij mu_ij / rho_ij when v_ij . r_ij < 0 (else 0),
+///    mu_ij = h v_ij . r_ij / (r_ij^2 + eta^2), c_ij and rho_ij the pair means;
+///  - Tait: p = B((rho / rho0)^7 - 1), B = c0^2 rho0 / 7, c = c0 (rho / rho0)^3;
+///  - XSPH: dr_i/dt = v_i + epsilon sum_j (m / rho_ij) (v_j - v_i) W_ij.
+/// Boundary particles take part only through the repulsive force (Monaghan 1994).
+///
+/// Time stepping (Monaghan 1989, the predictor-corrector of SPHysics): with rates F(state),
+///   predictor: y* = y^n + dt/2 F(y^n); corrector: y^{n+1} = y^n + dt F(y*)
+/// (SPHysics' y^{n+1/2} = y^n + dt/2 F(y*), y^{n+1} = 2 y^{n+1/2} - y^n, written in one step).
+/// The neighbours are searched at both stages, so the search is called twice per step.
+///
+/// Determinism: every per-particle sum is taken by one thread over its row in list order, and
+/// with `sort_neighbours` the order is ascending index, so the result does not depend on the
+/// number of OpenMP threads, on the search method (for exact configurations) or on a restart.
+template <int Dim, std::floating_point Real>
+class Solver {
+ public:
+  /// Takes the particles, validates the parameters and builds the search (its radius is set to
+  /// the kernel support 2h, its list kind to full). Throws InvalidParameter.
+  Solver(ParticleSet<Dim, Real> particles, const SphParams& sph, const TimeParams& time,
+         SearchParams<Dim, Real> search, SolverDomain<Dim, Real> domain);
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  /// Advances one time step, of at most `max_dt` seconds (used to land on an end time with a
+  /// variable step). Throws SimulationDiverged when a field became NaN/infinite or the
+  /// lost-particle limit is exceeded (the particles then hold the failed state).
+  void step(double max_dt = std::numeric_limits<double>::infinity());
+
+  /// The step the next call to step() will take: the fixed step, or with time.variable the
+  /// Monaghan & Kos (1999) bound dt = cfl min_i(min(sqrt(h/|a_i|), h / (c_i + max_j|mu_ij|)))
+  /// from the rates of the last evaluation (the fixed step before the first one).
+  [[nodiscard]] double next_step() const noexcept { return dt_next_; }
+  /// The stability bound for a fluid at rest under gravity: cfl * min(h / c0, sqrt(h / g))
+  /// (Monaghan & Kos 1999 with cfl = 0.3). A fixed step above it is likely to blow up.
+  [[nodiscard]] double stability_bound() const noexcept;
+
+  [[nodiscard]] const ParticleSet<Dim, Real>& particles() const noexcept { return particles_; }
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] std::uint64_t steps() const noexcept { return steps_; }
+  /// Fluid particles taken out because they left the domain, since the start.
+  [[nodiscard]] std::size_t lost_particles() const noexcept { return lost_; }
+  [[nodiscard]] std::size_t initial_fluid() const noexcept { return initial_fluid_; }
+  [[nodiscard]] const SolverTimers& timers() const noexcept { return timers_; }
+  [[nodiscard]] const NeighbourSearch<Dim, Real>& search() const noexcept { return *search_; }
+  [[nodiscard]] const SphParams& sph_params() const noexcept { return sph_; }
+  [[nodiscard]] const TimeParams& time_params() const noexcept { return time_params_; }
+  /// Neighbour pairs (full list entries) of the last search.
+  [[nodiscard]] std::size_t last_pair_count() const noexcept { return list_.pair_count(); }
+  /// Bytes held by particles, rates, neighbour list and search structures.
+  [[nodiscard]] std::size_t bytes() const noexcept;
+
+  /// Writes a binary checkpoint: every particle field, time, step count, lost count and the
+  /// step size the integrator carries. A Solver restored from it with the same parameters and
+  /// an exact search continues bit for bit (neighbour rows are sorted, so the search's own
+  /// history does not matter). Throws InvalidInput on a write error.
+  void save_state(std::ostream& out) const;
+  /// Replaces the state by a checkpoint written by save_state() of a solver of the same Dim and
+  /// Real. Throws InvalidInput naming what does not match (magic, dimension, precision,
+  /// truncated file). Timers are kept; the search is invalidated.
+  void restore_state(std::istream& in);
+
+  /// Called after every neighbour search (twice per step) with the positions searched and the
+  /// list found (rows sorted when sort_neighbours), e.g. to audit a refresh policy against an
+  /// exact search (sphns study). Its time is excluded from both timers. An empty function
+  /// removes it.
+  using SearchObserver = std::function<void(const Positions<Dim, Real>&, const NeighbourList&)>;
+  void set_search_observer(SearchObserver observer) { observer_ = std::move(observer); }
+
+ private:
+  void evaluate_rates(bool at_predictor);
+  template <class Kernel>
+  void pair_loop(const Kernel& kernel, const std::array<std::vector<Real>, Dim>& pos,
+                 const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
+                 const std::vector<Real>& prs, const std::vector<Real>& sound_speed);
+  template <class Kernel>
+  void shepard_filter(const Kernel& kernel);
+  void find_neighbours(const std::array<std::vector<Real>, Dim>& pos);
+  void update_pressure(const std::vector<Real>& rho, std::vector<Real>& prs,
+                       std::vector<Real>& sound) const;
+  void remove_lost_and_check();
+  void resize_work();
+
+  ParticleSet<Dim, Real> particles_;
+  SphParams sph_;
+  TimeParams time_params_;
+  SolverDomain<Dim, Real> domain_;
+  std::unique_ptr<NeighbourSearch<Dim, Real>> search_;
+  NeighbourList list_;
+
+  // Rates of the last evaluation and the predictor state (size n_fluid).
+  std::array<std::vector<Real>, Dim> accel_{};
+  std::array<std::vector<Real>, Dim> drift_{};  // XSPH velocity dr/dt
+  std::vector<Real> drho_;
+  std::vector<Real> sound_;   // c_i
+  std::vector<Real> max_mu_;  // max_j |mu_ij| for the variable step
+  std::array<std::vector<Real>, Dim> pos_half_{};
+  std::array<std::vector<Real>, Dim> vel_half_{};
+  std::vector<Real> rho_half_;
+  std::vector<Real> prs_half_;
+  std::vector<Real> sound_half_;
+
+  double time_ = 0;
+  double dt_next_ = 0;
+  std::uint64_t steps_ = 0;
+  std::size_t lost_ = 0;
+  std::size_t initial_fluid_ = 0;
+  SolverTimers timers_;
+  SearchObserver observer_;
+  double observer_seconds_ = 0;  // observer time within the current step
+};
+
+}  // namespace sphns

@@ -1,0 +1,59 @@
+#include "sphns/sph/params.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "sphns/core/error.hpp"
+
+namespace sphns {
+
+namespace {
+[[noreturn]] void bad(const std::string& prefix, const char* key, const std::string& what,
+                      double value) {
+  std::ostringstream s;
+  s << prefix << key << ": " << what << " (got " << value << ")";
+  throw InvalidParameter(s.str());
+}
+void positive(const std::string& prefix, const char* key, double v) {
+  if (!std::isfinite(v) || v <= 0)
+    bad(prefix, key, "must be finite and > 0", v);
+}
+void non_negative(const std::string& prefix, const char* key, double v) {
+  if (!std::isfinite(v) || v < 0)
+    bad(prefix, key, "must be finite and >= 0", v);
+}
+}  // namespace
+
+void SphParams::validate(const std::string& prefix) const {
+  positive(prefix, "smoothing_length", smoothing_length);
+  positive(prefix, "particle_mass", particle_mass);
+  positive(prefix, "density", reference_density);
+  non_negative(prefix, "gravity", gravity);
+  positive(prefix, "sound_speed", sound_speed);
+  non_negative(prefix, "viscosity", viscosity_alpha);
+  non_negative(prefix, "eta2_factor", viscosity_eta2_factor);
+  if (!std::isfinite(xsph_epsilon) || xsph_epsilon < 0 || xsph_epsilon > 1) {
+    bad(prefix, "xsph", "must be in [0, 1]", xsph_epsilon);
+  }
+  if (shepard_every < 0)
+    bad(prefix, "shepard_every", "must be >= 0", shepard_every);
+  non_negative(prefix, "repulsion_strength", repulsion_strength);
+  positive(prefix, "repulsion_radius", repulsion_radius);
+  if (repulsion_p1 <= repulsion_p2 || repulsion_p2 < 1 || repulsion_p1 > 32) {
+    bad(prefix, "repulsion_p1", "exponents must satisfy 1 <= repulsion_p2 < repulsion_p1 <= 32",
+        repulsion_p1);
+  }
+  if (repulsion_radius > 2 * smoothing_length) {
+    bad(prefix, "repulsion_radius", "must not exceed the kernel support 2h", repulsion_radius);
+  }
+}
+
+void TimeParams::validate(const std::string& prefix) const {
+  positive(prefix, "step", step);
+  non_negative(prefix, "end", end);
+  if (!std::isfinite(cfl) || cfl <= 0 || cfl > 1)
+    bad(prefix, "cfl", "must be in (0, 1]", cfl);
+  non_negative(prefix, "max_step", max_step);
+}
+
+}  // namespace sphns

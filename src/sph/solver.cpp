@@ -1,0 +1,587 @@
+#include "sphns/sph/solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <string>
+
+#include "../search/instantiate.hpp"
+
+namespace sphns {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+template <std::floating_point Real>
+Real int_power(Real x, int n) {
+  Real r = 1;
+  for (int i = 0; i < n; ++i)
+    r *= x;
+  return r;
+}
+
+// Insertion sort of one short neighbour row (~20 entries): faster than std::sort there.
+void sort_row(Index* first, Index* last) {
+  for (Index* i = first + 1; i < last; ++i) {
+    const Index v = *i;
+    Index* j = i;
+    while (j > first && *(j - 1) > v) {
+      *j = *(j - 1);
+      --j;
+    }
+    *j = v;
+  }
+}
+
+std::string where(std::uint64_t step, double time) {
+  std::ostringstream s;
+  s << "step " << step << " (t = " << time << " s)";
+  return s.str();
+}
+
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+ParticleSet<Dim, Real> make_hydrostatic_particles(const PointCloud<Dim, Real>& cloud,
+                                                  const SphParams& params, double surface) {
+  params.validate();
+  ParticleSet<Dim, Real> set;
+  const std::size_t n = cloud.size();
+  for (int k = 0; k < Dim; ++k) {
+    set.position[k] = cloud.coord[k];
+    set.velocity[k].assign(n, Real(0));
+  }
+  set.n_fluid = cloud.n_moving;
+  set.density.assign(n, static_cast<Real>(params.reference_density));
+  set.pressure.assign(n, Real(0));
+  const double rho0 = params.reference_density;
+  const double b = params.sound_speed * params.sound_speed * rho0 / 7.0;
+  for (std::size_t i = 0; i < set.n_fluid; ++i) {
+    const double depth = std::max(0.0, surface - double(set.position[Dim - 1][i]));
+    // Inverse of the Tait equation for p = rho0 g depth.
+    const double rho = rho0 * std::pow(1.0 + rho0 * params.gravity * depth / b, 1.0 / 7.0);
+    set.density[i] = static_cast<Real>(rho);
+    const Real ratio = set.density[i] / static_cast<Real>(rho0);
+    const Real r3 = ratio * ratio * ratio;
+    set.pressure[i] = static_cast<Real>(b) * (r3 * r3 * ratio - Real(1));
+  }
+  return set;
+}
+
+template <int Dim, std::floating_point Real>
+Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph,
+                          const TimeParams& time, SearchParams<Dim, Real> search,
+                          SolverDomain<Dim, Real> domain)
+    : particles_(std::move(particles)), sph_(sph), time_params_(time), domain_(domain) {
+  sph_.validate();
+  time_params_.validate();
+  domain_.box.validate("solver domain");
+  if (!(domain_.max_lost_fraction >= 0 && domain_.max_lost_fraction <= 1)) {
+    throw InvalidParameter("max_lost_fraction must be in [0, 1]");
+  }
+  const std::size_t n = particles_.size();
+  for (int k = 0; k < Dim; ++k) {
+    if (particles_.position[k].size() != n || particles_.velocity[k].size() != n) {
+      throw InvalidParameter("particle fields of different lengths");
+    }
+  }
+  if (particles_.pressure.size() != n || particles_.n_fluid > n) {
+    throw InvalidParameter("particle fields of different lengths");
+  }
+  search.radius = static_cast<Real>(2.0 * sph_.smoothing_length);
+  search.list_kind = ListKind::full;
+  search_ = make_search<Dim, Real>(search);
+  initial_fluid_ = particles_.n_fluid;
+  dt_next_ = time_params_.variable ? 0.0 : time_params_.step;
+  resize_work();
+}
+
+template <int Dim, std::floating_point Real>
+Solver<Dim, Real>::~Solver() = default;
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::resize_work() {
+  const std::size_t n = particles_.size();
+  const std::size_t nf = particles_.n_fluid;
+  for (int k = 0; k < Dim; ++k) {
+    accel_[k].resize(nf);
+    drift_[k].resize(nf);
+    vel_half_[k].resize(nf);
+    // The predictor positions include the boundary block (the search needs all particles).
+    pos_half_[k] = particles_.position[k];
+  }
+  drho_.resize(nf);
+  max_mu_.resize(nf);
+  sound_.resize(nf);
+  rho_half_.resize(nf);
+  prs_half_.resize(nf);
+  sound_half_.resize(nf);
+  (void)n;
+}
+
+template <int Dim, std::floating_point Real>
+double Solver<Dim, Real>::stability_bound() const noexcept {
+  const double h = sph_.smoothing_length;
+  const double cfl = time_params_.cfl;
+  return cfl * std::min(h / sph_.sound_speed, std::sqrt(h / sph_.gravity));
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t Solver<Dim, Real>::bytes() const noexcept {
+  const std::size_t work = (4 * Dim + 6) * drho_.capacity() * sizeof(Real);
+  return particles_.bytes() + work + list_.bytes() + search_->stats().bytes;
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>& pos) {
+  const auto t0 = Clock::now();
+  Positions<Dim, Real> p;
+  for (int k = 0; k < Dim; ++k)
+    p.coord[k] = pos[k];
+  p.n_moving = particles_.n_fluid;
+  try {
+    search_->find_neighbours(p, list_);
+  } catch (const InvalidInput& e) {
+    timers_.search += seconds_since(t0);
+    throw SimulationDiverged("the run blew up at " + where(steps_ + 1, time_) +
+                             ": the neighbour search rejected the positions: " + e.what());
+  }
+  if (sph_.sort_neighbours) {
+    const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(list_.size());
+    Index* data = list_.indices.data();
+    const std::size_t* off = list_.offsets.data();
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < rows; ++i)
+      sort_row(data + off[i], data + off[i + 1]);
+  }
+  timers_.search += seconds_since(t0);
+  if (observer_) {
+    const auto t1 = Clock::now();
+    observer_(p, list_);
+    observer_seconds_ += seconds_since(t1);
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vector<Real>& prs,
+                                        std::vector<Real>& sound) const {
+  // Tait equation (Monaghan 1994): p = B ((rho/rho0)^7 - 1), B = c0^2 rho0 / 7; the sound speed
+  // c = sqrt(dp/drho) = c0 (rho/rho0)^3.
+  const Real rho0 = static_cast<Real>(sph_.reference_density);
+  const Real inv_rho0 = Real(1) / rho0;
+  const Real c0 = static_cast<Real>(sph_.sound_speed);
+  const Real b = c0 * c0 * rho0 / Real(7);
+  const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(particles_.n_fluid);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < nf; ++i) {
+    const Real ratio = rho[i] * inv_rho0;
+    const Real r3 = ratio * ratio * ratio;
+    prs[i] = b * (r3 * r3 * ratio - Real(1));
+    sound[i] = c0 * r3;
+  }
+}
+
+template <int Dim, std::floating_point Real>
+template <class Kernel>
+void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
+                                  const std::array<std::vector<Real>, Dim>& pos,
+                                  const std::array<std::vector<Real>, Dim>& vel,
+                                  const std::vector<Real>& rho, const std::vector<Real>& prs,
+                                  const std::vector<Real>& sound_speed) {
+  const std::size_t nf = particles_.n_fluid;
+  const Real m = static_cast<Real>(sph_.particle_mass);
+  const Real h = static_cast<Real>(sph_.smoothing_length);
+  const Real eta2 =
+      static_cast<Real>(sph_.viscosity_eta2_factor * sph_.smoothing_length * sph_.smoothing_length);
+  const Real alpha = static_cast<Real>(sph_.viscosity_alpha);
+  const Real eps = static_cast<Real>(sph_.xsph_epsilon);
+  const Real g = static_cast<Real>(sph_.gravity);
+  const Real d_rep = static_cast<Real>(sph_.repulsion_strength);
+  const Real r0 = static_cast<Real>(sph_.repulsion_radius);
+  const Real r0_2 = r0 * r0;
+  const int p1 = sph_.repulsion_p1;
+  const int p2 = sph_.repulsion_p2;
+  const Index* indices = list_.indices.data();
+  const std::size_t* offsets = list_.offsets.data();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
+  const Real* sound = sound_speed.data();
+
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    std::array<Real, Dim> xi, vi, acc{}, xs{};
+    for (int k = 0; k < Dim; ++k) {
+      xi[k] = pos[k][i];
+      vi[k] = vel[k][i];
+    }
+    const Real rhoi = rho[i];
+    const Real p_rho2_i = prs[i] / (rhoi * rhoi);
+    const Real ci = sound[i];
+    Real drho = 0;
+    Real max_mu = 0;
+    for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      const Index j = indices[e];
+      std::array<Real, Dim> dx;
+      Real r2 = 0;
+      for (int k = 0; k < Dim; ++k) {
+        dx[k] = xi[k] - pos[k][j];
+        r2 += dx[k] * dx[k];
+      }
+      if (j < nf) {
+        const Real r = std::sqrt(r2);
+        const Real f = kernel.gradient_factor(r);  // grad_i W_ij = dx * f
+        const Real w = kernel.value(r);
+        std::array<Real, Dim> dv;
+        Real vdotr = 0;
+        for (int k = 0; k < Dim; ++k) {
+          dv[k] = vi[k] - vel[k][j];
+          vdotr += dv[k] * dx[k];
+        }
+        const Real rhoj = rho[j];
+        const Real rho_mean = Real(0.5) * (rhoi + rhoj);
+        // Monaghan's artificial viscosity (Monaghan 1992, beta = 0): only approaching pairs.
+        const Real mu = h * vdotr / (r2 + eta2);
+        max_mu = std::max(max_mu, std::abs(mu));
+        Real visc = 0;
+        if (vdotr < 0)
+          visc = -alpha * Real(0.5) * (ci + sound[j]) * mu / rho_mean;
+        // Symmetric pressure gradient (Monaghan 1992, Eq. 3.3).
+        const Real coef = -m * (p_rho2_i + prs[j] / (rhoj * rhoj) + visc) * f;
+        const Real xsph = m / rho_mean * w;
+        for (int k = 0; k < Dim; ++k) {
+          acc[k] += coef * dx[k];
+          xs[k] -= xsph * dv[k];  // (v_j - v_i) m / rho_ij W_ij
+        }
+        drho += m * vdotr * f;  // continuity: m v_ij . grad_i W_ij
+      } else if (r2 < r0_2) {
+        // Monaghan (1994) repulsive boundary force, Lennard-Jones form.
+        const Real ratio = r0 / std::sqrt(r2);
+        const Real fr = d_rep * (int_power(ratio, p1) - int_power(ratio, p2)) / r2;
+        for (int k = 0; k < Dim; ++k)
+          acc[k] += fr * dx[k];
+      }
+    }
+    acc[Dim - 1] -= g;
+    for (int k = 0; k < Dim; ++k) {
+      accel_[k][i] = acc[k];
+      drift_[k][i] = vi[k] + eps * xs[k];
+    }
+    drho_[i] = drho;
+    max_mu_[i] = max_mu;
+  }
+}
+
+template <int Dim, std::floating_point Real>
+template <class Kernel>
+void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
+  // Zeroth-order (Shepard) density reinitialisation: rho_i = sum_j m W_ij / sum_j (m/rho_j) W_ij
+  // over the fluid particles j within the support, i included (Colagrossi & Landrini 2003).
+  const std::size_t nf = particles_.n_fluid;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
+  const auto& pos = particles_.position;
+  const auto& rho = particles_.density;
+  const Index* indices = list_.indices.data();
+  const std::size_t* offsets = list_.offsets.data();
+  const Real w0 = kernel.value(Real(0));
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    Real num = w0;           // m W_ii / m
+    Real den = w0 / rho[i];  // (m / rho_i) W_ii / m
+    for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      const Index j = indices[e];
+      if (j >= nf)
+        continue;
+      Real r2 = 0;
+      for (int k = 0; k < Dim; ++k) {
+        const Real d = pos[k][i] - pos[k][j];
+        r2 += d * d;
+      }
+      const Real w = kernel.value(std::sqrt(r2));
+      num += w;
+      den += w / rho[j];
+    }
+    rho_half_[i] = num / den;
+  }
+  std::copy(rho_half_.begin(), rho_half_.end(), particles_.density.begin());
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
+  const auto& pos = at_predictor ? pos_half_ : particles_.position;
+  const auto& vel = at_predictor ? vel_half_ : particles_.velocity;
+  const auto& rho = at_predictor ? rho_half_ : particles_.density;
+  const auto& prs = at_predictor ? prs_half_ : particles_.pressure;
+  const auto& snd = at_predictor ? sound_half_ : sound_;
+  const Real h = static_cast<Real>(sph_.smoothing_length);
+  if (sph_.kernel == KernelKind::cubic_spline) {
+    pair_loop(CubicSplineKernel<Dim, Real>(h), pos, vel, rho, prs, snd);
+  } else {
+    pair_loop(WendlandC2Kernel<Dim, Real>(h), pos, vel, rho, prs, snd);
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::step(double max_dt) {
+  const auto t0 = Clock::now();
+  observer_seconds_ = 0;
+  const std::size_t nf = particles_.n_fluid;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
+  auto& part = particles_;
+  const Real h = static_cast<Real>(sph_.smoothing_length);
+
+  // Stage 1: rates at y^n.
+  find_neighbours(part.position);
+  if (sph_.shepard_every > 0 && steps_ > 0 &&
+      steps_ % static_cast<std::uint64_t>(sph_.shepard_every) == 0) {
+    if (sph_.kernel == KernelKind::cubic_spline) {
+      shepard_filter(CubicSplineKernel<Dim, Real>(h));
+    } else {
+      shepard_filter(WendlandC2Kernel<Dim, Real>(h));
+    }
+  }
+  // Sound speeds of y^n (pressures are kept consistent with densities after every step).
+  update_pressure(part.density, part.pressure, sound_);
+  evaluate_rates(false);
+
+  double dt = time_params_.step;
+  if (time_params_.variable) {
+    // Monaghan & Kos (1999): dt = cfl min(dt_f, dt_cv).
+    const double hd = sph_.smoothing_length;
+    double dt_min = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : dt_min)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      double a2 = 0;
+      for (int k = 0; k < Dim; ++k)
+        a2 += double(accel_[k][i]) * double(accel_[k][i]);
+      const double dt_f =
+          a2 > 0 ? std::sqrt(hd / std::sqrt(a2)) : std::numeric_limits<double>::infinity();
+      const double dt_cv = hd / (double(sound_[i]) + double(max_mu_[i]));
+      dt_min = std::min(dt_min, std::min(dt_f, dt_cv));
+    }
+    dt = time_params_.cfl * dt_min;
+    if (time_params_.max_step > 0)
+      dt = std::min(dt, time_params_.max_step);
+    if (!std::isfinite(dt))
+      dt = time_params_.max_step > 0 ? time_params_.max_step : 1e-4;
+  }
+  dt = std::min(dt, max_dt);
+  dt_next_ = dt;
+  const Real half = static_cast<Real>(0.5 * dt);
+  const Real full = static_cast<Real>(dt);
+
+  // Predictor: y* = y^n + dt/2 F(y^n).
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    for (int k = 0; k < Dim; ++k) {
+      pos_half_[k][i] = part.position[k][i] + half * drift_[k][i];
+      vel_half_[k][i] = part.velocity[k][i] + half * accel_[k][i];
+    }
+    rho_half_[i] = part.density[i] + half * drho_[i];
+  }
+  update_pressure(rho_half_, prs_half_, sound_half_);
+
+  // Stage 2: rates at y*; corrector y^{n+1} = y^n + dt F(y*).
+  find_neighbours(pos_half_);
+  evaluate_rates(true);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    for (int k = 0; k < Dim; ++k) {
+      part.position[k][i] += full * drift_[k][i];
+      part.velocity[k][i] += full * accel_[k][i];
+    }
+    part.density[i] += full * drho_[i];
+  }
+  update_pressure(part.density, part.pressure, sound_);
+
+  ++steps_;
+  // A fixed step's time is steps * dt (no drift from summing rounded steps).
+  time_ = time_params_.variable ? time_ + dt : double(steps_) * time_params_.step;
+  timers_.total += seconds_since(t0) - observer_seconds_;
+  observer_seconds_ = 0;
+  const auto t1 = Clock::now();
+  remove_lost_and_check();
+  timers_.total += seconds_since(t1);
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::remove_lost_and_check() {
+  auto& part = particles_;
+  const std::size_t nf = part.n_fluid;
+  // A non-finite field anywhere is a blow-up: stop before it spreads.
+  for (std::size_t i = 0; i < nf; ++i) {
+    bool finite = std::isfinite(part.density[i]) && part.density[i] > 0;
+    for (int k = 0; k < Dim; ++k) {
+      finite = finite && std::isfinite(part.position[k][i]) && std::isfinite(part.velocity[k][i]);
+    }
+    if (!finite) {
+      throw SimulationDiverged("the run blew up at " + where(steps_, time_) + ": fluid particle " +
+                               std::to_string(i) +
+                               " has a non-finite or non-positive field (try a smaller "
+                               "time.step or time.variable = true)");
+    }
+  }
+  std::size_t kept = 0;
+  const auto& box = domain_.box;
+  for (std::size_t i = 0; i < nf; ++i) {
+    bool inside = true;
+    for (int k = 0; k < Dim; ++k) {
+      inside = inside && part.position[k][i] >= box.lower[k] && part.position[k][i] <= box.upper[k];
+    }
+    if (!inside)
+      continue;
+    if (kept != i) {
+      for (int k = 0; k < Dim; ++k) {
+        part.position[k][kept] = part.position[k][i];
+        part.velocity[k][kept] = part.velocity[k][i];
+      }
+      part.density[kept] = part.density[i];
+      part.pressure[kept] = part.pressure[i];
+    }
+    ++kept;
+  }
+  if (kept == nf)
+    return;
+  // Shift the boundary block down behind the kept fluid particles.
+  const std::size_t n = part.size();
+  const std::size_t removed = nf - kept;
+  auto erase = [&](std::vector<Real>& v) {
+    v.erase(v.begin() + static_cast<std::ptrdiff_t>(kept),
+            v.begin() + static_cast<std::ptrdiff_t>(nf));
+  };
+  for (int k = 0; k < Dim; ++k) {
+    erase(part.position[k]);
+    erase(part.velocity[k]);
+  }
+  erase(part.density);
+  erase(part.pressure);
+  part.n_fluid = kept;
+  lost_ += removed;
+  (void)n;
+  const auto t0 = Clock::now();
+  search_->invalidate();
+  timers_.search += seconds_since(t0);
+  resize_work();
+  if (double(lost_) > domain_.max_lost_fraction * double(initial_fluid_)) {
+    throw SimulationDiverged("the run stopped at " + where(steps_, time_) + ": " +
+                             std::to_string(lost_) + " of " + std::to_string(initial_fluid_) +
+                             " fluid particles have left the domain, more than the allowed "
+                             "fraction " +
+                             std::to_string(domain_.max_lost_fraction) +
+                             " (sph.max_lost_fraction)");
+  }
+}
+
+namespace {
+constexpr char checkpoint_magic[8] = {'S', 'P', 'H', 'N', 'S', 'C', 'K', '1'};
+
+template <class T>
+void put(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void get(std::istream& in, T& v, const char* what) {
+  in.read(reinterpret_cast<char*>(&v), sizeof(T));
+  if (!in)
+    throw InvalidInput(std::string("checkpoint: truncated while reading ") + what);
+}
+template <class Real>
+void put_vec(std::ostream& out, const std::vector<Real>& v) {
+  out.write(reinterpret_cast<const char*>(v.data()),
+            static_cast<std::streamsize>(v.size() * sizeof(Real)));
+}
+template <class Real>
+void get_vec(std::istream& in, std::vector<Real>& v, std::size_t n, const char* what) {
+  v.resize(n);
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(Real)));
+  if (!in)
+    throw InvalidInput(std::string("checkpoint: truncated while reading ") + what);
+}
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::save_state(std::ostream& out) const {
+  out.write(checkpoint_magic, sizeof checkpoint_magic);
+  put(out, std::uint32_t{Dim});
+  put(out, std::uint32_t{sizeof(Real)});
+  put(out, std::uint64_t{particles_.size()});
+  put(out, std::uint64_t{particles_.n_fluid});
+  put(out, std::uint64_t{steps_});
+  put(out, std::uint64_t{lost_});
+  put(out, std::uint64_t{initial_fluid_});
+  put(out, time_);
+  put(out, dt_next_);
+  for (int k = 0; k < Dim; ++k)
+    put_vec(out, particles_.position[k]);
+  for (int k = 0; k < Dim; ++k)
+    put_vec(out, particles_.velocity[k]);
+  put_vec(out, particles_.density);
+  put_vec(out, particles_.pressure);
+  if (!out)
+    throw InvalidInput("checkpoint: write failed");
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::restore_state(std::istream& in) {
+  char magic[sizeof checkpoint_magic];
+  in.read(magic, sizeof magic);
+  if (!in || std::memcmp(magic, checkpoint_magic, sizeof magic) != 0) {
+    throw InvalidInput("checkpoint: not an sphns checkpoint (bad magic)");
+  }
+  std::uint32_t dim = 0, real_size = 0;
+  get(in, dim, "dimension");
+  get(in, real_size, "precision");
+  if (dim != Dim) {
+    throw InvalidInput("checkpoint: dimension " + std::to_string(dim) + " but the solver is " +
+                       std::to_string(Dim) + "D");
+  }
+  if (real_size != sizeof(Real)) {
+    throw InvalidInput("checkpoint: " + std::to_string(real_size) +
+                       "-byte reals but the solver uses " + std::to_string(sizeof(Real)));
+  }
+  std::uint64_t n = 0, nf = 0, steps = 0, lost = 0, initial = 0;
+  double t = 0, dt = 0;
+  get(in, n, "particle count");
+  get(in, nf, "fluid count");
+  get(in, steps, "step count");
+  get(in, lost, "lost count");
+  get(in, initial, "initial fluid count");
+  get(in, t, "time");
+  get(in, dt, "step size");
+  if (nf > n || n > (std::uint64_t{1} << 32))
+    throw InvalidInput("checkpoint: bad particle counts");
+  ParticleSet<Dim, Real> set;
+  for (int k = 0; k < Dim; ++k)
+    get_vec(in, set.position[k], n, "positions");
+  for (int k = 0; k < Dim; ++k)
+    get_vec(in, set.velocity[k], n, "velocities");
+  get_vec(in, set.density, n, "densities");
+  get_vec(in, set.pressure, n, "pressures");
+  set.n_fluid = nf;
+  particles_ = std::move(set);
+  steps_ = steps;
+  lost_ = lost;
+  initial_fluid_ = initial;
+  time_ = t;
+  dt_next_ = dt;
+  search_->invalidate();
+  resize_work();
+}
+
+#define SPHNS_INST(D, R)                                                               \
+  template class Solver<D, R>;                                                         \
+  template ParticleSet<D, R> make_hydrostatic_particles<D, R>(const PointCloud<D, R>&, \
+                                                              const SphParams&, double);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns

@@ -1,0 +1,106 @@
+// The run driver: the outputs a run leaves in its directory, also when it blows up.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sphns/sph/run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    out.push_back(l);
+  return out;
+}
+
+sphns::RunConfig tiny(const std::string& name) {
+  const std::vector<std::string> sets = {
+      "case.column_width=0.4",
+      "case.column_height=0.8",
+      "case.channel_length=1.6",
+      "case.wall_height=1.0",
+      "case.spacing=0.04",
+      "time.end=0.02",
+      "output.interval=0.005",
+      "output.progress=lines",
+      "output.checkpoint=true",
+      "output.directory=\"" + (fs::temp_directory_path() / name).string() + "\""};
+  return sphns::load_run_config(std::nullopt, sets);
+}
+
+TEST(Run, WritesSeriesSnapshotsCollectionAndSummary) {
+  const auto c = tiny("sphns_run_test_ok");
+  fs::remove_all(c.output.directory);
+  std::ostringstream log;
+  const auto r = sphns::run_simulation(c, log, false);
+  EXPECT_TRUE(r.completed);
+  EXPECT_EQ(r.steps, 200u);
+  EXPECT_NEAR(r.simulated_time, 0.02, 1e-12);
+  const fs::path dir = c.output.directory;
+  const auto series = lines(read(dir / "series.csv"));
+  ASSERT_EQ(series.size(), 1u + 5u);  // header + t = 0, 0.005, ..., 0.02
+  EXPECT_EQ(series[0].rfind("time,step,fluid,lost,front,residual_height,kinetic_energy,max_speed,"
+                            "max_density_error,search_seconds,total_seconds",
+                            0),
+            0u);
+  EXPECT_EQ(series[5].rfind("0.02,200,", 0), 0u) << series[5];
+  for (int k = 0; k < 5; ++k) {
+    std::ostringstream name;
+    name << "particles_0000" << k << ".vtp";
+    EXPECT_TRUE(fs::exists(dir / name.str())) << name.str();
+    EXPECT_NE(read(dir / "particles.pvd").find(name.str()), std::string::npos);
+  }
+  const std::string vtp = read(dir / "particles_00004.vtp");
+  for (const char* field : {"\"velocity\"", "\"density\"", "\"pressure\"", "\"kind\""}) {
+    EXPECT_NE(vtp.find(field), std::string::npos) << field;
+  }
+  const std::string summary = read(dir / "summary.json");
+  for (const char* key :
+       {"\"case\"", "\"particles\"", "\"fluid\"", "\"boundary\"", "\"steps\": 200",
+        "\"simulated_time\"", "\"tau_s\"", "\"tau_int\"", "\"tau_tot\"", "\"refreshes\"",
+        "\"distance_evaluations\"", "\"cells\"", "\"memory\"", "\"status\": \"completed\""}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  }
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  EXPECT_TRUE(fs::exists(dir / "config.toml"));
+  EXPECT_NE(log.str().find("steps/s"), std::string::npos) << log.str();
+}
+
+TEST(Run, ABlowUpKeepsItsOutputsAndSaysWhy) {
+  auto c = tiny("sphns_run_test_blowup");
+  c.time.step = 5e-3;
+  c.time.end = 2.0;
+  c.output.interval = 0.05;
+  fs::remove_all(c.output.directory);
+  std::ostringstream log;
+  EXPECT_THROW((void)sphns::run_simulation(c, log, false), sphns::SimulationDiverged);
+  EXPECT_NE(log.str().find("warning: time.step"), std::string::npos) << log.str();
+  const fs::path dir = c.output.directory;
+  EXPECT_NE(read(dir / "summary.json").find("\"status\": \"diverged\""), std::string::npos);
+  EXPECT_GE(lines(read(dir / "series.csv")).size(), 2u);
+  EXPECT_TRUE(fs::exists(dir / "particles.pvd"));
+}
+
+TEST(Run, UnwritableOutputDirectoryIsAnError) {
+  auto c = tiny("sphns_run_test_unwritable");
+  c.output.directory = "/proc/sphns_cannot_write_here";
+  std::ostringstream log;
+  EXPECT_THROW((void)sphns::run_simulation(c, log, false), sphns::InvalidInput);
+}
+
+}  // namespace
