@@ -378,6 +378,7 @@ SearchParams<Dim, double> RunConfig::search_params() const {
   p.verlet.refresh = search.refresh;
   p.grid.cell_size = search.cell_size;
   p.grid.update = search.cell_update;
+  p.threads = threads;
   return p;
 }
 template SearchParams<2, double> RunConfig::search_params<2>() const;
@@ -417,8 +418,7 @@ void RunConfig::validate() const {
     fail(where("sph.repulsion_radius"), "sph.repulsion_radius",
          "must not exceed the kernel support 2h = " + format_number(2 * h) + " m");
   }
-  if ((search.method == Method::verlet_list || search.method == Method::cell_verlet) &&
-      search.alpha <= 1.0) {
+  if (search_params<2>().uses_verlet() && search.alpha <= 1.0) {
     fail(where("search.alpha"), "search.alpha",
          "must be > 1 for " + std::string(to_string(search.method)) + " (rv = alpha rc)");
   }

@@ -7,7 +7,11 @@ add_executable(sph_tests
   run_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
-gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# One OpenMP thread that sleeps when idle: CTest runs tests side by side on 2 cores, and
+# spinning OpenMP barriers of oversubscribed threads slow a test down 20x. The determinism test
+# sets its own thread counts.
+gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 
 # The command line: error paths exit with status 2 and a message naming the key.
 if(TARGET sphns_cli)

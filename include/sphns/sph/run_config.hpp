@@ -13,7 +13,8 @@
 ///             xsph (epsilon), shepard_every, repulsion_strength (D [m^2/s^2], default 5 g H),
 ///             repulsion_radius (r0 [m], default d0), repulsion_p1, repulsion_p2,
 ///             max_lost_fraction, sort_neighbours
-///   [search]  method ("brute-force"|"verlet-list"|"cell-list"|"cell-verlet"), cell_size
+///   [search]  method ("brute-force"|"verlet-list"|"cell-list"|"cell-verlet"|"sorted-cells"|
+///             "sorted-verlet"|"auto-tune": every name parse_method accepts), cell_size
 ///             (0: the reach radius), alpha (rv / rc), refresh ("paper"|"safe"),
 ///             cell_update ("incremental"|"rebuild")
 ///   [output]  directory, interval, vtk, progress ("auto"|"bar"|"lines"|"off"), checkpoint
@@ -53,7 +54,9 @@ struct SphConfig {
 
 /// [search]
 struct SearchConfig {
-  Method method = Method::cell_list;
+  /// The fastest exact method of the library (counting-sort cells, threaded); the paper's four
+  /// are selectable for the study.
+  Method method = Method::sorted_cells;
   double cell_size = 0;  ///< L_c [m]; 0: the reach radius (rc, or rv for cell-verlet).
   double alpha = 1.3;    ///< rv / rc (the paper's sweep variable; 1.3: V_skin = 0.3 rc).
   RefreshPolicy refresh = RefreshPolicy::safe;
