@@ -6,6 +6,7 @@
 
 #include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/search/auto_tuned.hpp"
 #include "sphns/search/brute_force.hpp"
 #include "sphns/search/cell_list.hpp"
 #include "sphns/search/cell_verlet.hpp"
@@ -38,6 +39,8 @@ std::string_view to_string(Method m) noexcept {
       return "sorted-cells";
     case Method::sorted_verlet:
       return "sorted-verlet";
+    case Method::auto_tune:
+      return "auto";
   }
   return "?";
 }
@@ -58,7 +61,7 @@ Method parse_method(std::string_view name) {
   }
   throw InvalidParameter("unknown search method '" + std::string(name) +
                          "' (expected brute-force, verlet-list, cell-list, cell-verlet, "
-                         "sorted-cells or sorted-verlet)");
+                         "sorted-cells, sorted-verlet or auto)");
 }
 RefreshPolicy parse_refresh_policy(std::string_view name) {
   if (name == "paper")
@@ -94,6 +97,16 @@ void Box<Dim, Real>::validate(std::string_view name) const {
       throw InvalidParameter(std::string(name) + ": lower bound " + str(lower[k]) +
                              " exceeds upper bound " + str(upper[k]) + " on axis " + str(k));
     }
+  }
+}
+
+void TunerOptions::validate() const {
+  if (trial_searches < 1)
+    throw InvalidParameter("tuner.trial_searches must be >= 1");
+  if (exploit_searches < 1)
+    throw InvalidParameter("tuner.exploit_searches must be >= 1");
+  if (!(hysteresis >= 0 && hysteresis < 1)) {
+    throw InvalidParameter("tuner.hysteresis must be in [0, 1)");
   }
 }
 
@@ -137,6 +150,8 @@ void SearchParams<Dim, Real>::validate() const {
   grid.validate();
   if (threads < 0)
     throw InvalidParameter("threads must be >= 0 (0 = OpenMP's default)");
+  if (method == Method::auto_tune)
+    tuner.validate();
   if (method == Method::sorted_verlet && verlet.refresh != RefreshPolicy::safe) {
     throw InvalidParameter("method sorted-verlet supports only refresh = safe");
   }
@@ -185,6 +200,8 @@ std::unique_ptr<NeighbourSearch<Dim, Real>> make_search(const SearchParams<Dim, 
       return std::make_unique<SortedCellsSearch<Dim, Real>>(params);
     case Method::sorted_verlet:
       return std::make_unique<SortedVerletSearch<Dim, Real>>(params);
+    case Method::auto_tune:
+      return std::make_unique<AutoTunedSearch<Dim, Real>>(params);
   }
   throw InvalidParameter("unknown search method");
 }

@@ -44,7 +44,7 @@ endfunction()
 
 # --- exact pair files, every method --------------------------------------------------------------
 # small2d.csv / small3d.csv hold pairs exactly at the radius, which must not appear.
-foreach(method brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet)
+foreach(method brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet auto)
   set(method_args --method ${method})
   if(method MATCHES "verlet")
     list(APPEND method_args --skin 0.5)

@@ -2,6 +2,7 @@
 // against one thread (identical lists, not just equal sets), and particles already in cell order.
 #include <gtest/gtest.h>
 
+#include "sphns/search/auto_tuned.hpp"
 #include "sphns/search/sorted_cells.hpp"
 #include "test_support.hpp"
 
@@ -152,6 +153,48 @@ TEST(FloatAccuracy, DisagreesWithRealArithmeticOnlyWithinAFewUlpsOfTheCutOff) {
   std::cout << "float vs real arithmetic: " << disagreements << " of 20000 pairs within 1e-6 rc of "
             << "the cut-off differ (" << near << " lie within 4 ulps); worst relative "
             << "|d^2 - rc^2| / rc^2 = " << worst << "\n";
+}
+
+}  // namespace
+}  // namespace sphns::test
+
+namespace sphns::test {
+namespace {
+
+TYPED_TEST(SortedCells, AutoTunerIsExactThroughTrialsAndRecordsItsChoice) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  auto cloud = uniform_random<Dim, Real>(Dim == 2 ? 1500 : 2000, Real(Dim == 2 ? 6 : 3), 31);
+  SearchParams<Dim, Real> p;
+  p.method = Method::auto_tune;
+  p.radius = Real(0.3);
+  p.tuner.trial_searches = 2;
+  p.tuner.exploit_searches = 3;
+  auto search = make_search(p);
+  auto* tuner = dynamic_cast<AutoTunedSearch<Dim, Real>*>(search.get());
+  ASSERT_NE(tuner, nullptr);
+  EXPECT_EQ(tuner->choice(), "trial");
+  NeighbourList list;
+  const int steps = int(tuner->candidates().size()) * 2 * 2 + 8;  // two full rounds
+  for (int s = 0; s < steps; ++s) {
+    for (int k = 0; k < Dim; ++k) {
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const auto wiggle = static_cast<int>((i * 31 + std::size_t(k) * 7 + std::size_t(s)) % 11);
+        cloud.coord[k][i] += Real(0.002) * Real(wiggle - 5);
+      }
+    }
+    search->find_neighbours(cloud.positions(), list);
+    ASSERT_EQ(compare_with_oracle(list, oracle(cloud.positions(), p.radius), "auto"), 0u)
+        << "search " << s << " by " << tuner->candidates()[tuner->current()].name;
+  }
+  ASSERT_GE(tuner->decisions().size(), 2u);
+  for (const auto& d : tuner->decisions()) {
+    EXPECT_LT(d.chosen, tuner->candidates().size());
+    for (const double c : d.costs)
+      EXPECT_GT(c, 0.0);
+    EXPECT_FALSE(d.reason.empty());
+  }
+  EXPECT_NE(tuner->choice(), "trial");
 }
 
 }  // namespace

@@ -28,6 +28,11 @@ enum class Method : std::uint8_t {
   /// Beyond the paper: Verlet lists built by sorted_cells at rv, with the safe (or paper)
   /// refresh policy, filtered to rc each search.
   sorted_verlet,
+  /// Beyond the paper: the online auto-tuner. Runs candidate configurations (sorted-cells at
+  /// several cell sides, sorted-verlet at several skins, the paper's cell list) for a few
+  /// searches each, measures their cost per search, keeps the cheapest with hysteresis, and
+  /// re-tries periodically: the paper's sensitivity study done while running.
+  auto_tune,
 };
 
 /// When the Verlet lists of the `verlet_list` and `cell_verlet` methods are refreshed.
@@ -51,9 +56,9 @@ enum class CellUpdate : std::uint8_t {
 };
 
 /// Every method, in the order above.
-inline constexpr Method all_methods[] = {Method::brute_force,  Method::verlet_list,
-                                         Method::cell_list,    Method::cell_verlet,
-                                         Method::sorted_cells, Method::sorted_verlet};
+inline constexpr Method all_methods[] = {
+    Method::brute_force,  Method::verlet_list,   Method::cell_list, Method::cell_verlet,
+    Method::sorted_cells, Method::sorted_verlet, Method::auto_tune};
 
 [[nodiscard]] std::string_view to_string(Method m) noexcept;
 [[nodiscard]] std::string_view to_string(RefreshPolicy p) noexcept;
@@ -105,6 +110,15 @@ struct GridOptions {
   void validate() const;
 };
 
+/// Options of the auto-tuner (Method::auto_tune).
+struct TunerOptions {
+  int trial_searches = 12;     ///< Searches per candidate in a trial round.
+  int exploit_searches = 600;  ///< Searches with the chosen candidate before the next round.
+  /// Switch away from the current choice only if a candidate is this much cheaper (0.1: 10%).
+  double hysteresis = 0.1;
+  void validate() const;
+};
+
 /// Everything needed to construct any search method.
 template <int Dim, std::floating_point Real>
 struct SearchParams {
@@ -114,6 +128,7 @@ struct SearchParams {
   ListKind list_kind = ListKind::full;
   VerletOptions<Real> verlet;   ///< Used by verlet_list and cell_verlet.
   GridOptions<Dim, Real> grid;  ///< Used by cell_list and cell_verlet.
+  TunerOptions tuner;           ///< Used by auto_tune.
 
   /// rv = rc + skin: the radius of the Verlet lists (rc when the method keeps none).
   [[nodiscard]] Real verlet_radius() const noexcept {

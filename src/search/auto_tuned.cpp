@@ -1,0 +1,132 @@
+#include "sphns/search/auto_tuned.hpp"
+
+#include <chrono>
+#include <sstream>
+
+#include "instantiate.hpp"
+
+namespace sphns {
+
+template <int Dim, std::floating_point Real>
+AutoTunedSearch<Dim, Real>::AutoTunedSearch(const SearchParams<Dim, Real>& params)
+    : NeighbourSearch<Dim, Real>(params) {
+  const Real rc = params.radius;
+  auto add = [&](Method m, double cell_ratio, double skin_ratio) {
+    SearchParams<Dim, Real> p = params;
+    p.method = m;
+    p.verlet.refresh = RefreshPolicy::safe;
+    p.verlet.skin = static_cast<Real>(skin_ratio * double(rc));
+    const double reach = double(rc) * (1 + skin_ratio);
+    p.grid.cell_size = static_cast<Real>(cell_ratio * reach);
+    std::ostringstream name;
+    name.precision(4);
+    name << to_string(m) << " cell=" << double(p.grid.cell_size);
+    if (skin_ratio > 0)
+      name << " skin=" << double(p.verlet.skin);
+    candidates_.push_back({name.str(), make_search(p), 0});
+  };
+  add(Method::sorted_cells, 1.0, 0);
+  add(Method::sorted_cells, 0.5, 0);
+  for (double skin : {0.05, 0.1, 0.2, 0.3})
+    add(Method::sorted_verlet, 1.0, skin);
+  add(Method::cell_list, 1.0, 0);
+  round_costs_.assign(candidates_.size(), 0);
+}
+
+template <int Dim, std::floating_point Real>
+void AutoTunedSearch<Dim, Real>::switch_to(std::size_t candidate) {
+  current_ = candidate;
+  candidates_[current_].search->invalidate();
+  served_ = 0;
+  spent_ = 0;
+}
+
+template <int Dim, std::floating_point Real>
+void AutoTunedSearch<Dim, Real>::invalidate() {
+  for (auto& c : candidates_)
+    c.search->invalidate();
+}
+
+template <int Dim, std::floating_point Real>
+double AutoTunedSearch<Dim, Real>::cell_side() const noexcept {
+  return candidates_[current_].search->cell_side();
+}
+
+template <int Dim, std::floating_point Real>
+std::string AutoTunedSearch<Dim, Real>::choice() const {
+  return have_choice_ ? candidates_[chosen_].name : std::string("trial");
+}
+
+template <int Dim, std::floating_point Real>
+void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
+                                                 NeighbourList& out) {
+  auto& candidate = candidates_[current_];
+  const auto before = candidate.search->stats();
+  const auto t0 = std::chrono::steady_clock::now();
+  candidate.search->find_neighbours(positions, out);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& after = candidate.search->stats();
+  auto& stats = this->stats_;
+  ++stats.searches;
+  stats.distance_evaluations += after.distance_evaluations - before.distance_evaluations;
+  stats.full_rebuilds += after.full_rebuilds - before.full_rebuilds;
+  stats.refreshed_particles += after.refreshed_particles - before.refreshed_particles;
+  stats.cell_migrations += after.cell_migrations - before.cell_migrations;
+  stats.grid_rebuilds += after.grid_rebuilds - before.grid_rebuilds;
+  stats.axis_tests += after.axis_tests - before.axis_tests;
+  stats.filled_cells = after.filled_cells;
+  stats.grid_cells = after.grid_cells;
+  std::size_t bytes = 0;
+  for (const auto& c : candidates_)
+    bytes += c.search->stats().bytes;
+  stats.bytes = bytes;
+
+  ++served_;
+  spent_ += dt;
+  const auto& tuner = this->params_.tuner;
+  if (trial_) {
+    if (served_ < tuner.trial_searches)
+      return;
+    round_costs_[current_] = spent_ / served_;
+    candidate.last_cost = round_costs_[current_];
+    if (current_ + 1 < candidates_.size()) {
+      switch_to(current_ + 1);
+      return;
+    }
+    // Round over: the cheapest wins unless the current choice is within the hysteresis.
+    std::size_t best = 0;
+    for (std::size_t c = 1; c < candidates_.size(); ++c) {
+      if (round_costs_[c] < round_costs_[best])
+        best = c;
+    }
+    std::ostringstream why;
+    why.precision(3);
+    why << candidates_[best].name << " measured cheapest at " << round_costs_[best] * 1e3
+        << " ms/search";
+    std::size_t choose = best;
+    if (have_choice_ && chosen_ != best &&
+        round_costs_[best] > (1 - tuner.hysteresis) * round_costs_[chosen_]) {
+      choose = chosen_;
+      why << "; kept " << candidates_[chosen_].name << " at " << round_costs_[chosen_] * 1e3
+          << " ms/search (within the " << tuner.hysteresis * 100 << "% hysteresis)";
+    } else if (have_choice_ && chosen_ != best) {
+      why << "; switched from " << candidates_[chosen_].name;
+    }
+    decisions_.push_back({stats.searches, round_costs_, choose, why.str()});
+    chosen_ = choose;
+    have_choice_ = true;
+    trial_ = false;
+    switch_to(chosen_);
+    return;
+  }
+  if (served_ >= tuner.exploit_searches) {
+    trial_ = true;
+    switch_to(0);
+  }
+}
+
+#define SPHNS_INST(D, R) template class AutoTunedSearch<D, R>;
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns
