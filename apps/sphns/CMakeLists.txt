@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(sphns_cli main.cpp neighbours_command.cpp run_command.cpp)
+add_executable(sphns_cli main.cpp neighbours_command.cpp run_command.cpp study_command.cpp)
 set_target_properties(sphns_cli PROPERTIES OUTPUT_NAME sphns)
 target_link_libraries(sphns_cli PRIVATE sphns::sphns sphns_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS sphns_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -12,5 +12,6 @@ using Action = std::function<int()>;
 
 Action add_neighbours_command(CLI::App& app);  // neighbours_command.cpp (issue 2)
 Action add_run_command(CLI::App& app);         // run_command.cpp (issue 3)
+Action add_study_command(CLI::App& app);       // study_command.cpp (issue 4)
 
 }  // namespace sphns::cli

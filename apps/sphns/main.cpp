@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   std::map<std::string, sphns::cli::Action> actions;
   actions["neighbours"] = sphns::cli::add_neighbours_command(app);
   actions["run"] = sphns::cli::add_run_command(app);
+  actions["study"] = sphns::cli::add_study_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,169 @@
+#pragma once
+/// \file
+/// The paper's sensitivity study (Section 4, Figs. 13 and 14; SPEC 1.6) as a program: search time
+/// tau_s and total time tau_tot of the dam break against the cell size L_c and the Verlet ratio
+/// alpha = rv / rc, normalised by brute force measured in the same run on the same steps.
+///
+/// Design (docs/study.md):
+///  - The flow is advanced once with a fast exact method to the start of each measuring window
+///    (several moments of the flow: the search cost grows as the water fills new cells) and the
+///    states are kept in memory (Solver::save_state). Every configuration restores the same
+///    state, runs `warmup_steps` unmeasured steps (a restored Verlet or cell structure is built
+///    from scratch on its first search, which a real run pays once, not once per window) and
+///    then `window_steps` measured steps. Brute force keeps no structure: it restores the state
+///    saved after the warm-up instead, so that it measures the very same steps without paying
+///    the warm-up (brute force is what makes the study expensive).
+///  - The measurements are repeated `repeats` times, interleaved (for each repeat, for each
+///    window, the configurations in a shuffled order with a fixed seed) so that drift of the
+///    shared machine hits all configurations alike; the CSV holds medians.
+///  - Audit: in the first repeat every search of the measured steps is compared with an exact
+///    list (sorted-cells, itself tested equal to brute force) at the same positions and the
+///    pairs missing from the solver's list are counted. The audit's time is excluded from the
+///    solver's timers (Solver::set_search_observer).
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sphns/search/params.hpp"
+#include "sphns/sph/run_config.hpp"
+
+namespace sphns::study {
+
+/// One cell size of the sweep: metres, "rc" or "rc/2" (resolved against the cut-off), or none.
+struct CellSizeSpec {
+  enum class Kind : std::uint8_t { none, metres, rc, half_rc };
+  Kind kind = Kind::none;
+  double metres = 0;  ///< For Kind::metres.
+  /// The side in metres for a cut-off rc; nullopt for no cells.
+  [[nodiscard]] std::optional<double> resolve(double rc) const;
+  /// "none", "rc", "rc/2" or the number.
+  [[nodiscard]] std::string label() const;
+  /// Parses "none", "rc", "rc/2" or a positive number of metres. Throws InvalidParameter
+  /// naming `key`.
+  static CellSizeSpec parse(const std::string& text, const std::string& key);
+};
+
+/// The [study] keys (set with `--set study.key=value`; lists as `[a,b,c]`).
+struct StudyOptions {
+  /// Simulated times [s] where the measuring windows start (sorted, distinct).
+  std::vector<double> windows{0.0, 0.5, 1.0};
+  int window_steps = 8;  ///< Measured steps per window (W).
+  int warmup_steps = 2;  ///< Unmeasured steps before each window (U >= 2 to amortise).
+  int repeats = 3;       ///< Repeats per measurement (R >= 1); medians are reported.
+  std::vector<CellSizeSpec> cell_sizes;  ///< Defaults: none, rc/2, 0.1, rc, 0.15 .. 0.5 m.
+  std::vector<double> alphas{1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.7, 2.0};
+  std::vector<RefreshPolicy> refresh{RefreshPolicy::paper, RefreshPolicy::safe};
+  bool audit = true;  ///< Count missed pairs in the first repeat.
+  bool fast = true;   ///< Add one sorted-cells row per window (not one of the paper's methods).
+  std::uint64_t seed = 20080101;                 ///< Shuffle seed of the interleaving.
+  Method advance_method = Method::sorted_cells;  ///< Exact method that reaches the windows.
+  int advance_threads = 0;  ///< OpenMP threads while advancing and auditing (0: default).
+  bool quick = false;       ///< Set by --quick (recorded in study.md).
+
+  StudyOptions();
+  /// Throws InvalidParameter naming the key.
+  void validate() const;
+};
+
+/// The defaults of `sphns study --quick`: a coarse dam break (d0 = 0.2 m), two short windows,
+/// three cell sizes, two alphas, two repeats. Seconds, not minutes; for CI.
+[[nodiscard]] StudyOptions quick_options();
+/// The run overrides --quick puts before the user's (case.spacing=0.2).
+[[nodiscard]] std::vector<std::string> quick_run_overrides();
+
+/// One configuration of the grid.
+struct StudyConfiguration {
+  Method method = Method::brute_force;
+  std::optional<double> cell_size;       ///< L_c [m]; nullopt: no cells.
+  std::string cell_label = "none";       ///< As the user wrote it ("rc", "rc/2", "0.25", "none").
+  double alpha = 1;                      ///< rv / rc.
+  double skin = 0;                       ///< (alpha - 1) rc [m].
+  std::optional<RefreshPolicy> refresh;  ///< For the Verlet methods.
+  bool paper = true;  ///< One of the paper's methods (false: the sorted-cells comparison row).
+  /// "cell-verlet Lc=0.25 alpha=1.3 safe".
+  [[nodiscard]] std::string label() const;
+  /// The run configuration with this search ([search] method, cell_size, alpha, refresh).
+  [[nodiscard]] RunConfig apply(const RunConfig& base) const;
+};
+
+/// The grid of the study (the lead's mapping): no cells & alpha = 1 -> brute-force; no cells &
+/// alpha > 1 -> verlet-list; cells & alpha = 1 -> cell-list with cell_size L_c; cells & alpha >
+/// 1 -> cell-verlet with cell_size L_c (stencil ceil(rv / L_c)); a Verlet configuration once per
+/// refresh policy; plus sorted-cells (if `fast`). Brute force comes first. Cell sizes that
+/// resolve to the same metres are kept once. Ordered by cell size (none first), alpha, policy.
+[[nodiscard]] std::vector<StudyConfiguration> make_grid(const StudyOptions& options, double rc);
+
+/// One line of study.csv.
+struct StudyRow {
+  std::string window;                  ///< Window index, or "all" for the sum over windows.
+  std::optional<double> window_start;  ///< [s]; empty for "all".
+  std::uint64_t steps = 0;             ///< Measured steps.
+  StudyConfiguration config;
+  double tau_s = 0, tau_tot = 0;  ///< Medians over the repeats [s].
+  double tau_s_ratio = 0, tau_tot_ratio = 0;
+  double tau_s_spread = 0;  ///< (max - min) / median of tau_s over the repeats.
+  /// Verlet configurations: the window's times corrected to the refresh rate a long run has at
+  /// this moment of the flow (see run_study); equal to tau_s / tau_tot for the others.
+  double tau_s_amortized = 0, tau_tot_amortized = 0;
+  double tau_s_amortized_ratio = 0, tau_tot_amortized_ratio = 0;  ///< Over brute force.
+  double build_seconds = 0;       ///< Cost of one full build of the lists (warm-up step 1 - 2).
+  double expected_refreshes = 0;  ///< Refreshes a long run has in the window (builds / particles).
+  int repeats = 0;
+  std::uint64_t searches = 0, refreshes = 0, refreshed_particles = 0;
+  std::uint64_t distance_evaluations = 0, axis_tests = 0;
+  std::size_t filled_cells = 0, grid_cells = 0;
+  std::uint64_t pairs = 0;                     ///< Neighbour entries of the last search.
+  std::optional<std::uint64_t> missed_pairs;   ///< Empty: not audited.
+  std::optional<std::uint64_t> audited_pairs;  ///< Exact entries compared.
+};
+
+/// The CSV header (column names, comma-separated, no newline).
+[[nodiscard]] std::string csv_header();
+/// One row as CSV (no newline).
+[[nodiscard]] std::string csv_line(const StudyRow& row);
+/// Header and rows.
+void write_csv(std::ostream& out, std::span<const StudyRow> rows);
+
+/// The median (mean of the two middle values for an even count); NaN for none.
+[[nodiscard]] double median(std::vector<double> values);
+
+/// A local minimum of a grid of values v[i][j] (NaN: missing): strictly below its 4 neighbours
+/// (those present), with the smallest relative margin over them.
+struct LocalMinimum {
+  std::size_t i = 0, j = 0;
+  double value = 0;
+  double margin = 0;  ///< min over neighbours of (v_nb - v) / v.
+};
+[[nodiscard]] std::vector<LocalMinimum> local_minima(
+    const std::vector<std::vector<double>>& values);
+
+/// What the run did.
+struct StudyReport {
+  std::vector<StudyRow> rows;
+  double wall_seconds = 0;
+  double advance_seconds = 0;
+  std::size_t measurements = 0;
+};
+
+/// Splits `overrides` into study keys (study.*) and run keys, loads the run configuration (file
+/// plus run keys, as `sphns run` does) and the study options; with `quick`, the --quick
+/// defaults come first so that the user's keys win. Defaults that differ from `sphns run`:
+/// threads = 1 (the paper's code was serial and the machine is shared), output.directory =
+/// "sphns-study", output.vtk = false. Throws InvalidParameter / InvalidInput naming the key.
+struct StudySetup {
+  RunConfig run;
+  StudyOptions options;
+};
+[[nodiscard]] StudySetup load_study_setup(const std::optional<std::string>& file,
+                                          std::span<const std::string> overrides, bool quick);
+
+/// Runs the study and writes into run.output.directory: study.csv, study.md, config.toml (the
+/// run configuration) and study-options.txt. Progress lines go to `log`. `command` is recorded
+/// in study.md.
+StudyReport run_study(const StudySetup& setup, std::ostream& log, const std::string& command);
+
+}  // namespace sphns::study

@@ -1,0 +1,26 @@
+# The sensitivity study (issue 4): configuration grid, options, CSV writer, helpers, and a quick
+# end-to-end study (outputs complete and consistent; no timing is asserted).
+add_executable(study_tests
+  grid_test.cpp
+  quick_study_test.cpp
+)
+target_link_libraries(study_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(TARGET sphns_cli)
+  set(_study $<TARGET_FILE:sphns_cli> study)
+  # `sphns study --quick` into a fresh directory: exit 0, study.csv complete, study.md written.
+  add_test(NAME study.cli.quick COMMAND ${CMAKE_COMMAND} -DSPHNS=$<TARGET_FILE:sphns_cli>
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/quick -P ${CMAKE_CURRENT_SOURCE_DIR}/check_quick.cmake)
+  set_tests_properties(study.cli.quick PROPERTIES TIMEOUT 600 FIXTURES_SETUP study_quick)
+  # The plots from that CSV (skipped where matplotlib is missing: exit 77).
+  find_program(SPHNS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(SPHNS_PYTHON3)
+    add_test(NAME study.plots COMMAND ${SPHNS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
+             ${CMAKE_CURRENT_BINARY_DIR}/quick)
+    set_tests_properties(study.plots PROPERTIES FIXTURES_REQUIRED study_quick SKIP_RETURN_CODE 77)
+  endif()
+  # Bad input: exit status 2 and a message naming the key.
+  add_test(NAME study.cli.exit_status COMMAND ${CMAKE_COMMAND} -DSPHNS=$<TARGET_FILE:sphns_cli>
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_status.cmake)
+endif()
