@@ -11,3 +11,8 @@ else
   echo "main: the benchmark program was not built" >&2
   exit 1
 fi
+# The SPH solver on the paper's dam break with the default configuration (sphns run, issue 3).
+# A shortened end time keeps the job short; the full 15,000-step run (1.5 s) is
+#   build/default/apps/sphns/sphns run --set output.directory=out/dam_break
+build/default/apps/sphns/sphns run --set time.end="${SPHNS_RUN_END:-0.2}" \
+  --set output.directory=out/dam_break

@@ -125,6 +125,8 @@ void Solver<Dim, Real>::resize_work() {
   rho_half_.resize(nf);
   prs_half_.resize(nf);
   sound_half_.resize(nf);
+  p_rho2_.resize(nf);
+  p_rho2_half_.resize(nf);
   (void)n;
 }
 
@@ -173,7 +175,7 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vector<Real>& prs,
-                                        std::vector<Real>& sound) const {
+                                        std::vector<Real>& sound, std::vector<Real>& p_rho2) const {
   // Tait equation (Monaghan 1994): p = B ((rho/rho0)^7 - 1), B = c0^2 rho0 / 7; the sound speed
   // c = sqrt(dp/drho) = c0 (rho/rho0)^3.
   const Real rho0 = static_cast<Real>(sph_.reference_density);
@@ -187,6 +189,7 @@ void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vecto
     const Real r3 = ratio * ratio * ratio;
     prs[i] = b * (r3 * r3 * ratio - Real(1));
     sound[i] = c0 * r3;
+    p_rho2[i] = prs[i] / (rho[i] * rho[i]);  // per particle, not per pair
   }
 }
 
@@ -196,7 +199,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
                                   const std::array<std::vector<Real>, Dim>& pos,
                                   const std::array<std::vector<Real>, Dim>& vel,
                                   const std::vector<Real>& rho, const std::vector<Real>& prs,
-                                  const std::vector<Real>& sound_speed) {
+                                  const std::vector<Real>& sound_speed,
+                                  const std::vector<Real>& p_over_rho2) {
   const std::size_t nf = particles_.n_fluid;
   const Real m = static_cast<Real>(sph_.particle_mass);
   const Real h = static_cast<Real>(sph_.smoothing_length);
@@ -214,6 +218,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const std::size_t* offsets = list_.offsets.data();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
   const Real* sound = sound_speed.data();
+  const Real* p_rho2 = p_over_rho2.data();
+  (void)prs;  // the pressures enter through p / rho^2
 
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -224,7 +230,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       vi[k] = vel[k][i];
     }
     const Real rhoi = rho[i];
-    const Real p_rho2_i = prs[i] / (rhoi * rhoi);
+    const Real p_rho2_i = p_rho2[i];
     const Real ci = sound[i];
     Real drho = 0;
     Real max_mu = 0;
@@ -238,8 +244,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       }
       if (j < nf) {
         const Real r = std::sqrt(r2);
-        const Real f = kernel.gradient_factor(r);  // grad_i W_ij = dx * f
-        const Real w = kernel.value(r);
+        Real w, f;  // W_ij and grad_i W_ij = dx * f
+        kernel.evaluate(r, w, f);
         std::array<Real, Dim> dv;
         Real vdotr = 0;
         for (int k = 0; k < Dim; ++k) {
@@ -255,7 +261,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         if (vdotr < 0)
           visc = -alpha * Real(0.5) * (ci + sound[j]) * mu / rho_mean;
         // Symmetric pressure gradient (Monaghan 1992, Eq. 3.3).
-        const Real coef = -m * (p_rho2_i + prs[j] / (rhoj * rhoj) + visc) * f;
+        const Real coef = -m * (p_rho2_i + p_rho2[j] + visc) * f;
         const Real xsph = m / rho_mean * w;
         for (int k = 0; k < Dim; ++k) {
           acc[k] += coef * dx[k];
@@ -322,11 +328,12 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   const auto& rho = at_predictor ? rho_half_ : particles_.density;
   const auto& prs = at_predictor ? prs_half_ : particles_.pressure;
   const auto& snd = at_predictor ? sound_half_ : sound_;
+  const auto& pr2 = at_predictor ? p_rho2_half_ : p_rho2_;
   const Real h = static_cast<Real>(sph_.smoothing_length);
   if (sph_.kernel == KernelKind::cubic_spline) {
-    pair_loop(CubicSplineKernel<Dim, Real>(h), pos, vel, rho, prs, snd);
+    pair_loop(CubicSplineKernel<Dim, Real>(h), pos, vel, rho, prs, snd, pr2);
   } else {
-    pair_loop(WendlandC2Kernel<Dim, Real>(h), pos, vel, rho, prs, snd);
+    pair_loop(WendlandC2Kernel<Dim, Real>(h), pos, vel, rho, prs, snd, pr2);
   }
 }
 
@@ -350,7 +357,7 @@ void Solver<Dim, Real>::step(double max_dt) {
     }
   }
   // Sound speeds of y^n (pressures are kept consistent with densities after every step).
-  update_pressure(part.density, part.pressure, sound_);
+  update_pressure(part.density, part.pressure, sound_, p_rho2_);
   evaluate_rates(false);
 
   double dt = time_params_.step;
@@ -388,7 +395,7 @@ void Solver<Dim, Real>::step(double max_dt) {
     }
     rho_half_[i] = part.density[i] + half * drho_[i];
   }
-  update_pressure(rho_half_, prs_half_, sound_half_);
+  update_pressure(rho_half_, prs_half_, sound_half_, p_rho2_half_);
 
   // Stage 2: rates at y*; corrector y^{n+1} = y^n + dt F(y*).
   find_neighbours(pos_half_);
@@ -401,7 +408,7 @@ void Solver<Dim, Real>::step(double max_dt) {
     }
     part.density[i] += full * drho_[i];
   }
-  update_pressure(part.density, part.pressure, sound_);
+  update_pressure(part.density, part.pressure, sound_, p_rho2_);
 
   ++steps_;
   // A fixed step's time is steps * dt (no drift from summing rounded steps).

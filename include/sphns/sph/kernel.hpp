@@ -70,6 +70,23 @@ class CubicSplineKernel {
     return Real(0);
   }
 
+  /// value(r) and gradient_factor(r) at once (one branch; the pair loop wants both).
+  void evaluate(Real r, Real& w, Real& f) const noexcept {
+    const Real q = r * inv_h_;
+    const Real s = norm_ * inv_h_ * inv_h_;
+    if (q < Real(1)) {
+      w = norm_ * (Real(2) / Real(3) - q * q + Real(0.5) * q * q * q);
+      f = s * (Real(-2) + Real(1.5) * q);
+    } else if (q < Real(2)) {
+      const Real t = Real(2) - q;
+      w = norm_ * t * t * t / Real(6);
+      f = -s * Real(0.5) * t * t / q;
+    } else {
+      w = Real(0);
+      f = Real(0);
+    }
+  }
+
   [[nodiscard]] static Real normalisation(Real h) noexcept {
     if constexpr (Dim == 2) {
       return Real(15) / (Real(7) * std::numbers::pi_v<Real> * h * h);
@@ -116,6 +133,20 @@ class WendlandC2Kernel {
       return Real(0);
     const Real t = Real(1) - Real(0.5) * q;
     return Real(-5) * norm_ * inv_h_ * inv_h_ * t * t * t;
+  }
+
+  /// value(r) and gradient_factor(r) at once.
+  void evaluate(Real r, Real& w, Real& f) const noexcept {
+    const Real q = r * inv_h_;
+    if (q >= Real(2)) {
+      w = Real(0);
+      f = Real(0);
+      return;
+    }
+    const Real t = Real(1) - Real(0.5) * q;
+    const Real t3 = t * t * t;
+    w = norm_ * t3 * t * (Real(2) * q + Real(1));
+    f = Real(-5) * norm_ * inv_h_ * inv_h_ * t3;
   }
 
   [[nodiscard]] static Real normalisation(Real h) noexcept {

@@ -170,12 +170,13 @@ class Solver {
   template <class Kernel>
   void pair_loop(const Kernel& kernel, const std::array<std::vector<Real>, Dim>& pos,
                  const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
-                 const std::vector<Real>& prs, const std::vector<Real>& sound_speed);
+                 const std::vector<Real>& prs, const std::vector<Real>& sound_speed,
+                 const std::vector<Real>& p_over_rho2);
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
   void find_neighbours(const std::array<std::vector<Real>, Dim>& pos);
   void update_pressure(const std::vector<Real>& rho, std::vector<Real>& prs,
-                       std::vector<Real>& sound) const;
+                       std::vector<Real>& sound, std::vector<Real>& p_rho2) const;
   void remove_lost_and_check();
   void resize_work();
 
@@ -197,6 +198,8 @@ class Solver {
   std::vector<Real> rho_half_;
   std::vector<Real> prs_half_;
   std::vector<Real> sound_half_;
+  std::vector<Real> p_rho2_;       // p / rho^2 of y^n
+  std::vector<Real> p_rho2_half_;  // p / rho^2 of y*
 
   double time_ = 0;
   double dt_next_ = 0;
