@@ -57,14 +57,15 @@ def interpolate(xs, ys, x):
     return ys[-1]
 
 
-def deviation_table(T, Z, zmax):
+def deviation_table(T, Z, zmax, shift=0.0):
+    """Per data set: (label, points, mean, mean abs, worst) of (Z_sim(T - shift) - Z) / Z."""
     rows = []
     for label, te, ze in experiments():
         devs = []
         for t, z in zip(te, ze):
             if t <= 0 or z > zmax:
                 continue
-            zs = interpolate(T, Z, t)
+            zs = interpolate(T, Z, t - shift)
             if zs is not None:
                 devs.append((zs - z) / z)
         if devs:
@@ -85,6 +86,9 @@ def main():
     ap.add_argument("--png", help="write the plot here")
     ap.add_argument("--label", default="sphns WCSPH")
     ap.add_argument("--zmax", type=float, default=4.0, help="compare up to this Z")
+    ap.add_argument("--shift", type=float, default=0.175,
+                    help="also compare with the simulation delayed by this T (the gate-opening "
+                         "delay; Lethe uses 0.175)")
     args = ap.parse_args()
 
     if args.from_csv:
@@ -109,12 +113,15 @@ def main():
                 for t, z in zip(T, Z):
                     f.write("%.6f,%.6f\n" % (t, z))
 
-    table = deviation_table(T, Z, args.zmax)
-    print("| data set | points (Z <= %g) | mean deviation | mean abs deviation | worst |" % args.zmax)
-    print("| --- | --- | --- | --- | --- |")
-    for label, n, mean, mean_abs, worst in table:
-        print("| %s | %d | %+.1f%% | %.1f%% | %+.1f%% |" % (label, n, 100 * mean, 100 * mean_abs,
-                                                        100 * worst))
+    for shift in (0.0, args.shift):
+        table = deviation_table(T, Z, args.zmax, shift)
+        print("\nDeviation of the front, simulation delayed by dT = %g:\n" % shift)
+        print("| data set | points (Z <= %g) | mean deviation | mean abs deviation | worst |"
+              % args.zmax)
+        print("| --- | --- | --- | --- | --- |")
+        for label, n, mean, mean_abs, worst in table:
+            print("| %s | %d | %+.1f%% | %.1f%% | %+.1f%% |" % (label, n, 100 * mean,
+                                                            100 * mean_abs, 100 * worst))
 
     if args.png:
         import matplotlib
@@ -125,6 +132,9 @@ def main():
         for (label, te, ze), m in zip(experiments(), markers):
             ax.plot(te, ze, m, mfc="none", label=label)
         ax.plot(T, Z, "-", color="k", lw=1.8, label=args.label)
+        if args.shift:
+            ax.plot([t + args.shift for t in T], Z, "--", color="0.4", lw=1.2,
+                    label="%s, delayed by T = %g (gate opening)" % (args.label, args.shift))
         ax.set_xlabel(r"$T = t\,\sqrt{2g/a}$")
         ax.set_ylabel(r"$Z = x_{front}/a$")
         ax.set_xlim(0, max(4.5, min(max(T), 10)))

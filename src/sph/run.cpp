@@ -172,8 +172,10 @@ void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, d
     << ", \"lost\": " << solver.lost_particles() << "},\n"
     << "  \"steps\": " << r.steps << ",\n"
     << "  \"simulated_time\": " << json_number(r.simulated_time) << ",\n"
-    << "  \"time_step\": " << json_number(c.time.variable ? solver.next_step() : c.time.step)
-    << ",\n"
+    << "  \"time_step\": "
+    << json_number(c.time.variable && r.steps > 0 ? r.simulated_time / double(r.steps)
+                                                  : c.time.step)
+    << ",  \"time_step_is_mean\": " << (c.time.variable ? "true" : "false") << ",\n"
     << "  \"variable_step\": " << (c.time.variable ? "true" : "false") << ",\n"
     << "  \"threads\": " << c.threads << ",\n"
     << "  \"tau_s\": " << json_number(tm.search) << ",\n"
