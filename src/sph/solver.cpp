@@ -220,6 +220,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const Real* sound = sound_speed.data();
   const Real* p_rho2 = p_over_rho2.data();
   (void)prs;  // the pressures enter through p / rho^2
+  const bool sorted = sph_.sort_neighbours;
 
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -234,46 +235,65 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     const Real ci = sound[i];
     Real drho = 0;
     Real max_mu = 0;
-    for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
-      const Index j = indices[e];
+    auto fluid_pair = [&](Index j) {
+      std::array<Real, Dim> dx, dv;
+      Real r2 = 0, vdotr = 0;
+      for (int k = 0; k < Dim; ++k) {
+        dx[k] = xi[k] - pos[k][j];
+        r2 += dx[k] * dx[k];
+      }
+      for (int k = 0; k < Dim; ++k) {
+        dv[k] = vi[k] - vel[k][j];
+        vdotr += dv[k] * dx[k];
+      }
+      Real w, f;  // W_ij and grad_i W_ij = dx * f
+      kernel.evaluate(std::sqrt(r2), w, f);
+      const Real inv_rho_mean = Real(2) / (rhoi + rho[j]);  // 1 / rho_ij
+      // Monaghan's artificial viscosity (Monaghan 1992, beta = 0): only approaching pairs.
+      const Real mu = h * vdotr / (r2 + eta2);
+      max_mu = std::max(max_mu, std::abs(mu));
+      const Real visc =
+          vdotr < 0 ? -alpha * Real(0.5) * (ci + sound[j]) * mu * inv_rho_mean : Real(0);
+      // Symmetric pressure gradient (Monaghan 1992, Eq. 3.3).
+      const Real coef = -m * (p_rho2_i + p_rho2[j] + visc) * f;
+      const Real xsph = m * inv_rho_mean * w;
+      for (int k = 0; k < Dim; ++k) {
+        acc[k] += coef * dx[k];
+        xs[k] -= xsph * dv[k];  // (v_j - v_i) m / rho_ij W_ij
+      }
+      drho += m * vdotr * f;  // continuity: m v_ij . grad_i W_ij
+    };
+    auto boundary_pair = [&](Index j) {
       std::array<Real, Dim> dx;
       Real r2 = 0;
       for (int k = 0; k < Dim; ++k) {
         dx[k] = xi[k] - pos[k][j];
         r2 += dx[k] * dx[k];
       }
-      if (j < nf) {
-        const Real r = std::sqrt(r2);
-        Real w, f;  // W_ij and grad_i W_ij = dx * f
-        kernel.evaluate(r, w, f);
-        std::array<Real, Dim> dv;
-        Real vdotr = 0;
-        for (int k = 0; k < Dim; ++k) {
-          dv[k] = vi[k] - vel[k][j];
-          vdotr += dv[k] * dx[k];
+      if (r2 >= r0_2)
+        return;
+      // Monaghan (1994) repulsive boundary force, Lennard-Jones form.
+      const Real ratio = r0 / std::sqrt(r2);
+      const Real fr = d_rep * (int_power(ratio, p1) - int_power(ratio, p2)) / r2;
+      for (int k = 0; k < Dim; ++k)
+        acc[k] += fr * dx[k];
+    };
+    const Index* row = indices + offsets[i];
+    const Index* row_end = indices + offsets[i + 1];
+    if (sorted) {
+      // Sorted rows hold the fluid neighbours (j < n_fluid) first: two loops, no branch.
+      const Index* split = std::lower_bound(row, row_end, static_cast<Index>(nf));
+      for (const Index* e = row; e < split; ++e)
+        fluid_pair(*e);
+      for (const Index* e = split; e < row_end; ++e)
+        boundary_pair(*e);
+    } else {
+      for (const Index* e = row; e < row_end; ++e) {
+        if (*e < nf) {
+          fluid_pair(*e);
+        } else {
+          boundary_pair(*e);
         }
-        const Real rhoj = rho[j];
-        const Real rho_mean = Real(0.5) * (rhoi + rhoj);
-        // Monaghan's artificial viscosity (Monaghan 1992, beta = 0): only approaching pairs.
-        const Real mu = h * vdotr / (r2 + eta2);
-        max_mu = std::max(max_mu, std::abs(mu));
-        Real visc = 0;
-        if (vdotr < 0)
-          visc = -alpha * Real(0.5) * (ci + sound[j]) * mu / rho_mean;
-        // Symmetric pressure gradient (Monaghan 1992, Eq. 3.3).
-        const Real coef = -m * (p_rho2_i + p_rho2[j] + visc) * f;
-        const Real xsph = m / rho_mean * w;
-        for (int k = 0; k < Dim; ++k) {
-          acc[k] += coef * dx[k];
-          xs[k] -= xsph * dv[k];  // (v_j - v_i) m / rho_ij W_ij
-        }
-        drho += m * vdotr * f;  // continuity: m v_ij . grad_i W_ij
-      } else if (r2 < r0_2) {
-        // Monaghan (1994) repulsive boundary force, Lennard-Jones form.
-        const Real ratio = r0 / std::sqrt(r2);
-        const Real fr = d_rep * (int_power(ratio, p1) - int_power(ratio, p2)) / r2;
-        for (int k = 0; k < Dim; ++k)
-          acc[k] += fr * dx[k];
       }
     }
     acc[Dim - 1] -= g;
