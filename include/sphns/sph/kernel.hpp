@@ -79,7 +79,7 @@ class CubicSplineKernel {
       f = s * (Real(-2) + Real(1.5) * q);
     } else if (q < Real(2)) {
       const Real t = Real(2) - q;
-      w = norm_ * t * t * t / Real(6);
+      w = norm_ * (Real(1) / Real(6)) * t * t * t;
       f = -s * Real(0.5) * t * t / q;
     } else {
       w = Real(0);
