@@ -60,6 +60,15 @@ std::string AutoTunedSearch<Dim, Real>::choice() const {
 template <int Dim, std::floating_point Real>
 void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                  NeighbourList& out) {
+  if (!primed_) {
+    // One unmeasured search per candidate first: their buffers are allocated and touched
+    // (first-touch page faults cost ~10 us per page here, PERFORMANCE.md) before anything is
+    // timed. switch_to() then invalidates, so a Verlet candidate's build is still measured.
+    for (auto& c : candidates_)
+      c.search->find_neighbours(positions, out);
+    primed_ = true;
+    switch_to(current_);
+  }
   auto& candidate = candidates_[current_];
   const auto before = candidate.search->stats();
   const auto t0 = std::chrono::steady_clock::now();

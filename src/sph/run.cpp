@@ -1,5 +1,7 @@
 #include "sphns/sph/run.hpp"
 
+#include "sphns/search/auto_tuned.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -152,6 +154,33 @@ class Progress {
   double last_ = -1e30;
 };
 
+/// With search.method = auto: what the tuner measured and chose, and why (issue 5).
+template <int Dim>
+std::string auto_tuner_json(const NeighbourSearch<Dim, double>& search) {
+  const auto* tuner = dynamic_cast<const AutoTunedSearch<Dim, double>*>(&search);
+  if (tuner == nullptr)
+    return "";
+  std::ostringstream o;
+  o << ",\n    \"auto\": {\n      \"choice\": " << json_string(tuner->choice())
+    << ",\n      \"candidates\": [";
+  for (std::size_t c = 0; c < tuner->candidates().size(); ++c) {
+    o << (c ? ", " : "") << json_string(tuner->candidates()[c].name);
+  }
+  o << "],\n      \"decisions\": [";
+  for (std::size_t d = 0; d < tuner->decisions().size(); ++d) {
+    const auto& dec = tuner->decisions()[d];
+    o << (d ? "," : "") << "\n        {\"at_search\": " << dec.at_search
+      << ", \"chosen\": " << json_string(tuner->candidates()[dec.chosen].name)
+      << ", \"reason\": " << json_string(dec.reason) << ", \"ms_per_search\": [";
+    for (std::size_t c = 0; c < dec.costs.size(); ++c) {
+      o << (c ? ", " : "") << json_number(dec.costs[c] * 1e3);
+    }
+    o << "]}";
+  }
+  o << "\n      ]\n    }";
+  return o.str();
+}
+
 template <int Dim>
 void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, double>& solver,
                    const RunReport& r, double output_seconds) {
@@ -200,7 +229,7 @@ void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, d
     << "    \"cells\": {\"filled\": " << st.filled_cells << ", \"grid\": " << st.grid_cells
     << "},\n"
     << "    \"pairs_last_search\": " << solver.last_pair_count() << ",\n"
-    << "    \"bytes\": " << st.bytes << "\n"
+    << "    \"bytes\": " << st.bytes << auto_tuner_json(solver.search()) << "\n"
     << "  },\n"
     << "  \"memory\": {\"solver_bytes\": " << solver.bytes()
     << ", \"peak_rss_bytes\": " << peak_rss_bytes() << "}\n"

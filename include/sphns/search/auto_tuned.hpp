@@ -61,8 +61,9 @@ class AutoTunedSearch final : public NeighbourSearch<Dim, Real> {
   std::size_t chosen_ = 0;
   bool trial_ = true;  // in a trial round
   bool have_choice_ = false;
-  int served_ = 0;    // searches served by current_ in this phase
-  double spent_ = 0;  // seconds spent by current_ in this phase
+  bool primed_ = false;  // every candidate has run once (unmeasured)
+  int served_ = 0;       // searches served by current_ in this phase
+  double spent_ = 0;     // seconds spent by current_ in this phase
   std::vector<double> round_costs_;
 };
 
