@@ -30,6 +30,7 @@ Action add_study_command(CLI::App& app) {
                   "Override one key: section.key=value (repeatable); run keys as for sphns run, "
                   "study keys study.windows, study.window_steps, study.warmup_steps, "
                   "study.repeats, study.cell_sizes, study.alphas, study.refresh, study.audit, "
+                  "study.audit_steps, "
                   "study.fast, study.seed, study.advance_method, study.advance_threads")
       ->take_all();
   cmd->add_flag("--quick", opts->quick,

@@ -487,6 +487,11 @@ StudySetup load_study_setup(const std::optional<std::string>& file,
           fail(origin, key, e.what());
         }
       }
+    } else if (key == "study.audit_steps") {
+      const auto v = parse_int(text, origin, key);
+      if (v < 0 || v > 1000000)
+        fail(origin, key, "must be in [0, 1000000] (got " + text + ")");
+      o.audit_steps = static_cast<int>(v);
     } else if (key == "study.audit") {
       o.audit = parse_bool(text, origin, key);
     } else if (key == "study.fast") {
@@ -510,7 +515,7 @@ StudySetup load_study_setup(const std::optional<std::string>& file,
     } else {
       fail(origin, key,
            "unknown key (study keys: windows, window_steps, warmup_steps, repeats, cell_sizes, "
-           "alphas, refresh, audit, fast, seed, advance_method, advance_threads)");
+           "alphas, refresh, audit, audit_steps, fast, seed, advance_method, advance_threads)");
     }
   }
   o.validate();

@@ -369,6 +369,10 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const std::strin
           x.tau_tot_amortized = x.tau_tot + (x.tau_s_amortized - x.tau_s);
         }
         if (auditor) {
+          // Longer audits than the timed window (untimed; the sample is already taken): the
+          // paper's policy misses pairs only once lists have aged by about a skin's travel.
+          for (int s = 0; s < opt.audit_steps; ++s)
+            solver->step();
           if (auditor->spurious != 0) {
             throw Error("study audit: " + c.label() + " returned " +
                         std::to_string(auditor->spurious) +
@@ -786,8 +790,12 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const std::strin
   if (!opt.audit) {
     md << "Not run (study.audit = false).\n\n";
   } else {
-    md << "In the first repeat every search of the measured steps (" << 2 * W
-       << " per window) was compared with an exact list (sorted-cells) at the same positions.\n\n"
+    md << "In the first repeat every search of the " << W << " measured steps";
+    if (opt.audit_steps > 0)
+      md << " and of " << opt.audit_steps << " further untimed steps";
+    md << " (" << 2 * (W + opt.audit_steps)
+       << " searches per window and configuration) was compared with an exact list (sorted-cells) "
+          "at the same positions.\n\n"
        << "| refresh | configurations | with misses | missed pairs | pairs audited | worst "
           "configuration |\n|---|---|---|---|---|---|\n";
     std::map<std::string, std::vector<std::size_t>> groups;

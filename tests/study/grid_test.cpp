@@ -133,7 +133,8 @@ TEST(StudyOptions, OverridesAreParsedAndRunKeysPassedOn) {
   const std::vector<std::string> o = {"study.alphas=[1.0, 1.5]", "study.cell_sizes=[none,rc,0.5]",
                                       "study.windows=[0, 0.1]",  "study.repeats=5",
                                       "study.refresh=safe",      "study.audit=false",
-                                      "case.spacing=0.25",       "threads=2"};
+                                      "case.spacing=0.25",       "threads=2",
+                                      "study.audit_steps=7"};
   const auto s = load_study_setup(std::nullopt, o, true);
   EXPECT_EQ(s.options.alphas, (std::vector<double>{1.0, 1.5}));
   ASSERT_EQ(s.options.cell_sizes.size(), 3u);
@@ -142,6 +143,7 @@ TEST(StudyOptions, OverridesAreParsedAndRunKeysPassedOn) {
   EXPECT_EQ(s.options.repeats, 5);
   EXPECT_EQ(s.options.refresh, (std::vector<RefreshPolicy>{RefreshPolicy::safe}));
   EXPECT_FALSE(s.options.audit);
+  EXPECT_EQ(s.options.audit_steps, 7);
   EXPECT_TRUE(s.options.quick);
   EXPECT_DOUBLE_EQ(s.run.geometry.spacing, 0.25);  // the user's key beats --quick's
   EXPECT_EQ(s.run.threads, 2);

@@ -58,7 +58,10 @@ struct StudyOptions {
   std::vector<double> alphas{1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.7, 2.0};
   std::vector<RefreshPolicy> refresh{RefreshPolicy::paper, RefreshPolicy::safe};
   bool audit = true;  ///< Count missed pairs in the first repeat.
-  bool fast = true;   ///< Add one sorted-cells row per window (not one of the paper's methods).
+  /// Audited (untimed) steps after the measured window, in the first repeat: lists older than
+  /// the window's, where the paper's Eq. 3 can miss pairs.
+  int audit_steps = 0;
+  bool fast = true;  ///< Add one sorted-cells row per window (not one of the paper's methods).
   std::uint64_t seed = 20080101;                 ///< Shuffle seed of the interleaving.
   Method advance_method = Method::sorted_cells;  ///< Exact method that reaches the windows.
   int advance_threads = 0;  ///< OpenMP threads while advancing and auditing (0: default).
