@@ -2,6 +2,7 @@
 # end-to-end study (outputs complete and consistent; no timing is asserted).
 add_executable(study_tests
   grid_test.cpp
+  observer_test.cpp
   quick_study_test.cpp
 )
 target_link_libraries(study_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
