@@ -137,8 +137,12 @@ void run_sphns(benchmark::State& state, Workload<Dim, Real>& w,
   if (fresh) {
     try {
       inst.search = sphns::make_search(params);
-      // The first call lays grids and sizes every buffer; it is not timed.
-      inst.search->find_neighbours(positions, inst.out);
+      // The first call lays grids and sizes every buffer; it is not timed. The auto-tuner is
+      // also taken past its first trial round, so that its step is the steady state: it
+      // serves with its choice and re-runs a trial round every exploit_searches searches.
+      const int warm_calls = params.method == sphns::Method::auto_tune ? 200 : 1;
+      for (int c = 0; c < warm_calls; ++c)
+        inst.search->find_neighbours(positions, inst.out);
     } catch (const std::exception& e) {
       fail(id + ": " + e.what());
     }
@@ -154,7 +158,8 @@ void run_sphns(benchmark::State& state, Workload<Dim, Real>& w,
     benchmark::DoNotOptimize(out.indices.data());
     benchmark::ClobberMemory();
   }
-  if (phase == Phase::step && search.stats().full_rebuilds + search.stats().grid_rebuilds != 0) {
+  if (phase == Phase::step && params.method != sphns::Method::auto_tune &&
+      search.stats().full_rebuilds + search.stats().grid_rebuilds != 0) {
     fail(id + ": the steady-state step rebuilt its structures");
   }
   const double calls = static_cast<double>(std::max<std::uint64_t>(1, search.stats().searches));
@@ -328,6 +333,12 @@ void register_workload(Workload<Dim, Real>& w) {
   sorted_verlet.threads = 1;
   add("sorted-verlet", "skin=0.3rc,t=1", Phase::build, sorted_verlet, false);
   add("sorted-verlet", "skin=0.3rc,t=1", Phase::step, sorted_verlet, false);
+
+  // The online auto-tuner with its default options: the amortized cost of a step, trial
+  // rounds included (its candidates are the sorted-cells, sorted-verlet and cell-list rows).
+  auto tuned = params(Method::auto_tune);
+  tuned.threads = 1;
+  add("auto-tune", "default,t=1", Phase::step, tuned, false);
 
 #ifdef SPHNS_BENCH_HAVE_NANOFLANN
   constexpr std::size_t leaf = 10;  // nanoflann's default leaf size

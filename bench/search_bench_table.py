@@ -52,7 +52,7 @@ def main():
 
     # Random interleaving scrambles the output order: sort as the benchmarks are registered.
     methods = ["brute-force", "verlet-list", "cell-list", "cell-verlet", "sorted-cells",
-               "sorted-verlet", "nanoflann"]
+               "sorted-verlet", "auto-tune", "nanoflann"]
     order.sort(key=lambda k: (k[0], k[1] != "double", methods.index(k[2])
                               if k[2] in methods else len(methods), k[3], k[4] != "build"))
 
@@ -94,7 +94,7 @@ def main():
     print()
     for workload, real, method, variant, speedup in summary:
         verdict = "at least 100x" if speedup >= 100 else "LESS than 100x"
-        print(f"- {workload} {real} {method} {variant}: full build {speedup:.0f}x faster than "
+        print(f"- {workload} {real} {method} {variant}: full build {speedup:.1f}x faster than "
               f"brute force ({verdict}).")
 
 
