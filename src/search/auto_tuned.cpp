@@ -23,7 +23,7 @@ AutoTunedSearch<Dim, Real>::AutoTunedSearch(const SearchParams<Dim, Real>& param
     name << to_string(m) << " cell=" << double(p.grid.cell_size);
     if (skin_ratio > 0)
       name << " skin=" << double(p.verlet.skin);
-    candidates_.push_back({name.str(), make_search(p), 0});
+    candidates_.push_back({name.str(), make_search(p), 0, p});
   };
   add(Method::sorted_cells, 1.0, 0);
   add(Method::sorted_cells, 0.5, 0);
@@ -61,9 +61,10 @@ template <int Dim, std::floating_point Real>
 void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                  NeighbourList& out) {
   if (!primed_) {
-    // One unmeasured search per candidate first: their buffers are allocated and touched
-    // (first-touch page faults cost ~10 us per page here, PERFORMANCE.md) before anything is
-    // timed. switch_to() then invalidates, so a Verlet candidate's build is still measured.
+    // One unmeasured search per candidate at the start of a round: their buffers are
+    // allocated and touched (first-touch page faults cost ~10 us per page here,
+    // PERFORMANCE.md) before anything is timed. switch_to() then invalidates, so a Verlet
+    // candidate's build is still measured.
     for (auto& c : candidates_)
       c.search->find_neighbours(positions, out);
     primed_ = true;
@@ -125,11 +126,17 @@ void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& pos
     chosen_ = choose;
     have_choice_ = true;
     trial_ = false;
+    // Free the memory of the candidates not chosen until the next round.
+    for (std::size_t c = 0; c < candidates_.size(); ++c) {
+      if (c != chosen_)
+        candidates_[c].search = make_search(candidates_[c].params);
+    }
     switch_to(chosen_);
     return;
   }
   if (served_ >= tuner.exploit_searches) {
     trial_ = true;
+    primed_ = false;
     switch_to(0);
   }
 }

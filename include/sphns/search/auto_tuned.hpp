@@ -24,6 +24,10 @@ namespace sphns {
 /// it never reuses lists from an earlier round. The output of every search is exact whatever
 /// the candidate; only row order differs between candidates (sort rows where it matters).
 ///
+/// Between rounds only the chosen candidate keeps its memory: the others are re-created empty
+/// when a round ends, and every candidate runs once unmeasured when a round starts (so that
+/// allocation and first-touch page faults are not timed).
+///
 /// `decisions()` records every round: what was measured, what was chosen, and why.
 template <int Dim, std::floating_point Real>
 class AutoTunedSearch final : public NeighbourSearch<Dim, Real> {
@@ -32,6 +36,7 @@ class AutoTunedSearch final : public NeighbourSearch<Dim, Real> {
     std::string name;  ///< e.g. "sorted-verlet cell=0.1196 skin=0.0104"
     std::unique_ptr<NeighbourSearch<Dim, Real>> search;
     double last_cost = 0;  ///< Mean seconds per search in the last round (0: not measured).
+    SearchParams<Dim, Real> params;  ///< To re-create it (its memory is freed between rounds).
   };
   struct Decision {
     std::uint64_t at_search = 0;  ///< Search count when the round ended.
@@ -61,7 +66,7 @@ class AutoTunedSearch final : public NeighbourSearch<Dim, Real> {
   std::size_t chosen_ = 0;
   bool trial_ = true;  // in a trial round
   bool have_choice_ = false;
-  bool primed_ = false;  // every candidate has run once (unmeasured)
+  bool primed_ = false;  // every candidate has run once (unmeasured) in this round
   int served_ = 0;       // searches served by current_ in this phase
   double spent_ = 0;     // seconds spent by current_ in this phase
   std::vector<double> round_costs_;
