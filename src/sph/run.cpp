@@ -238,6 +238,25 @@ void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, d
     throw InvalidInput("write failed: " + file.string());
 }
 
+}  // namespace
+
+void prepare_output_directory(const RunConfig& config) {
+  const fs::path dir = config.output.directory;
+  try {
+    fs::create_directories(dir);
+  } catch (const fs::filesystem_error& e) {
+    throw InvalidInput("output.directory: cannot create '" + dir.string() + "': " + e.what());
+  }
+  std::ofstream cfg(dir / "config.toml");
+  if (!cfg)
+    throw InvalidInput("output.directory: cannot write into '" + dir.string() + "'");
+  cfg << config.to_toml();
+  if (!cfg)
+    throw InvalidInput("output.directory: cannot write config.toml into '" + dir.string() + "'");
+}
+
+namespace {
+
 template <int Dim>
 RunReport run_dim(const RunConfig& c, std::ostream& log, bool terminal) {
   using Real = double;
@@ -247,17 +266,7 @@ RunReport run_dim(const RunConfig& c, std::ostream& log, bool terminal) {
     omp_set_num_threads(c.threads);
 #endif
   const fs::path dir = c.output.directory;
-  try {
-    fs::create_directories(dir);
-  } catch (const fs::filesystem_error& e) {
-    throw InvalidInput("output.directory: cannot create '" + dir.string() + "': " + e.what());
-  }
-  {
-    std::ofstream cfg(dir / "config.toml");
-    if (!cfg)
-      throw InvalidInput("output.directory: cannot write into '" + dir.string() + "'");
-    cfg << c.to_toml();
-  }
+  prepare_output_directory(c);
 
   std::unique_ptr<Solver<Dim, Real>> owned = make_case_solver<Dim>(c);
   Solver<Dim, Real>& solver = *owned;

@@ -191,17 +191,7 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const std::strin
   const RunConfig& base = setup.run;
   const StudyOptions& opt = setup.options;
   const fs::path dir = base.output.directory;
-  try {
-    fs::create_directories(dir);
-  } catch (const fs::filesystem_error& e) {
-    throw InvalidInput("output.directory: cannot create '" + dir.string() + "': " + e.what());
-  }
-  {
-    std::ofstream cfg(dir / "config.toml");
-    if (!cfg)
-      throw InvalidInput("output.directory: cannot write into '" + dir.string() + "'");
-    cfg << base.to_toml();
-  }
+  prepare_output_directory(base);
   const double rc = 2 * base.smoothing_length();
   const double dt = base.time.step;
   const auto grid = make_grid(opt, rc);

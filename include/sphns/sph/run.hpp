@@ -19,6 +19,10 @@ namespace sphns {
 template <int Dim>
 [[nodiscard]] std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& config);
 
+/// Creates output.directory and writes config.toml (the effective configuration) into it.
+/// Throws InvalidInput naming the directory when it cannot be created or written.
+void prepare_output_directory(const RunConfig& config);
+
 /// What a run did (also written to summary.json).
 struct RunReport {
   bool completed = false;  ///< false: the run stopped early (SimulationDiverged).
