@@ -42,13 +42,18 @@ TEST(SearchObserver, SeesEverySearchsListAndIsNotTimed) {
     equal = equal && e == f;
     std::this_thread::sleep_for(std::chrono::milliseconds(40));
   });
+  const double total0 = solver->timers().total;
+  const double search0 = solver->timers().search;
+  const auto t0 = std::chrono::steady_clock::now();
   for (int s = 0; s < 3; ++s)
     solver->step();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(calls, 6);  // two searches per step (predictor-corrector)
   EXPECT_TRUE(equal);
-  // 6 x 40 ms spent in the observer are in neither timer.
-  EXPECT_LT(solver->timers().total, 0.24);
-  EXPECT_LT(solver->timers().search, 0.24);
+  // The >= 6 x 40 ms spent in the observer are in neither timer (no absolute timing asserted:
+  // what the timers gained is at most the wall time minus the observer's sleeps).
+  EXPECT_LE(solver->timers().total - total0, wall - 0.24 + 1e-3);
+  EXPECT_LE(solver->timers().search - search0, wall - 0.24 + 1e-3);
   solver->set_search_observer({});
   solver->step();
   EXPECT_EQ(calls, 6);
