@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "instantiate.hpp"
 #include "sphns/core/error.hpp"
 
 namespace sphns::detail {
@@ -50,6 +51,32 @@ GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
   }
   return g;
 }
+
+template <int Dim, std::floating_point Real>
+void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Box<Dim, Real>& domain,
+                         std::array<double, Dim>& lower, std::array<double, Dim>& upper) {
+  const std::size_t n = positions.size();
+  for (int k = 0; k < Dim; ++k) {
+    lower[k] = domain.lower[k];
+    upper[k] = domain.upper[k];
+    const Real* x = positions.coord[k].data();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (double(x[i]) < lower[k] || double(x[i]) > upper[k]) {
+        std::ostringstream s;
+        s.precision(10);
+        s << "particle " << i << " lies outside the domain: coordinate " << double(x[i])
+          << " on axis " << k << " is not in [" << lower[k] << ", " << upper[k] << "]";
+        throw InvalidInput(s.str());
+      }
+    }
+  }
+}
+
+#define SPHNS_INST(D, R)                                                            \
+  template void fixed_domain_bounds<D, R>(const Positions<D, R>&, const Box<D, R>&, \
+                                          std::array<double, D>&, std::array<double, D>&);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
 
 template GridGeometry<2> lay_grid<2>(const std::array<double, 2>&, const std::array<double, 2>&,
                                      double, double, double);

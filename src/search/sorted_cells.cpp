@@ -149,19 +149,7 @@ void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Re
   check_positions(positions);
   std::array<double, Dim> lower{}, upper{};
   if (options.domain) {
-    for (int k = 0; k < Dim; ++k) {
-      lower[k] = options.domain->lower[k];
-      upper[k] = options.domain->upper[k];
-      const Real* x = positions.coord[k].data();
-      for (std::size_t i = 0; i < n; ++i) {
-        if (double(x[i]) < lower[k] || double(x[i]) > upper[k]) {
-          throw InvalidInput(
-              "particle " + std::to_string(i) + " lies outside the domain: coordinate " +
-              std::to_string(double(x[i])) + " on axis " + std::to_string(k) + " is not in [" +
-              std::to_string(lower[k]) + ", " + std::to_string(upper[k]) + "]");
-        }
-      }
-    }
+    detail::fixed_domain_bounds<Dim, Real>(positions, *options.domain, lower, upper);
   } else if (n > 0) {
     for (int k = 0; k < Dim; ++k) {
       const auto [mn, mx] =

@@ -42,20 +42,7 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
   // The box: the fixed domain, or the particles' bounding box padded by an eighth of its extent
   // and one cell on each side, so that a spreading flow does not force a re-lay every step.
   if (options.domain) {
-    for (int k = 0; k < Dim; ++k) {
-      lower_[k] = options.domain->lower[k];
-      upper_[k] = options.domain->upper[k];
-    }
-    for (int k = 0; k < Dim; ++k) {
-      const Real* x = positions.coord[k].data();
-      for (std::size_t i = 0; i < n; ++i) {
-        if (double(x[i]) < lower_[k] || double(x[i]) > upper_[k]) {
-          throw InvalidInput("particle " + std::to_string(i) + " lies outside the domain: " +
-                             "coordinate " + num(double(x[i])) + " on axis " + std::to_string(k) +
-                             " is not in [" + num(lower_[k]) + ", " + num(upper_[k]) + "]");
-        }
-      }
-    }
+    detail::fixed_domain_bounds<Dim, Real>(positions, *options.domain, lower_, upper_);
   } else {
     for (int k = 0; k < Dim; ++k) {
       double lo = 0, hi = 0;

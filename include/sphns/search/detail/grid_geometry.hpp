@@ -4,7 +4,11 @@
 /// the paper's SparseCellGrid and the sorted-cells method.
 
 #include <array>
+#include <concepts>
 #include <cstdint>
+
+#include "sphns/search/params.hpp"
+#include "sphns/search/positions.hpp"
 
 namespace sphns::detail {
 
@@ -24,6 +28,13 @@ struct GridGeometry {
 /// INT((x - lower) * inv_side). The side may exceed the request by a relative O(eps) for that
 /// (see docs/design.md, "Exactness of the cell methods under rounding"). Throws ResourceLimit
 /// when m would exceed 1000.
+/// The bounds of a fixed domain in double, after checking that every particle lies in it
+/// (faces included). Throws InvalidInput naming the first particle outside, its coordinate and
+/// the domain's extent on that axis. Shared by every grid that accepts a fixed domain.
+template <int Dim, std::floating_point Real>
+void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Box<Dim, Real>& domain,
+                         std::array<double, Dim>& lower, std::array<double, Dim>& upper);
+
 template <int Dim>
 GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
                            const std::array<double, Dim>& upper, double requested_side,
