@@ -1,5 +1,10 @@
 # Google Benchmark programs (Debian: libbenchmark-dev). nanoflann (libnanoflann-dev) is an optional
 # peer built into the same program, so that both are measured in one run on the same machine.
+# The solver benchmark (no Google Benchmark needed): search configurations timed side by side,
+# interleaved, inside the running solver.
+add_executable(sphns_solver_bench solver_bench.cpp)
+target_link_libraries(sphns_solver_bench PRIVATE sphns::sphns sphns_warnings)
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "sphns: Google Benchmark not found; the benchmarks are not built")

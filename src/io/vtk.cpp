@@ -34,6 +34,9 @@ void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& 
   const std::size_t n = p.size();
   std::vector<float> points(3 * n, 0.0f), velocity(3 * n, 0.0f), density(n), pressure(n);
   std::vector<std::uint8_t> kind(n);
+  // The input number of each particle (ParticleSet::id; i when the set carries none), so that
+  // ParaView can follow a particle across snapshots even after losses.
+  std::vector<std::uint32_t> id(n);
   std::vector<std::int32_t> connectivity(n), offsets(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < Dim; ++k) {
@@ -43,6 +46,7 @@ void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& 
     density[i] = static_cast<float>(p.density[i]);
     pressure[i] = static_cast<float>(p.pressure[i]);
     kind[i] = i < p.n_fluid ? 0 : 1;
+    id[i] = p.id.size() == n ? p.id[i] : static_cast<std::uint32_t>(i);
     connectivity[i] = static_cast<std::int32_t>(i);
     offsets[i] = static_cast<std::int32_t>(i + 1);
   }
@@ -63,6 +67,7 @@ void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& 
   add("Float32", "density", 1, raw(density));
   add("Float32", "pressure", 1, raw(pressure));
   add("UInt8", "kind", 1, raw(kind));
+  add("UInt32", "id", 1, raw(id));
   add("Float32", "", 3, raw(points));
   add("Int32", "connectivity", 1, raw(connectivity));
   add("Int32", "offsets", 1, raw(offsets));
@@ -80,10 +85,10 @@ void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& 
       << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
       << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
       << "<PointData Scalars=\"density\" Vectors=\"velocity\">\n";
-  for (int b = 0; b < 4; ++b)
+  for (int b = 0; b < 5; ++b)
     out << blocks[b].header << "\n";
-  out << "</PointData>\n<Points>\n" << blocks[4].header << "\n</Points>\n<Verts>\n";
-  out << blocks[5].header << "\n" << blocks[6].header << "\n</Verts>\n</Piece>\n</PolyData>\n";
+  out << "</PointData>\n<Points>\n" << blocks[5].header << "\n</Points>\n<Verts>\n";
+  out << blocks[6].header << "\n" << blocks[7].header << "\n</Verts>\n</Piece>\n</PolyData>\n";
   out << "<AppendedData encoding=\"raw\">\n_";
   for (const auto& b : blocks) {
     const std::uint64_t size = b.bytes.size();

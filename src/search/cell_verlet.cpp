@@ -44,6 +44,22 @@ template <int Dim, std::floating_point Real>
 void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                   NeighbourList& out) {
   check_positions(positions);
+  refresh_lists(positions);
+  this->stats_.distance_evaluations +=
+      state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
+  ++this->stats_.searches;
+}
+
+template <int Dim, std::floating_point Real>
+bool CellVerletSearch<Dim, Real>::update_potential_lists(const Positions<Dim, Real>& positions) {
+  check_positions(positions);
+  const bool changed = refresh_lists(positions);
+  ++this->stats_.searches;
+  return changed;
+}
+
+template <int Dim, std::floating_point Real>
+bool CellVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& positions) {
   const auto& p = this->params_;
   auto& stats = this->stats_;
   using State = detail::VerletState<Dim, Real>;
@@ -74,9 +90,8 @@ void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
         refresh_, [&](std::size_t i, std::vector<Index>& r) { fill_row(positions, i, r); }, row_);
     stats.refreshed_particles += refresh_.size();
   }
-  stats.distance_evaluations += state_.filter(positions, p.radius, p.list_kind, out);
-  ++stats.searches;
   stats.bytes = grid_.bytes() + state_.bytes();
+  return decision != State::Decision::none;
 }
 
 #define SPHNS_INST(D, R) template class CellVerletSearch<D, R>;

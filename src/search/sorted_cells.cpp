@@ -394,10 +394,27 @@ template <int Dim, std::floating_point Real>
 void SortedVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                     NeighbourList& out) {
   check_positions(positions);
+  refresh_lists(positions);
+  this->stats_.distance_evaluations +=
+      state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
+  ++this->stats_.searches;
+}
+
+template <int Dim, std::floating_point Real>
+bool SortedVerletSearch<Dim, Real>::update_potential_lists(const Positions<Dim, Real>& positions) {
+  check_positions(positions);
+  const bool changed = refresh_lists(positions);
+  ++this->stats_.searches;
+  return changed;
+}
+
+template <int Dim, std::floating_point Real>
+bool SortedVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& positions) {
   const auto& p = this->params_;
   auto& stats = this->stats_;
   using State = detail::VerletState<Dim, Real>;
-  if (state_.decide(positions, p.verlet, refresh_) != State::Decision::none) {
+  const bool rebuild = state_.decide(positions, p.verlet, refresh_) != State::Decision::none;
+  if (rebuild) {
     const Real rl = State::list_radius(positions, p.verlet_radius());
     const auto before = cells_.stats().distance_evaluations;
     cells_.find_within(positions, rl, ListKind::full, state_.potential());
@@ -406,10 +423,9 @@ void SortedVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& 
     ++stats.full_rebuilds;
     stats.refreshed_particles += positions.n_moving;
   }
-  stats.distance_evaluations += state_.filter(positions, p.radius, p.list_kind, out);
-  ++stats.searches;
   stats.grid_cells = cells_.stats().grid_cells;
   stats.bytes = cells_.stats().bytes + state_.bytes();
+  return rebuild;
 }
 
 #define SPHNS_INST(D, R)                  \

@@ -151,6 +151,22 @@ template <int Dim, std::floating_point Real>
 void VerletListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                   NeighbourList& out) {
   check_positions(positions);
+  refresh_lists(positions);
+  this->stats_.distance_evaluations +=
+      state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
+  ++this->stats_.searches;
+}
+
+template <int Dim, std::floating_point Real>
+bool VerletListSearch<Dim, Real>::update_potential_lists(const Positions<Dim, Real>& positions) {
+  check_positions(positions);
+  const bool changed = refresh_lists(positions);
+  ++this->stats_.searches;
+  return changed;
+}
+
+template <int Dim, std::floating_point Real>
+bool VerletListSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& positions) {
   const auto& p = this->params_;
   auto& stats = this->stats_;
   using State = detail::VerletState<Dim, Real>;
@@ -182,9 +198,8 @@ void VerletListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
         row);
     stats.refreshed_particles += refresh_.size();
   }
-  stats.distance_evaluations += state_.filter(positions, p.radius, p.list_kind, out);
-  ++stats.searches;
   stats.bytes = state_.bytes() + (first_.capacity() + second_.capacity()) * sizeof(Index);
+  return decision != State::Decision::none;
 }
 
 #define SPHNS_INST(D, R)                    \

@@ -219,6 +219,12 @@ void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, d
     << "    \"cell_size\": " << json_number(c.search.cell_size) << ",\n"
     << "    \"alpha\": " << json_number(c.search.alpha) << ",\n"
     << "    \"refresh\": " << json_string(std::string(to_string(c.search.refresh))) << ",\n"
+    << "    \"buffered_lists\": "
+    << (c.search.buffered_lists && solver.search().has_potential_lists() ? "true" : "false")
+    << ",\n"
+    << "    \"reorder_every\": " << c.sph.reorder_every << ",\n"
+    << "    \"reorder_curve\": " << json_string(std::string(to_string(c.sph.reorder_curve)))
+    << ",\n"
     << "    \"searches\": " << st.searches << ",\n"
     << "    \"refreshes\": " << st.full_rebuilds << ",\n"
     << "    \"refreshed_particles\": " << st.refreshed_particles << ",\n"
@@ -228,6 +234,7 @@ void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, d
     << "    \"grid_rebuilds\": " << st.grid_rebuilds << ",\n"
     << "    \"cells\": {\"filled\": " << st.filled_cells << ", \"grid\": " << st.grid_cells
     << "},\n"
+    // With buffered lists: the entries within rv that the pair loops read.
     << "    \"pairs_last_search\": " << solver.last_pair_count() << ",\n"
     << "    \"bytes\": " << st.bytes << auto_tuner_json(solver.search()) << "\n"
     << "  },\n"
@@ -297,7 +304,8 @@ RunReport run_dim(const RunConfig& c, std::ostream& log, bool terminal) {
   double last_output_time = -1;
   auto write_output = [&] {
     const auto t0 = Clock::now();
-    const auto& p = solver.particles();
+    // Snapshots in the input numbering (the solver works in its own, reordered one).
+    const auto p = solver.particles_in_input_order();
     const FlowDiagnostics d = measure_flow(p, sp.particle_mass, sp.reference_density, d0);
     series << std::setprecision(10) << solver.time() << "," << solver.steps() << "," << d.fluid
            << "," << solver.lost_particles() << "," << d.front << "," << d.residual_height << ","

@@ -110,6 +110,12 @@ auto parse_named(const Value& v, const std::string& key, F&& parse) {
   }
 }
 
+SpatialCurve parse_curve(std::string_view s) {
+  if (const auto c = parse_spatial_curve(s))
+    return *c;
+  throw InvalidParameter("unknown curve '" + std::string(s) + "' (accepted: cells, z-order)");
+}
+
 KernelKind parse_kernel(std::string_view s) {
   if (s == "cubic-spline")
     return KernelKind::cubic_spline;
@@ -224,6 +230,15 @@ const std::vector<KeyDef>& key_table() {
        }},
       {"sph.sort_neighbours", [](RunConfig& c, const Value& v, const std::string& k) {
          c.sph.sort_neighbours = as_bool(v, k);
+       }},
+      {"sph.reorder_every", [](RunConfig& c, const Value& v, const std::string& k) {
+         c.sph.reorder_every = int_in(v, k, 0, 1000000000);
+       }},
+      {"sph.reorder_curve", [](RunConfig& c, const Value& v, const std::string& k) {
+         c.sph.reorder_curve = parse_named(v, k, parse_curve);
+       }},
+      {"search.buffered_lists", [](RunConfig& c, const Value& v, const std::string& k) {
+         c.search.buffered_lists = as_bool(v, k);
        }},
       {"search.method", [](RunConfig& c, const Value& v, const std::string& k) {
          c.search.method = parse_named(v, k, parse_method);
@@ -365,6 +380,9 @@ SphParams RunConfig::sph_params() const {
   p.repulsion_p1 = sph.repulsion_p1;
   p.repulsion_p2 = sph.repulsion_p2;
   p.sort_neighbours = sph.sort_neighbours;
+  p.reorder_every = sph.reorder_every;
+  p.reorder_curve = sph.reorder_curve;
+  p.buffered_lists = search.buffered_lists;
   return p;
 }
 
@@ -487,14 +505,18 @@ std::string RunConfig::to_toml() const {
     << "repulsion_p1 = " << sph.repulsion_p1 << "\n"
     << "repulsion_p2 = " << sph.repulsion_p2 << "\n"
     << "max_lost_fraction = " << num(sph.max_lost_fraction) << "\n"
-    << "sort_neighbours = " << boolean(sph.sort_neighbours) << "\n\n";
+    << "sort_neighbours = " << boolean(sph.sort_neighbours) << "\n"
+    << "reorder_every = " << sph.reorder_every
+    << "  # steps between Z-order reorderings, 0: never\n\n";
   const double rc = 2 * p.smoothing_length;
   o << "[search]\n"
     << "method = " << str(std::string(to_string(search.method))) << "\n"
     << "cell_size = " << num(search.cell_size) << "  # 0: the reach radius\n"
     << "alpha = " << num(search.alpha) << "  # rv = " << num(search.alpha * rc) << " m\n"
     << "refresh = " << str(std::string(to_string(search.refresh))) << "\n"
-    << "cell_update = " << str(std::string(to_string(search.cell_update))) << "\n\n";
+    << "cell_update = " << str(std::string(to_string(search.cell_update))) << "\n"
+    << "buffered_lists = " << boolean(search.buffered_lists)
+    << "  # Verlet methods: the pair loops cut the lists at 2h\n\n";
   o << "[output]\n"
     << "directory = " << str(output.directory) << "\n"
     << "interval = " << num(output.interval) << "\n"

@@ -5,11 +5,13 @@
 #include <cstring>
 #include <istream>
 #include <limits>
+#include <numeric>
 #include <ostream>
 #include <sstream>
 #include <string>
 
 #include "../search/instantiate.hpp"
+#include "sphns/search/spatial_order.hpp"
 
 namespace sphns {
 
@@ -40,6 +42,17 @@ void sort_row(Index* first, Index* last) {
     }
     *j = v;
   }
+}
+
+// Whether every id is below `bound` and none repeats.
+bool distinct_below(const std::vector<std::uint32_t>& ids, std::size_t bound) {
+  std::vector<bool> seen(bound, false);
+  for (const std::uint32_t id : ids) {
+    if (id >= bound || seen[id])
+      return false;
+    seen[id] = true;
+  }
+  return true;
 }
 
 std::string where(std::uint64_t step, double time) {
@@ -97,12 +110,88 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   if (particles_.pressure.size() != n || particles_.n_fluid > n) {
     throw InvalidParameter("particle fields of different lengths");
   }
+  if (particles_.id.empty()) {
+    particles_.id.resize(n);
+    std::iota(particles_.id.begin(), particles_.id.end(), std::uint32_t{0});
+  } else {
+    if (particles_.id.size() != n)
+      throw InvalidParameter("particle fields of different lengths (id)");
+    if (!distinct_below(particles_.id, n))
+      throw InvalidParameter("particle ids must be a permutation of 0 .. size() - 1");
+  }
   search.radius = static_cast<Real>(2.0 * sph_.smoothing_length);
   search.list_kind = ListKind::full;
   search_ = make_search<Dim, Real>(search);
   initial_fluid_ = particles_.n_fluid;
   dt_next_ = time_params_.variable ? 0.0 : time_params_.step;
+  // The boundary never moves: one reordering serves the whole run (the fluid is reordered on
+  // the schedule, in step()).
+  if (sph_.reorder_every > 0)
+    reorder_particles(particles_.n_fluid, n);
   resize_work();
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::reorder_particles(std::size_t first, std::size_t last) {
+  // One permutation, from the positions only (so every search method and thread count sees
+  // the same order), applied to every field; the search's cached structures refer to the old
+  // numbering and are dropped.
+  spatial_order(particles_.positions(), first, last, static_cast<Real>(2.0 * sph_.smoothing_length),
+                sph_.reorder_curve, order_);
+  const std::size_t n = last - first;
+  auto permute = [&](std::vector<Real>& field) {
+    reorder_scratch_.resize(n);
+    for (std::size_t s = 0; s < n; ++s)
+      reorder_scratch_[s] = field[order_[s]];
+    std::copy(reorder_scratch_.begin(), reorder_scratch_.end(),
+              field.begin() + static_cast<std::ptrdiff_t>(first));
+  };
+  for (int k = 0; k < Dim; ++k) {
+    permute(particles_.position[k]);
+    permute(particles_.velocity[k]);
+  }
+  permute(particles_.density);
+  permute(particles_.pressure);
+  id_scratch_.resize(n);
+  for (std::size_t s = 0; s < n; ++s)
+    id_scratch_[s] = particles_.id[order_[s]];
+  std::copy(id_scratch_.begin(), id_scratch_.end(),
+            particles_.id.begin() + static_cast<std::ptrdiff_t>(first));
+  search_->invalidate();
+}
+
+template <int Dim, std::floating_point Real>
+ParticleSet<Dim, Real> Solver<Dim, Real>::particles_in_input_order() const {
+  const std::size_t n = particles_.size();
+  // Each block sorted by id on its own: the fluid block stays first whatever ids were given.
+  std::vector<std::uint32_t> by_id(n);
+  std::iota(by_id.begin(), by_id.end(), std::uint32_t{0});
+  const auto by_input = [&](std::uint32_t a, std::uint32_t b) {
+    return particles_.id[a] < particles_.id[b];
+  };
+  const auto fluid_end = by_id.begin() + static_cast<std::ptrdiff_t>(particles_.n_fluid);
+  std::sort(by_id.begin(), fluid_end, by_input);
+  std::sort(fluid_end, by_id.end(), by_input);
+  ParticleSet<Dim, Real> out;
+  auto gather = [&](const auto& from, auto& to) {
+    to.resize(n);
+    for (std::size_t s = 0; s < n; ++s)
+      to[s] = from[by_id[s]];
+  };
+  for (int k = 0; k < Dim; ++k) {
+    gather(particles_.position[k], out.position[k]);
+    gather(particles_.velocity[k], out.velocity[k]);
+  }
+  gather(particles_.density, out.density);
+  gather(particles_.pressure, out.pressure);
+  gather(particles_.id, out.id);
+  out.n_fluid = particles_.n_fluid;
+  return out;
+}
+
+template <int Dim, std::floating_point Real>
+bool Solver<Dim, Real>::buffered() const noexcept {
+  return sph_.buffered_lists && search_->has_potential_lists();
 }
 
 template <int Dim, std::floating_point Real>
@@ -150,14 +239,28 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
   for (int k = 0; k < Dim; ++k)
     p.coord[k] = pos[k];
   p.n_moving = particles_.n_fluid;
+  bool changed = true;
   try {
-    search_->find_neighbours(p, list_);
+    if (buffered()) {
+      // Buffered lists: the pair loops cut at 2h themselves, so the potential lists are used
+      // as they are and copied (and sorted) only when the search rebuilt them.
+      changed = search_->update_potential_lists(p);
+      const NeighbourList& potential = *search_->potential_list();
+      if (changed || list_.size() != potential.size()) {
+        changed = true;
+        list_.kind = potential.kind;
+        list_.offsets.assign(potential.offsets.begin(), potential.offsets.end());
+        list_.indices.assign(potential.indices.begin(), potential.indices.end());
+      }
+    } else {
+      search_->find_neighbours(p, list_);
+    }
   } catch (const InvalidInput& e) {
     timers_.search += seconds_since(t0);
     throw SimulationDiverged("the run blew up at " + where(steps_ + 1, time_) +
                              ": the neighbour search rejected the positions: " + e.what());
   }
-  if (sph_.sort_neighbours) {
+  if (sph_.sort_neighbours && changed) {
     const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(list_.size());
     Index* data = list_.indices.data();
     const std::size_t* off = list_.offsets.data();
@@ -212,6 +315,11 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const Real d_rep = static_cast<Real>(sph_.repulsion_strength);
   const Real r0 = static_cast<Real>(sph_.repulsion_radius);
   const Real r0_2 = r0 * r0;
+  // Pairs at >= 2h are skipped here: none reach the loop with exact lists, and buffered
+  // (Verlet) lists hold them in the skin. The test is the one of the search contract (the same
+  // squared_distance operations), so both kinds of list give the same pairs. Validation
+  // guarantees r0 <= 2h, so the repulsion range is within the support.
+  const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
   const int p1 = sph_.repulsion_p1;
   const int p2 = sph_.repulsion_p2;
   const Index* indices = list_.indices.data();
@@ -242,6 +350,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         dx[k] = xi[k] - pos[k][j];
         r2 += dx[k] * dx[k];
       }
+      if (r2 >= support2)
+        return;
       for (int k = 0; k < Dim; ++k) {
         dv[k] = vi[k] - vel[k][j];
         vdotr += dv[k] * dx[k];
@@ -270,7 +380,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         dx[k] = xi[k] - pos[k][j];
         r2 += dx[k] * dx[k];
       }
-      if (r2 >= r0_2)
+      if (r2 >= r0_2 || r2 >= support2)
         return;
       // Monaghan (1994) repulsive boundary force, Lennard-Jones form.
       const Real ratio = r0 / std::sqrt(r2);
@@ -318,6 +428,8 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
   const Index* indices = list_.indices.data();
   const std::size_t* offsets = list_.offsets.data();
   const Real w0 = kernel.value(Real(0));
+  // Buffered lists hold pairs beyond the support: skipped by the search's own test.
+  const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
@@ -332,6 +444,8 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
         const Real d = pos[k][i] - pos[k][j];
         r2 += d * d;
       }
+      if (r2 >= support2)
+        continue;
       const Real w = kernel.value(std::sqrt(r2));
       num += w;
       den += w / rho[j];
@@ -366,6 +480,13 @@ void Solver<Dim, Real>::step(double max_dt) {
   auto& part = particles_;
   const Real h = static_cast<Real>(sph_.smoothing_length);
 
+  if (sph_.reorder_every > 0 && steps_ % static_cast<std::uint64_t>(sph_.reorder_every) == 0) {
+    // Counted as search time: it serves the search and the pair loops, like the paper's cell
+    // maintenance.
+    const auto t_reorder = Clock::now();
+    reorder_particles(0, nf);
+    timers_.search += seconds_since(t_reorder);
+  }
   // Stage 1: rates at y^n.
   find_neighbours(part.position);
   if (sph_.shepard_every > 0 && steps_ > 0 &&
@@ -452,7 +573,7 @@ void Solver<Dim, Real>::remove_lost_and_check() {
     }
     if (!finite) {
       throw SimulationDiverged("the run blew up at " + where(steps_, time_) + ": fluid particle " +
-                               std::to_string(i) +
+                               std::to_string(part.id[i]) +
                                " has a non-finite or non-positive field (try a smaller "
                                "time.step or time.variable = true)");
     }
@@ -473,6 +594,7 @@ void Solver<Dim, Real>::remove_lost_and_check() {
       }
       part.density[kept] = part.density[i];
       part.pressure[kept] = part.pressure[i];
+      part.id[kept] = part.id[i];
     }
     ++kept;
   }
@@ -491,6 +613,8 @@ void Solver<Dim, Real>::remove_lost_and_check() {
   }
   erase(part.density);
   erase(part.pressure);
+  part.id.erase(part.id.begin() + static_cast<std::ptrdiff_t>(kept),
+                part.id.begin() + static_cast<std::ptrdiff_t>(nf));
   part.n_fluid = kept;
   lost_ += removed;
   (void)n;
@@ -509,7 +633,10 @@ void Solver<Dim, Real>::remove_lost_and_check() {
 }
 
 namespace {
-constexpr char checkpoint_magic[8] = {'S', 'P', 'H', 'N', 'S', 'C', 'K', '1'};
+// Version 2 adds the particle ids (the working order differs from the input order once the
+// particles were reordered); version 1 files are read with ids 0 .. n - 1.
+constexpr char checkpoint_magic[8] = {'S', 'P', 'H', 'N', 'S', 'C', 'K', '2'};
+constexpr char checkpoint_magic_v1[8] = {'S', 'P', 'H', 'N', 'S', 'C', 'K', '1'};
 
 template <class T>
 void put(std::ostream& out, const T& v) {
@@ -553,6 +680,7 @@ void Solver<Dim, Real>::save_state(std::ostream& out) const {
     put_vec(out, particles_.velocity[k]);
   put_vec(out, particles_.density);
   put_vec(out, particles_.pressure);
+  put_vec(out, particles_.id);
   if (!out)
     throw InvalidInput("checkpoint: write failed");
 }
@@ -561,7 +689,8 @@ template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::restore_state(std::istream& in) {
   char magic[sizeof checkpoint_magic];
   in.read(magic, sizeof magic);
-  if (!in || std::memcmp(magic, checkpoint_magic, sizeof magic) != 0) {
+  const bool v1 = in && std::memcmp(magic, checkpoint_magic_v1, sizeof magic) == 0;
+  if (!in || (!v1 && std::memcmp(magic, checkpoint_magic, sizeof magic) != 0)) {
     throw InvalidInput("checkpoint: not an sphns checkpoint (bad magic)");
   }
   std::uint32_t dim = 0, real_size = 0;
@@ -593,6 +722,14 @@ void Solver<Dim, Real>::restore_state(std::istream& in) {
     get_vec(in, set.velocity[k], n, "velocities");
   get_vec(in, set.density, n, "densities");
   get_vec(in, set.pressure, n, "pressures");
+  if (v1) {
+    set.id.resize(n);
+    std::iota(set.id.begin(), set.id.end(), std::uint32_t{0});
+  } else {
+    get_vec(in, set.id, n, "particle ids");
+    if (!distinct_below(set.id, n + lost))
+      throw InvalidInput("checkpoint: the particle ids repeat or exceed the particle count");
+  }
   set.n_fluid = nf;
   particles_ = std::move(set);
   steps_ = steps;

@@ -241,6 +241,15 @@ RunConfig StudyConfiguration::apply(const RunConfig& base) const {
   c.search.alpha = alpha;
   if (refresh)
     c.search.refresh = *refresh;
+  return paper_measurement(c);
+}
+
+RunConfig paper_measurement(RunConfig c) {
+  // The paper's measurement: the search hands the solver exact lists every call (the audit
+  // checks them, and tau_s includes the exact filter as in the paper), and no particle
+  // reordering invalidates Verlet lists in the middle of a window.
+  c.search.buffered_lists = false;
+  c.sph.reorder_every = 0;
   return c;
 }
 

@@ -204,7 +204,7 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const std::strin
   std::size_t fluid0 = 0, boundary = 0;
   {
     set_threads(opt.advance_threads);
-    RunConfig adv = base;
+    RunConfig adv = paper_measurement(base);
     adv.search.method = opt.advance_method;
     adv.search.cell_size = 0;
     auto solver = make_case_solver<Dim>(adv);

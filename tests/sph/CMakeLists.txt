@@ -3,6 +3,7 @@
 add_executable(sph_tests
   kernel_test.cpp
   solver_test.cpp
+  buffered_reorder_test.cpp
   run_config_test.cpp
   run_test.cpp
 )

@@ -138,6 +138,9 @@ TEST(RunConfig, BadValuesNameKey) {
       {"output.interval=0", "output.interval", "> 0"},
       {"threads=-2", "threads", "[0, 1024]"},
       {"case.name=sloshing", "case.name", "dam-break"},
+      {"sph.reorder_every=-1", "sph.reorder_every", "[0, "},
+      {"sph.reorder_curve=hilbert", "sph.reorder_curve", "cells, z-order"},
+      {"search.buffered_lists=3", "search.buffered_lists", "true or false"},
   };
   for (const auto& k : cases) {
     SCOPED_TRACE(k.set);

@@ -21,6 +21,8 @@ class CellVerletSearch final : public NeighbourSearch<Dim, Real> {
  public:
   explicit CellVerletSearch(const SearchParams<Dim, Real>& params);
   void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
+  bool update_potential_lists(const Positions<Dim, Real>& positions) override;
+  [[nodiscard]] bool has_potential_lists() const noexcept override { return true; }
   void invalidate() override {
     state_.invalidate();
     built_ = false;
@@ -32,6 +34,8 @@ class CellVerletSearch final : public NeighbourSearch<Dim, Real> {
   [[nodiscard]] double cell_side() const noexcept override { return grid_.cell_side(); }
 
  private:
+  // Refreshes the potential lists by the policy; true when any row changed.
+  bool refresh_lists(const Positions<Dim, Real>& positions);
   void fill_row(const Positions<Dim, Real>& positions, std::size_t i, std::vector<Index>& row);
 
   SparseCellGrid<Dim, Real> grid_;

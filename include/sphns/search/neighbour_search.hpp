@@ -4,7 +4,10 @@
 
 #include <concepts>
 #include <memory>
+#include <string>
 #include <string_view>
+
+#include "sphns/core/error.hpp"
 
 #include "sphns/search/neighbour_list.hpp"
 #include "sphns/search/params.hpp"
@@ -44,6 +47,18 @@ class NeighbourSearch {
   /// The potential-neighbour (Verlet) lists within rv, full form, for methods that keep them;
   /// nullptr otherwise. Valid until the next call.
   [[nodiscard]] virtual const NeighbourList* potential_list() const noexcept { return nullptr; }
+  /// Verlet methods (verlet-list, cell-verlet, sorted-verlet): brings the potential lists up to
+  /// date for `positions` exactly as find_neighbours would (same refresh decisions, same
+  /// statistics, counted as a search) but skips the exact filter to rc. potential_list() then
+  /// holds, for every moving particle, the row that find_neighbours would have filtered: its
+  /// entries with squared_distance < radius^2, in their order, are the full list that
+  /// find_neighbours returns. A caller that applies the cut-off in its own pair loop (the
+  /// solver's buffered lists, GROMACS-style) therefore sees the same pairs in the same order and
+  /// saves the filter pass. Returns true when any row changed since the previous call.
+  /// Throws InvalidParameter for methods without potential lists (has_potential_lists()).
+  virtual bool update_potential_lists(const Positions<Dim, Real>& positions);
+  /// Whether update_potential_lists() is available.
+  [[nodiscard]] virtual bool has_potential_lists() const noexcept { return false; }
   /// The cell side the method's grid actually uses (after the exactness adjustment and any
   /// coarsening), or 0 for methods without cells or before the first search.
   [[nodiscard]] virtual double cell_side() const noexcept { return 0; }
@@ -66,6 +81,12 @@ class NeighbourSearch {
   SearchParams<Dim, Real> params_;
   SearchStats stats_;
 };
+
+template <int Dim, std::floating_point Real>
+bool NeighbourSearch<Dim, Real>::update_potential_lists(const Positions<Dim, Real>&) {
+  throw InvalidParameter(std::string(to_string(params_.method)) +
+                         " keeps no potential (Verlet) lists");
+}
 
 /// Constructs the method named by params.method (after params.validate()).
 template <int Dim, std::floating_point Real>

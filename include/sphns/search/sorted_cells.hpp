@@ -88,6 +88,8 @@ class SortedVerletSearch final : public NeighbourSearch<Dim, Real> {
  public:
   explicit SortedVerletSearch(const SearchParams<Dim, Real>& params);
   void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
+  bool update_potential_lists(const Positions<Dim, Real>& positions) override;
+  [[nodiscard]] bool has_potential_lists() const noexcept override { return true; }
   void invalidate() override { state_.invalidate(); }
   [[nodiscard]] const NeighbourList* potential_list() const noexcept override {
     return &state_.potential();
@@ -95,6 +97,8 @@ class SortedVerletSearch final : public NeighbourSearch<Dim, Real> {
   [[nodiscard]] double cell_side() const noexcept override { return cells_.cell_side(); }
 
  private:
+  // Refreshes the potential lists by the policy; true when any row changed.
+  bool refresh_lists(const Positions<Dim, Real>& positions);
   SortedCellsSearch<Dim, Real> cells_;
   detail::VerletState<Dim, Real> state_;
   std::vector<Index> refresh_, row_;

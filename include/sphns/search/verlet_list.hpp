@@ -20,12 +20,16 @@ class VerletListSearch final : public NeighbourSearch<Dim, Real> {
  public:
   explicit VerletListSearch(const SearchParams<Dim, Real>& params);
   void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
+  bool update_potential_lists(const Positions<Dim, Real>& positions) override;
+  [[nodiscard]] bool has_potential_lists() const noexcept override { return true; }
   void invalidate() override { state_.invalidate(); }
   [[nodiscard]] const NeighbourList* potential_list() const noexcept override {
     return &state_.potential();
   }
 
  private:
+  // Refreshes the potential lists by the policy; true when any row changed.
+  bool refresh_lists(const Positions<Dim, Real>& positions);
   detail::VerletState<Dim, Real> state_;
   std::vector<Index> first_, second_, refresh_;
 };

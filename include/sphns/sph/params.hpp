@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <string>
 
+#include "sphns/search/spatial_order.hpp"
 #include "sphns/sph/kernel.hpp"
 
 namespace sphns {
@@ -46,6 +47,23 @@ struct SphParams {
   /// order whatever the search method, its history or a restart: all exact methods then give
   /// bit-identical trajectories and a restored run continues bit for bit.
   bool sort_neighbours = true;
+  /// Reorder the particles along a curve of cells of side 2h every this many steps (0 = never;
+  /// beyond the paper, issue 5): one permutation over every field, so that neighbours sit
+  /// close in memory. The fluid is reordered on the schedule, the fixed boundary once at the
+  /// start. Outputs stay in the input numbering (Solver::particles_in_input_order()). The
+  /// permutation depends only on the positions, so results are still the same for every exact
+  /// search method and thread count. Off by default: on the paper's dam break, whose input is
+  /// a lattice in column order, both curves made the steps slower (docs/performance.md).
+  int reorder_every = 0;
+  /// The curve of the reordering (cells of side 2h).
+  SpatialCurve reorder_curve = SpatialCurve::cell_rows;
+  /// With a search that keeps Verlet lists (verlet-list, cell-verlet, sorted-verlet), let the
+  /// pair loops read the potential lists (within rv) and skip the pairs at >= 2h themselves, as
+  /// GROMACS does with its buffered pair lists, instead of having the search filter them to 2h
+  /// every call: the filter pass is saved and rows are re-sorted only when the lists change.
+  /// The pairs summed and their order are exactly those of the filtered lists, so results are
+  /// bit-identical. Ignored for methods without Verlet lists.
+  bool buffered_lists = true;
   /// Throws InvalidParameter naming the field (prefixed by `prefix`, e.g. "sph.") that is wrong.
   void validate(const std::string& prefix = "sph.") const;
 };

@@ -12,11 +12,13 @@
 ///             gravity, viscosity (alpha), eta2_factor, sound_speed_factor (c0 / sqrt(g H)),
 ///             xsph (epsilon), shepard_every, repulsion_strength (D [m^2/s^2], default 5 g H),
 ///             repulsion_radius (r0 [m], default d0), repulsion_p1, repulsion_p2,
-///             max_lost_fraction, sort_neighbours
+///             max_lost_fraction, sort_neighbours, reorder_every (0: never), reorder_curve
+///             ("cells"|"z-order")
 ///   [search]  method ("brute-force"|"verlet-list"|"cell-list"|"cell-verlet"|"sorted-cells"|
 ///             "sorted-verlet"|"auto-tune": every name parse_method accepts), cell_size
 ///             (0: the reach radius), alpha (rv / rc), refresh ("paper"|"safe"),
-///             cell_update ("incremental"|"rebuild")
+///             cell_update ("incremental"|"rebuild"), buffered_lists (pair loops read the
+///             Verlet lists and cut at 2h themselves)
 ///   [output]  directory, interval, vtk, progress ("auto"|"bar"|"lines"|"off"), checkpoint
 /// H in the defaults is the column height.
 
@@ -50,17 +52,23 @@ struct SphConfig {
   int repulsion_p2 = 4;
   double max_lost_fraction = 0.05;
   bool sort_neighbours = true;
+  int reorder_every = 0;  ///< SphParams::reorder_every: reordering period in steps (0: off).
+  SpatialCurve reorder_curve = SpatialCurve::cell_rows;
 };
 
 /// [search]
 struct SearchConfig {
-  /// The fastest exact method of the library (counting-sort cells, threaded); the paper's four
-  /// are selectable for the study.
-  Method method = Method::sorted_cells;
+  /// Sorted-cells Verlet lists with the safe criterion, read by the pair loops as buffered
+  /// lists (buffered_lists): the fastest exact configuration measured in the solver
+  /// (docs/performance.md); the paper's four methods are selectable for the study.
+  Method method = Method::sorted_verlet;
   double cell_size = 0;  ///< L_c [m]; 0: the reach radius (rc, or rv for cell-verlet).
-  double alpha = 1.3;    ///< rv / rc (the paper's sweep variable; 1.3: V_skin = 0.3 rc).
+  /// rv / rc (the paper's sweep variable). 1.1 (V_skin = 0.1 rc) measured best for the solver's
+  /// default method on the dam break; the paper's optimum for its cell-verlet is 1.3.
+  double alpha = 1.1;
   RefreshPolicy refresh = RefreshPolicy::safe;
   CellUpdate cell_update = CellUpdate::incremental;
+  bool buffered_lists = true;  ///< SphParams::buffered_lists (Verlet methods only).
 };
 
 /// [output]

@@ -40,6 +40,10 @@ struct ParticleSet {
   std::array<std::vector<Real>, Dim> velocity{};
   std::vector<Real> density;
   std::vector<Real> pressure;
+  /// The input number of each particle: the index it had in the set given to the Solver. The
+  /// solver reorders particles for locality (SphParams::reorder_every) and takes lost ones out;
+  /// `id` says who is who. Empty on input means 0, 1, ..., size() - 1.
+  std::vector<std::uint32_t> id;
   std::size_t n_fluid = 0;
 
   [[nodiscard]] std::size_t size() const noexcept { return density.size(); }
@@ -54,7 +58,8 @@ struct ParticleSet {
   }
   /// Bytes held by the fields.
   [[nodiscard]] std::size_t bytes() const noexcept {
-    return (2 * Dim + 2) * density.capacity() * sizeof(Real);
+    return (2 * Dim + 2) * density.capacity() * sizeof(Real) +
+           id.capacity() * sizeof(std::uint32_t);
   }
 };
 
@@ -104,7 +109,8 @@ struct SolverDomain {
 /// Time stepping (Monaghan 1989, the predictor-corrector of SPHysics): with rates F(state),
 ///   predictor: y* = y^n + dt/2 F(y^n); corrector: y^{n+1} = y^n + dt F(y*)
 /// (SPHysics' y^{n+1/2} = y^n + dt/2 F(y*), y^{n+1} = 2 y^{n+1/2} - y^n, written in one step).
-/// The neighbours are searched at both stages, so the search is called twice per step.
+/// The neighbours are searched at both stages, so the search is called twice per step (a
+/// Verlet method with buffered lists usually only checks its refresh criterion there).
 ///
 /// Determinism: every per-particle sum is taken by one thread over its row in list order, and
 /// with `sort_neighbours` the order is ascending index, so the result does not depend on the
@@ -133,7 +139,12 @@ class Solver {
   /// (Monaghan & Kos 1999 with cfl = 0.3). A fixed step above it is likely to blow up.
   [[nodiscard]] double stability_bound() const noexcept;
 
+  /// The particles in the solver's working order (reordered every SphParams::reorder_every
+  /// steps; `id` gives each one's input number). Use it for order-free quantities.
   [[nodiscard]] const ParticleSet<Dim, Real>& particles() const noexcept { return particles_; }
+  /// A copy of the particles sorted by input number (ascending id): what output files show, so
+  /// that particle k of a snapshot is particle k of the input as long as none was lost.
+  [[nodiscard]] ParticleSet<Dim, Real> particles_in_input_order() const;
   [[nodiscard]] double time() const noexcept { return time_; }
   [[nodiscard]] std::uint64_t steps() const noexcept { return steps_; }
   /// Fluid particles taken out because they left the domain, since the start.
@@ -159,9 +170,10 @@ class Solver {
   void restore_state(std::istream& in);
 
   /// Called after every neighbour search (twice per step) with the positions searched and the
-  /// list found (rows sorted when sort_neighbours), e.g. to audit a refresh policy against an
-  /// exact search (sphns study). Its time is excluded from both timers. An empty function
-  /// removes it.
+  /// list the pair loops use (rows sorted when sort_neighbours), e.g. to audit a refresh policy
+  /// against an exact search (sphns study). With SphParams::buffered_lists and a Verlet method
+  /// that list is the potential list, a superset; set buffered_lists = false to audit. Its time
+  /// is excluded from both timers. An empty function removes it.
   using SearchObserver = std::function<void(const Positions<Dim, Real>&, const NeighbourList&)>;
   void set_search_observer(SearchObserver observer) { observer_ = std::move(observer); }
 
@@ -178,6 +190,8 @@ class Solver {
   void update_pressure(const std::vector<Real>& rho, std::vector<Real>& prs,
                        std::vector<Real>& sound, std::vector<Real>& p_rho2) const;
   void remove_lost_and_check();
+  void reorder_particles(std::size_t first, std::size_t last);
+  bool buffered() const noexcept;
   void resize_work();
 
   ParticleSet<Dim, Real> particles_;
@@ -209,6 +223,9 @@ class Solver {
   SolverTimers timers_;
   SearchObserver observer_;
   double observer_seconds_ = 0;  // observer time within the current step
+  std::vector<Index> order_;     // scratch of reorder_particles
+  std::vector<Real> reorder_scratch_;
+  std::vector<std::uint32_t> id_scratch_;
 };
 
 }  // namespace sphns

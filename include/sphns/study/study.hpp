@@ -78,6 +78,11 @@ struct StudyOptions {
 /// The run overrides --quick puts before the user's (case.spacing=0.2).
 [[nodiscard]] std::vector<std::string> quick_run_overrides();
 
+/// `c` as the paper measures a search: exact lists from every call (search.buffered_lists =
+/// false, so the audit sees what the search returns and tau_s includes the exact filter) and no
+/// particle reordering (sph.reorder_every = 0).
+[[nodiscard]] RunConfig paper_measurement(RunConfig c);
+
 /// One configuration of the grid.
 struct StudyConfiguration {
   Method method = Method::brute_force;
@@ -89,7 +94,8 @@ struct StudyConfiguration {
   bool paper = true;  ///< One of the paper's methods (false: the sorted-cells comparison row).
   /// "cell-verlet Lc=0.25 alpha=1.3 safe".
   [[nodiscard]] std::string label() const;
-  /// The run configuration with this search ([search] method, cell_size, alpha, refresh).
+  /// The run configuration with this search ([search] method, cell_size, alpha, refresh),
+  /// measured as the paper does (paper_measurement).
   [[nodiscard]] RunConfig apply(const RunConfig& base) const;
 };
 

@@ -1,0 +1,199 @@
+// Interleaved solver benchmark: how much of a time step each search configuration costs in the
+// running solver (tau_s / tau_tot, ms per step), measured side by side.
+//
+//   sphns_solver_bench [--start T] [--steps N] [--rounds R] [--threads K] [--cache FILE]
+//                      LABEL "key=value key=value ..." [LABEL "..." ...]
+//
+// Every configuration is the paper's dam break (sphns run's defaults) with its overrides
+// (the keys of `sphns run --set`). The flow is first advanced once to t = T with sorted-cells
+// (exact, no reordering), and every configuration starts from that exact state (a checkpoint),
+// so they all time the same physical steps. With --cache FILE that checkpoint is read from FILE
+// when FILE holds the state at T (written there otherwise): t = 1 s takes 10,000 steps. Then R
+// rounds: in each round every configuration, in a fresh random order, advances N steps from where
+// it stopped. A noisy neighbour on the shared machine thus spreads over every configuration instead
+// of one. Reported per configuration: the median over rounds of ms/step, of tau_s ms/step and of
+// tau_s / tau_tot, and the neighbour rebuilds. The trajectories are compared at the end: every
+// exact configuration must give the same positions (in the input numbering) to 1e-9 m.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "sphns/sph/run.hpp"
+#include "sphns/sph/run_config.hpp"
+#include "sphns/sph/solver.hpp"
+
+namespace {
+
+using Solver2 = sphns::Solver<2, double>;
+
+struct Entry {
+  std::string label;
+  std::vector<std::string> overrides;
+  std::unique_ptr<Solver2> solver;
+  std::vector<double> ms_per_step, search_ms_per_step, share;
+};
+
+std::vector<std::string> split_words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;)
+    words.push_back(w);
+  return words;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "sphns_solver_bench: " << why
+            << "\nusage: sphns_solver_bench [--start T] [--steps N] [--rounds R] [--threads K] "
+               "LABEL \"key=value ...\" [LABEL \"...\" ...]\n";
+  std::exit(2);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  double start = 0;
+  int steps = 100, rounds = 5, threads = 1;
+  std::string cache;
+  std::vector<Entry> entries;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    auto next = [&]() -> std::string {
+      if (a + 1 >= argc)
+        usage(arg + " needs a value");
+      return argv[++a];
+    };
+    if (arg == "--start") {
+      start = std::stod(next());
+    } else if (arg == "--steps") {
+      steps = std::stoi(next());
+    } else if (arg == "--rounds") {
+      rounds = std::stoi(next());
+    } else if (arg == "--cache") {
+      cache = next();
+    } else if (arg == "--threads") {
+      threads = std::stoi(next());
+    } else {
+      Entry e;
+      e.label = arg;
+      e.overrides = split_words(next());
+      entries.push_back(std::move(e));
+    }
+  }
+  if (entries.empty())
+    usage("no configuration given");
+  if (steps < 1 || rounds < 1 || threads < 1 || !(start >= 0))
+    usage("--steps, --rounds, --threads must be >= 1 and --start >= 0");
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+
+  // The common starting state.
+  std::string checkpoint;
+  const std::vector<std::string> advance = {"search.method=sorted-cells", "sph.reorder_every=0"};
+  const auto base = sphns::load_run_config(std::nullopt, advance);
+  auto solver = sphns::make_case_solver<2>(base);
+  bool cached = false;
+  if (!cache.empty() && std::filesystem::exists(cache)) {
+    std::ifstream in(cache, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    std::istringstream state(bytes.str(), std::ios::binary);
+    solver->restore_state(state);
+    cached = std::abs(solver->time() - start) < 0.5 * base.time.step;
+    if (cached)
+      checkpoint = bytes.str();
+    else
+      solver = sphns::make_case_solver<2>(base);
+  }
+  if (!cached) {
+    while (solver->time() + 0.5 * base.time.step < start)
+      solver->step();
+    std::ostringstream out(std::ios::binary);
+    solver->save_state(out);
+    checkpoint = out.str();
+    if (!cache.empty()) {
+      std::ofstream file(cache, std::ios::binary);
+      file << checkpoint;
+    }
+  }
+  std::cout << "start state: t = " << solver->time() << " s after " << solver->steps() << " steps, "
+            << solver->particles().n_fluid << " fluid particles"
+            << (cached ? " (from " + cache + ")" : "") << "\n";
+  for (auto& e : entries) {
+    auto cfg = sphns::load_run_config(std::nullopt, e.overrides);
+    e.solver = sphns::make_case_solver<2>(cfg);
+    std::istringstream in(checkpoint, std::ios::binary);
+    e.solver->restore_state(in);
+    e.solver->step();  // first step: grids laid, buffers sized (not timed)
+  }
+  std::mt19937 rng(20081213);
+  std::vector<std::size_t> order(entries.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  for (int r = 0; r < rounds; ++r) {
+    std::shuffle(order.begin(), order.end(), rng);
+    for (const std::size_t i : order) {
+      Entry& e = entries[i];
+      const auto before = e.solver->timers();
+      for (int s = 0; s < steps; ++s)
+        e.solver->step();
+      const auto after = e.solver->timers();
+      const double total = after.total - before.total;
+      const double search = after.search - before.search;
+      e.ms_per_step.push_back(1e3 * total / steps);
+      e.search_ms_per_step.push_back(1e3 * search / steps);
+      e.share.push_back(total > 0 ? search / total : 0);
+    }
+  }
+  const double reference = median(entries.front().ms_per_step);
+  std::printf("%d threads, %d rounds x %d steps from t = %g s; medians over rounds\n", threads,
+              rounds, steps, start);
+  std::printf("%-18s %10s %10s %8s %9s %10s %10s %s\n", "label", "ms/step", "tau_s ms", "tau_s %",
+              "vs first", "rebuilds", "pairs", "overrides");
+  for (const auto& e : entries) {
+    const auto& st = e.solver->search().stats();
+    std::string sets;
+    for (const auto& o : e.overrides)
+      sets += o + " ";
+    std::printf("%-18s %10.3f %10.3f %8.1f %9.3f %10llu %10zu %s\n", e.label.c_str(),
+                median(e.ms_per_step), median(e.search_ms_per_step), 100 * median(e.share),
+                reference / median(e.ms_per_step),
+                static_cast<unsigned long long>(st.full_rebuilds), e.solver->last_pair_count(),
+                sets.c_str());
+  }
+  // Same physics whatever the configuration: positions in the input numbering.
+  const auto first = entries.front().solver->particles_in_input_order();
+  for (const auto& e : entries) {
+    const auto p = e.solver->particles_in_input_order();
+    double diff = 0;
+    for (int k = 0; k < 2; ++k) {
+      for (std::size_t i = 0; i < std::min(p.size(), first.size()); ++i)
+        diff = std::max(diff, std::abs(p.position[k][i] - first.position[k][i]));
+    }
+    std::printf("%-18s max |x - x_first| = %.3g m\n", e.label.c_str(), diff);
+  }
+  return 0;
+} catch (const std::exception& e) {
+  std::cerr << "sphns_solver_bench: " << e.what() << "\n";
+  return 2;
+}
