@@ -1,6 +1,10 @@
 // The run driver: the outputs a run leaves in its directory, also when it blows up.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -66,7 +70,7 @@ TEST(Run, WritesSeriesSnapshotsCollectionAndSummary) {
     EXPECT_NE(read(dir / "particles.pvd").find(name.str()), std::string::npos);
   }
   const std::string vtp = read(dir / "particles_00004.vtp");
-  for (const char* field : {"\"velocity\"", "\"density\"", "\"pressure\"", "\"kind\""}) {
+  for (const char* field : {"\"velocity\"", "\"density\"", "\"pressure\"", "\"kind\"", "\"id\""}) {
     EXPECT_NE(vtp.find(field), std::string::npos) << field;
   }
   const std::string summary = read(dir / "summary.json");
@@ -79,6 +83,51 @@ TEST(Run, WritesSeriesSnapshotsCollectionAndSummary) {
   EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
   EXPECT_TRUE(fs::exists(dir / "config.toml"));
   EXPECT_NE(log.str().find("steps/s"), std::string::npos) << log.str();
+}
+
+// The raw bytes of a named DataArray of a .vtp written by write_vtp (appended raw data: each
+// block is a uint64 byte count followed by the bytes).
+template <class T>
+std::vector<T> vtp_array(const std::string& vtp, const std::string& name) {
+  const std::size_t tag = name.empty() ? vtp.find("<Points>") : vtp.find("Name=\"" + name + "\"");
+  EXPECT_NE(tag, std::string::npos) << name;
+  const std::size_t at = vtp.find("offset=\"", tag) + 8;
+  const std::size_t offset = std::stoull(vtp.substr(at, vtp.find('"', at) - at));
+  const std::size_t base = vtp.find("<AppendedData encoding=\"raw\">\n_") + 31;
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, vtp.data() + base + offset, sizeof bytes);
+  std::vector<T> out(bytes / sizeof(T));
+  std::memcpy(out.data(), vtp.data() + base + offset + sizeof bytes, bytes);
+  return out;
+}
+
+TEST(Run, ReorderedRunsWriteSnapshotsInTheInputNumbering) {
+  auto plain = tiny("sphns_run_test_plain");
+  auto reordered = tiny("sphns_run_test_reordered");
+  reordered.sph.reorder_every = 3;
+  for (const auto* c : {&plain, &reordered}) {
+    fs::remove_all(c->output.directory);
+    std::ostringstream log;
+    ASSERT_TRUE(sphns::run_simulation(*c, log, false).completed);
+  }
+  const std::string a = read(fs::path(plain.output.directory) / "particles_00004.vtp");
+  const std::string b = read(fs::path(reordered.output.directory) / "particles_00004.vtp");
+  const auto ids = vtp_array<std::uint32_t>(b, "id");
+  ASSERT_FALSE(ids.empty());
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    ASSERT_EQ(ids[i], i) << "snapshot row " << i;
+  // Particle k is the same particle in both runs: same position to rounding (float output).
+  const auto pa = vtp_array<float>(a, "");
+  const auto pb = vtp_array<float>(b, "");
+  ASSERT_EQ(pa.size(), 3 * ids.size());
+  ASSERT_EQ(pa.size(), pb.size());
+  float worst = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    worst = std::max(worst, std::abs(pa[i] - pb[i]));
+  EXPECT_LT(worst, 1e-5f);
+  EXPECT_NE(
+      read(fs::path(reordered.output.directory) / "summary.json").find("\"reorder_every\": 3"),
+      std::string::npos);
 }
 
 TEST(Run, ABlowUpKeepsItsOutputsAndSaysWhy) {
