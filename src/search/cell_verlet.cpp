@@ -9,7 +9,7 @@ namespace sphns {
 
 template <int Dim, std::floating_point Real>
 CellVerletSearch<Dim, Real>::CellVerletSearch(const SearchParams<Dim, Real>& params)
-    : NeighbourSearch<Dim, Real>(params) {}
+    : detail::VerletMethod<Dim, Real>(params) {}
 
 template <int Dim, std::floating_point Real>
 void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions, std::size_t i,
@@ -38,24 +38,6 @@ void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions
     }
   }
   this->stats_.axis_tests += tests;
-}
-
-template <int Dim, std::floating_point Real>
-void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
-                                                  NeighbourList& out) {
-  check_positions(positions);
-  refresh_lists(positions);
-  this->stats_.distance_evaluations +=
-      state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
-  ++this->stats_.searches;
-}
-
-template <int Dim, std::floating_point Real>
-bool CellVerletSearch<Dim, Real>::update_potential_lists(const Positions<Dim, Real>& positions) {
-  check_positions(positions);
-  const bool changed = refresh_lists(positions);
-  ++this->stats_.searches;
-  return changed;
 }
 
 template <int Dim, std::floating_point Real>

@@ -380,7 +380,7 @@ void SortedCellsSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& p
 
 template <int Dim, std::floating_point Real>
 SortedVerletSearch<Dim, Real>::SortedVerletSearch(const SearchParams<Dim, Real>& params)
-    : NeighbourSearch<Dim, Real>(params), cells_([&] {
+    : detail::VerletMethod<Dim, Real>(params), cells_([&] {
         if (params.verlet.refresh != RefreshPolicy::safe) {
           throw InvalidParameter("sorted-verlet supports only refresh = safe");
         }
@@ -389,24 +389,6 @@ SortedVerletSearch<Dim, Real>::SortedVerletSearch(const SearchParams<Dim, Real>&
         p.list_kind = ListKind::full;
         return p;
       }()) {}
-
-template <int Dim, std::floating_point Real>
-void SortedVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
-                                                    NeighbourList& out) {
-  check_positions(positions);
-  refresh_lists(positions);
-  this->stats_.distance_evaluations +=
-      state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
-  ++this->stats_.searches;
-}
-
-template <int Dim, std::floating_point Real>
-bool SortedVerletSearch<Dim, Real>::update_potential_lists(const Positions<Dim, Real>& positions) {
-  check_positions(positions);
-  const bool changed = refresh_lists(positions);
-  ++this->stats_.searches;
-  return changed;
-}
 
 template <int Dim, std::floating_point Real>
 bool SortedVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& positions) {

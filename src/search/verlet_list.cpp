@@ -145,25 +145,7 @@ std::size_t VerletState<Dim, Real>::bytes() const noexcept {
 
 template <int Dim, std::floating_point Real>
 VerletListSearch<Dim, Real>::VerletListSearch(const SearchParams<Dim, Real>& params)
-    : NeighbourSearch<Dim, Real>(params) {}
-
-template <int Dim, std::floating_point Real>
-void VerletListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
-                                                  NeighbourList& out) {
-  check_positions(positions);
-  refresh_lists(positions);
-  this->stats_.distance_evaluations +=
-      state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
-  ++this->stats_.searches;
-}
-
-template <int Dim, std::floating_point Real>
-bool VerletListSearch<Dim, Real>::update_potential_lists(const Positions<Dim, Real>& positions) {
-  check_positions(positions);
-  const bool changed = refresh_lists(positions);
-  ++this->stats_.searches;
-  return changed;
-}
+    : detail::VerletMethod<Dim, Real>(params) {}
 
 template <int Dim, std::floating_point Real>
 bool VerletListSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& positions) {

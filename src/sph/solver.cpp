@@ -9,6 +9,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "../search/instantiate.hpp"
 #include "sphns/search/spatial_order.hpp"
@@ -139,24 +140,13 @@ void Solver<Dim, Real>::reorder_particles(std::size_t first, std::size_t last) {
   spatial_order(particles_.positions(), first, last, static_cast<Real>(2.0 * sph_.smoothing_length),
                 sph_.reorder_curve, order_);
   const std::size_t n = last - first;
-  auto permute = [&](std::vector<Real>& field) {
-    reorder_scratch_.resize(n);
+  particles_.for_each_field([&](auto& field) {
+    using Value = typename std::decay_t<decltype(field)>::value_type;
+    std::vector<Value> moved(n);  // every reorder_every steps only
     for (std::size_t s = 0; s < n; ++s)
-      reorder_scratch_[s] = field[order_[s]];
-    std::copy(reorder_scratch_.begin(), reorder_scratch_.end(),
-              field.begin() + static_cast<std::ptrdiff_t>(first));
-  };
-  for (int k = 0; k < Dim; ++k) {
-    permute(particles_.position[k]);
-    permute(particles_.velocity[k]);
-  }
-  permute(particles_.density);
-  permute(particles_.pressure);
-  id_scratch_.resize(n);
-  for (std::size_t s = 0; s < n; ++s)
-    id_scratch_[s] = particles_.id[order_[s]];
-  std::copy(id_scratch_.begin(), id_scratch_.end(),
-            particles_.id.begin() + static_cast<std::ptrdiff_t>(first));
+      moved[s] = field[order_[s]];
+    std::copy(moved.begin(), moved.end(), field.begin() + static_cast<std::ptrdiff_t>(first));
+  });
   search_->invalidate();
 }
 
@@ -172,20 +162,12 @@ ParticleSet<Dim, Real> Solver<Dim, Real>::particles_in_input_order() const {
   const auto fluid_end = by_id.begin() + static_cast<std::ptrdiff_t>(particles_.n_fluid);
   std::sort(by_id.begin(), fluid_end, by_input);
   std::sort(fluid_end, by_id.end(), by_input);
-  ParticleSet<Dim, Real> out;
-  auto gather = [&](const auto& from, auto& to) {
-    to.resize(n);
+  ParticleSet<Dim, Real> out = particles_;
+  out.for_each_field([&](auto& field) {
+    const auto working = field;
     for (std::size_t s = 0; s < n; ++s)
-      to[s] = from[by_id[s]];
-  };
-  for (int k = 0; k < Dim; ++k) {
-    gather(particles_.position[k], out.position[k]);
-    gather(particles_.velocity[k], out.velocity[k]);
-  }
-  gather(particles_.density, out.density);
-  gather(particles_.pressure, out.pressure);
-  gather(particles_.id, out.id);
-  out.n_fluid = particles_.n_fluid;
+      field[s] = working[by_id[s]];
+  });
   return out;
 }
 
@@ -587,37 +569,20 @@ void Solver<Dim, Real>::remove_lost_and_check() {
     }
     if (!inside)
       continue;
-    if (kept != i) {
-      for (int k = 0; k < Dim; ++k) {
-        part.position[k][kept] = part.position[k][i];
-        part.velocity[k][kept] = part.velocity[k][i];
-      }
-      part.density[kept] = part.density[i];
-      part.pressure[kept] = part.pressure[i];
-      part.id[kept] = part.id[i];
-    }
+    if (kept != i)
+      part.for_each_field([&](auto& field) { field[kept] = field[i]; });
     ++kept;
   }
   if (kept == nf)
     return;
   // Shift the boundary block down behind the kept fluid particles.
-  const std::size_t n = part.size();
   const std::size_t removed = nf - kept;
-  auto erase = [&](std::vector<Real>& v) {
-    v.erase(v.begin() + static_cast<std::ptrdiff_t>(kept),
-            v.begin() + static_cast<std::ptrdiff_t>(nf));
-  };
-  for (int k = 0; k < Dim; ++k) {
-    erase(part.position[k]);
-    erase(part.velocity[k]);
-  }
-  erase(part.density);
-  erase(part.pressure);
-  part.id.erase(part.id.begin() + static_cast<std::ptrdiff_t>(kept),
-                part.id.begin() + static_cast<std::ptrdiff_t>(nf));
+  part.for_each_field([&](auto& field) {
+    field.erase(field.begin() + static_cast<std::ptrdiff_t>(kept),
+                field.begin() + static_cast<std::ptrdiff_t>(nf));
+  });
   part.n_fluid = kept;
   lost_ += removed;
-  (void)n;
   const auto t0 = Clock::now();
   search_->invalidate();
   timers_.search += seconds_since(t0);

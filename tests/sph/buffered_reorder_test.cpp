@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "solver_cases.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
@@ -20,26 +21,9 @@ namespace {
 using sphns::Method;
 using sphns::RefreshPolicy;
 using sphns::RunConfig;
-using Solver2 = sphns::Solver<2, double>;
-
-// The small dam break of solver_test.cpp: 450 fluid particles, a column collapsing.
-RunConfig small_dam_break() {
-  RunConfig c;
-  c.geometry.column_width = 0.6;
-  c.geometry.column_height = 1.2;
-  c.geometry.channel_length = 2.4;
-  c.geometry.wall_height = 1.5;
-  c.geometry.spacing = 0.04;
-  c.time.step = 1e-4;
-  c.output.interval = 0.01;
-  c.validate();
-  return c;
-}
-
-void run_steps(Solver2& s, int n) {
-  for (int i = 0; i < n; ++i)
-    s.step();
-}
+using sphns::test::run_steps;
+using sphns::test::small_dam_break;
+using Solver2 = sphns::test::Solver2;
 
 // The largest coordinate difference of two solvers' particles, matched by input number.
 double max_difference_by_id(const Solver2& a, const Solver2& b) {

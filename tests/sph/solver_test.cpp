@@ -11,6 +11,7 @@
 #include <omp.h>
 #endif
 
+#include "solver_cases.hpp"
 #include "sphns/sph/diagnostics.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/sph/run_config.hpp"
@@ -21,21 +22,9 @@ namespace {
 using sphns::Method;
 using sphns::RefreshPolicy;
 using sphns::RunConfig;
-using Solver2 = sphns::Solver<2, double>;
-
-// A small dam break: column w x 2w in a channel of 4w (d0 = w / 15: 450 fluid particles).
-RunConfig small_dam_break() {
-  RunConfig c;
-  c.geometry.column_width = 0.6;
-  c.geometry.column_height = 1.2;
-  c.geometry.channel_length = 2.4;
-  c.geometry.wall_height = 1.5;
-  c.geometry.spacing = 0.04;
-  c.time.step = 1e-4;
-  c.output.interval = 0.01;
-  c.validate();
-  return c;
-}
+using sphns::test::run_steps;
+using sphns::test::small_dam_break;
+using Solver2 = sphns::test::Solver2;
 
 // A still tank: the column fills the channel (one spacing left to the far wall).
 RunConfig still_tank() {
@@ -50,11 +39,6 @@ RunConfig still_tank() {
   c.output.interval = 0.1;
   c.validate();
   return c;
-}
-
-void run_steps(Solver2& s, int n) {
-  for (int i = 0; i < n; ++i)
-    s.step();
 }
 
 TEST(StillTank, StaysStillWithHydrostaticPressure) {

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "sphns/search/detail/verlet_state.hpp"
+#include "sphns/search/detail/verlet_method.hpp"
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/search/sparse_cell_grid.hpp"
 
@@ -17,31 +17,24 @@ namespace sphns {
 /// surrounding particles. Cell side 0 means rv (the paper requires L >= rv so that one ring of
 /// adjoining cells suffices); smaller sides widen the stencil to ceil(rv / L).
 template <int Dim, std::floating_point Real>
-class CellVerletSearch final : public NeighbourSearch<Dim, Real> {
+class CellVerletSearch final : public detail::VerletMethod<Dim, Real> {
  public:
   explicit CellVerletSearch(const SearchParams<Dim, Real>& params);
-  void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
-  bool update_potential_lists(const Positions<Dim, Real>& positions) override;
-  [[nodiscard]] bool has_potential_lists() const noexcept override { return true; }
   void invalidate() override {
     state_.invalidate();
     built_ = false;
-  }
-  [[nodiscard]] const NeighbourList* potential_list() const noexcept override {
-    return &state_.potential();
   }
   [[nodiscard]] const SparseCellGrid<Dim, Real>& grid() const noexcept { return grid_; }
   [[nodiscard]] double cell_side() const noexcept override { return grid_.cell_side(); }
 
  private:
-  // Refreshes the potential lists by the policy; true when any row changed.
-  bool refresh_lists(const Positions<Dim, Real>& positions);
+  using detail::VerletMethod<Dim, Real>::state_;
+  bool refresh_lists(const Positions<Dim, Real>& positions) override;
   void fill_row(const Positions<Dim, Real>& positions, std::size_t i, std::vector<Index>& row);
 
   SparseCellGrid<Dim, Real> grid_;
   bool built_ = false;
   std::size_t built_size_ = 0;
-  detail::VerletState<Dim, Real> state_;
   std::vector<Index> refresh_;
   std::vector<Index> row_;
   Real list_radius_ = 0;  // rv plus the rounding margin, see VerletState::list_radius

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "sphns/search/detail/grid_geometry.hpp"
-#include "sphns/search/detail/verlet_state.hpp"
+#include "sphns/search/detail/verlet_method.hpp"
 #include "sphns/search/neighbour_search.hpp"
 
 namespace sphns {
@@ -84,23 +84,16 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
 /// Verlet lists within rv built by SortedCellsSearch, reused by the refresh policy (safe by
 /// default) and filtered to rc each search: for steps where reuse beats rebuilding.
 template <int Dim, std::floating_point Real>
-class SortedVerletSearch final : public NeighbourSearch<Dim, Real> {
+class SortedVerletSearch final : public detail::VerletMethod<Dim, Real> {
  public:
   explicit SortedVerletSearch(const SearchParams<Dim, Real>& params);
-  void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
-  bool update_potential_lists(const Positions<Dim, Real>& positions) override;
-  [[nodiscard]] bool has_potential_lists() const noexcept override { return true; }
   void invalidate() override { state_.invalidate(); }
-  [[nodiscard]] const NeighbourList* potential_list() const noexcept override {
-    return &state_.potential();
-  }
   [[nodiscard]] double cell_side() const noexcept override { return cells_.cell_side(); }
 
  private:
-  // Refreshes the potential lists by the policy; true when any row changed.
-  bool refresh_lists(const Positions<Dim, Real>& positions);
+  using detail::VerletMethod<Dim, Real>::state_;
+  bool refresh_lists(const Positions<Dim, Real>& positions) override;
   SortedCellsSearch<Dim, Real> cells_;
-  detail::VerletState<Dim, Real> state_;
   std::vector<Index> refresh_, row_;
 };
 

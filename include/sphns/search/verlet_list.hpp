@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "sphns/search/detail/verlet_state.hpp"
+#include "sphns/search/detail/verlet_method.hpp"
 #include "sphns/search/neighbour_search.hpp"
 
 namespace sphns {
@@ -16,21 +16,14 @@ namespace sphns {
 /// has travelled a * skin; with RefreshPolicy::safe all lists are rebuilt when twice the largest
 /// displacement reaches the skin.
 template <int Dim, std::floating_point Real>
-class VerletListSearch final : public NeighbourSearch<Dim, Real> {
+class VerletListSearch final : public detail::VerletMethod<Dim, Real> {
  public:
   explicit VerletListSearch(const SearchParams<Dim, Real>& params);
-  void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) override;
-  bool update_potential_lists(const Positions<Dim, Real>& positions) override;
-  [[nodiscard]] bool has_potential_lists() const noexcept override { return true; }
   void invalidate() override { state_.invalidate(); }
-  [[nodiscard]] const NeighbourList* potential_list() const noexcept override {
-    return &state_.potential();
-  }
 
  private:
-  // Refreshes the potential lists by the policy; true when any row changed.
-  bool refresh_lists(const Positions<Dim, Real>& positions);
-  detail::VerletState<Dim, Real> state_;
+  using detail::VerletMethod<Dim, Real>::state_;
+  bool refresh_lists(const Positions<Dim, Real>& positions) override;
   std::vector<Index> first_, second_, refresh_;
 };
 

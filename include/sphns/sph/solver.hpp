@@ -47,6 +47,19 @@ struct ParticleSet {
   std::size_t n_fluid = 0;
 
   [[nodiscard]] std::size_t size() const noexcept { return density.size(); }
+  /// Calls f(field) for every per-particle vector (positions, velocities, density, pressure,
+  /// id): whatever reorders, compacts or copies particles goes through here, so that no field
+  /// can be left behind. f must accept std::vector<Real>& and std::vector<std::uint32_t>&.
+  template <class F>
+  void for_each_field(F&& f) {
+    for (int k = 0; k < Dim; ++k) {
+      f(position[k]);
+      f(velocity[k]);
+    }
+    f(density);
+    f(pressure);
+    f(id);
+  }
   [[nodiscard]] std::size_t n_boundary() const noexcept { return size() - n_fluid; }
   /// The positions lent to a neighbour search (moving block = fluid).
   [[nodiscard]] Positions<Dim, Real> positions() const noexcept {
