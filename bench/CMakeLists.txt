@@ -8,7 +8,7 @@ endif()
 
 option(SPHNS_BENCH_NANOFLANN "Measure nanoflann beside the sphns methods when it is found" ON)
 
-add_executable(sphns_search_bench search_bench.cpp)
+add_executable(sphns_search_bench search_bench.cpp dam_break_state.cpp)
 target_link_libraries(sphns_search_bench PRIVATE sphns::sphns sphns_warnings benchmark::benchmark)
 
 if(SPHNS_BENCH_NANOFLANN)
