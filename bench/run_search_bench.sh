@@ -7,7 +7,16 @@
 #               cmake --preset bench && cmake --build build/bench -j2
 #   OUT_PREFIX  where to write OUT_PREFIX.json (raw results), .md (table), .txt (console and
 #               machine); default build/bench/search_bench
-# Example: bench/run_search_bench.sh build/bench /tmp/sb --benchmark_filter='W2/double'
+# Examples (a subset: --benchmark_filter is a regular expression searched in the names
+# <workload>/<precision>/<method>/<variant>/<phase>; a leading '-' excludes):
+#   bench/run_search_bench.sh build/bench /tmp/sb --benchmark_filter='^W2/double/'
+#   bench/run_search_bench.sh build/bench /tmp/sb --benchmark_filter='^W3L/.*(sorted-cells|nanoflann)'
+#   bench/run_search_bench.sh build/bench /tmp/sb --benchmark_filter='-^W3L/'   # all but 1M
+#
+# Workload W2t1 (the dam break after 1 s) is read from the cache file $SPHNS_BENCH_W2T1_STATE
+# (default BUILD_DIR/bench/dam_break_2d_t1.csv); when it is missing, the program simulates it
+# first (10,000 solver steps: 3-6 minutes on the 2-core machine) and writes it there.
+# OMP_WAIT_POLICY and the other OpenMP variables are taken from the environment and recorded.
 #
 # Five repetitions, aggregates only, and the repetitions of all benchmarks randomly interleaved,
 # so that a noisy neighbour on a shared machine spreads over every method instead of hitting
@@ -30,6 +39,10 @@ mkdir -p "$(dirname "$out")"
   echo "date: $(date -u '+%Y-%m-%d %H:%M:%S UTC')"
   echo "commit: $(git -C "$here/.." rev-parse --short HEAD 2>/dev/null || echo unknown)"
   echo "uptime: $(uptime)"
+  for v in OMP_WAIT_POLICY OMP_NUM_THREADS OMP_PROC_BIND GOMP_SPINCOUNT SPHNS_BENCH_W2T1_STATE; do
+    echo "$v=${!v-(unset)}"
+  done
+  free -m | head -n 2
   lscpu | head -n 15
   echo "command: $bin --benchmark_repetitions=5 --benchmark_report_aggregates_only=true" \
     "--benchmark_enable_random_interleaving=true --benchmark_out=$out.json" \
