@@ -15,7 +15,7 @@
 #
 # Workload W2t1 (the dam break after 1 s) is read from the cache file $SPHNS_BENCH_W2T1_STATE
 # (default BUILD_DIR/bench/dam_break_2d_t1.csv); when it is missing, the program simulates it
-# first (10,000 solver steps: 3-6 minutes on the 2-core machine) and writes it there.
+# first (10,000 solver steps: about 6 minutes on the 2-core machine) and writes it there.
 # OMP_WAIT_POLICY and the other OpenMP variables are taken from the environment and recorded.
 #
 # Five repetitions, aggregates only, and the repetitions of all benchmarks randomly interleaved,
