@@ -417,105 +417,127 @@ void configure(benchmark::internal::Benchmark* b, const Plan& plan, Cost cost) {
     b->Iterations(n);
 }
 
-/// Registers the configurations of one workload that its plan allows; returns their names.
+/// Registers the benchmarks of one workload that its plan allows and collects their names.
 template <int Dim, std::floating_point Real>
-std::vector<std::string> register_workload(Workload<Dim, Real>& w) {
-  using sphns::Method;
-  const std::string prefix = w.name + "/" + w.precision + "/";
-  const Real rc = w.radius;
-  const Real skin = Real(0.3) * rc;  // the paper's optimum V_skin = 0.3 rc
-  const Plan& plan = w.plan;
+struct Registrar {
+  using Params = sphns::SearchParams<Dim, Real>;
+  using Method = sphns::Method;
+
+  Workload<Dim, Real>& w;
   std::vector<std::string> names;
 
-  auto add = [&](const std::string& method, const std::string& variant, Phase phase,
-                 sphns::SearchParams<Dim, Real> params, Cost cost) {
-    params.radius = rc;
-    const std::string config = prefix + method + "/" + variant;
-    const std::string id = config + (phase == Phase::build ? "/build" : "/step");
-    auto* b = benchmark::RegisterBenchmark(id.c_str(),
-                                           [&w, params, phase, id, config](benchmark::State& s) {
-                                             run_sphns<Dim, Real>(s, w, params, phase, id, config);
-                                           });
-    configure(b, plan, cost);
-    names.push_back(id);
-  };
-  auto params = [](Method m, int threads = 1) {
-    sphns::SearchParams<Dim, Real> p;
+  /// The paper's optimum V_skin = 0.3 rc.
+  [[nodiscard]] Real skin() const { return Real(0.3) * w.radius; }
+
+  /// Parameters of `m` with `threads` (read by sorted-cells, sorted-verlet and auto-tune only).
+  [[nodiscard]] static Params params(Method m, int threads = 1) {
+    Params p;
     p.method = m;
-    p.threads = threads;  // read by sorted-cells, sorted-verlet and auto-tune only
+    p.threads = threads;
     return p;
-  };
-
-  // The paper's four methods, single-threaded (the library does not thread them).
-  if (plan.brute_force)
-    add("brute-force", "-", Phase::build, params(Method::brute_force), Cost::slow);
-
-  auto verlet = params(Method::verlet_list);
-  verlet.verlet.skin = skin;
-  if (plan.verlet_list) {
-    add("verlet-list", "skin=0.3rc", Phase::build, verlet, Cost::slow);
-    add("verlet-list", "skin=0.3rc", Phase::step, verlet, Cost::fast);
   }
 
-  auto cells = params(Method::cell_list);
-  add("cell-list", "L=rc", Phase::build, cells, Cost::medium);
-  add("cell-list", "L=rc", Phase::step, cells, Cost::medium);
-  auto half_cells = cells;
-  half_cells.grid.cell_size = rc / 2;
-  add("cell-list", "L=0.5rc", Phase::build, half_cells, Cost::medium);
-  add("cell-list", "L=0.5rc", Phase::step, half_cells, Cost::medium);
-  auto rebin = cells;
-  rebin.grid.update = sphns::CellUpdate::rebuild;
-  if (plan.rebin)
-    add("cell-list", "L=rc,rebin", Phase::step, rebin, Cost::medium);
-
-  auto cell_verlet = params(Method::cell_verlet);
-  cell_verlet.verlet.skin = skin;
-  add("cell-verlet", "skin=0.3rc,L=rv", Phase::build, cell_verlet, Cost::slow);
-  add("cell-verlet", "skin=0.3rc,L=rv", Phase::step, cell_verlet, Cost::medium);
-
-  // Beyond the paper: the counting-sort dense grid with t = 1 and t = 2 OpenMP threads (both
-  // cores of the development machine), at its default side rc and at rc/2, and its plain
-  // branch-free kernel ("nosimd") beside the AVX-512 one. It rebuilds its cells on every
-  // search, so a step costs what a build does: only "build" is measured.
-  auto sorted = params(Method::sorted_cells);
-  sorted.grid.cell_size = rc;  // the library's default (cell_size = 0 means rc), made explicit
-  add("sorted-cells", "L=rc,t=1", Phase::build, sorted, Cost::fast);
-  auto sorted_two = sorted;
-  sorted_two.threads = 2;
-  add("sorted-cells", "L=rc,t=2", Phase::build, sorted_two, Cost::fast);
-  auto sorted_half = sorted;
-  sorted_half.grid.cell_size = rc / 2;
-  add("sorted-cells", "L=0.5rc,t=1", Phase::build, sorted_half, Cost::fast);
-  auto sorted_plain = sorted;
-  sorted_plain.simd = false;
-  add("sorted-cells", "L=rc,t=1,nosimd", Phase::build, sorted_plain, Cost::medium);
-
-  for (const int t : {1, 2}) {
-    auto sorted_verlet = params(Method::sorted_verlet, t);
-    sorted_verlet.verlet.skin = skin;
-    const std::string variant = "skin=0.3rc,t=" + std::to_string(t);
-    add("sorted-verlet", variant, Phase::build, sorted_verlet, Cost::medium);
-    add("sorted-verlet", variant, Phase::step, sorted_verlet, Cost::medium);
+  /// One benchmark <workload>/<precision>/<method>/<variant>/<phase> of a sphns method.
+  void add(const std::string& method, const std::string& variant, Phase phase, Params p,
+           Cost cost) {
+    p.radius = w.radius;
+    const std::string config = w.name + "/" + w.precision + "/" + method + "/" + variant;
+    const std::string id = config + (phase == Phase::build ? "/build" : "/step");
+    auto& workload = w;
+    auto* b = benchmark::RegisterBenchmark(
+        id.c_str(), [&workload, p, phase, id, config](benchmark::State& s) {
+          run_sphns<Dim, Real>(s, workload, p, phase, id, config);
+        });
+    configure(b, w.plan, cost);
+    names.push_back(id);
   }
 
-  // The online auto-tuner with its default options: the amortized cost of a step, trial
-  // rounds included (its candidates are the sorted-cells, sorted-verlet and cell-list rows).
-  if (plan.auto_tune) {
-    for (const int t : {1, 2})
-      add("auto-tune", "default,t=" + std::to_string(t), Phase::step, params(Method::auto_tune, t),
-          Cost::fast);
+  /// The paper's four methods, single-threaded (the library does not thread them).
+  void paper_methods() {
+    if (w.plan.brute_force)
+      add("brute-force", "-", Phase::build, params(Method::brute_force), Cost::slow);
+    auto verlet = params(Method::verlet_list);
+    verlet.verlet.skin = skin();
+    if (w.plan.verlet_list) {
+      add("verlet-list", "skin=0.3rc", Phase::build, verlet, Cost::slow);
+      add("verlet-list", "skin=0.3rc", Phase::step, verlet, Cost::fast);
+    }
+    auto cells = params(Method::cell_list);
+    add("cell-list", "L=rc", Phase::build, cells, Cost::medium);
+    add("cell-list", "L=rc", Phase::step, cells, Cost::medium);
+    auto half_cells = cells;
+    half_cells.grid.cell_size = w.radius / 2;
+    add("cell-list", "L=0.5rc", Phase::build, half_cells, Cost::medium);
+    add("cell-list", "L=0.5rc", Phase::step, half_cells, Cost::medium);
+    auto rebin = cells;
+    rebin.grid.update = sphns::CellUpdate::rebuild;
+    if (w.plan.rebin)
+      add("cell-list", "L=rc,rebin", Phase::step, rebin, Cost::medium);
+    auto cell_verlet = params(Method::cell_verlet);
+    cell_verlet.verlet.skin = skin();
+    add("cell-verlet", "skin=0.3rc,L=rv", Phase::build, cell_verlet, Cost::slow);
+    add("cell-verlet", "skin=0.3rc,L=rv", Phase::step, cell_verlet, Cost::medium);
   }
 
+  /// Beyond the paper: the counting-sort dense grid with t = 1 and t = 2 OpenMP threads (both
+  /// cores of the development machine), at its default side rc and at rc/2, and its plain
+  /// branch-free kernel ("nosimd") beside the AVX-512 one. It rebuilds its cells on every
+  /// search, so a step costs what a build does: only "build" is measured.
+  void sorted_cells() {
+    auto sorted = params(Method::sorted_cells);
+    sorted.grid.cell_size = w.radius;  // the library's default (0 means rc), made explicit
+    add("sorted-cells", "L=rc,t=1", Phase::build, sorted, Cost::fast);
+    auto two = sorted;
+    two.threads = 2;
+    add("sorted-cells", "L=rc,t=2", Phase::build, two, Cost::fast);
+    auto half = sorted;
+    half.grid.cell_size = w.radius / 2;
+    add("sorted-cells", "L=0.5rc,t=1", Phase::build, half, Cost::fast);
+    auto plain = sorted;
+    plain.simd = false;
+    add("sorted-cells", "L=rc,t=1,nosimd", Phase::build, plain, Cost::medium);
+  }
+
+  /// Verlet lists on sorted-cells, and the online auto-tuner with its default options (the
+  /// amortized cost of a step, trial rounds included), each with t = 1 and t = 2.
+  void verlet_and_tuner() {
+    for (const int t : {1, 2}) {
+      auto sorted_verlet = params(Method::sorted_verlet, t);
+      sorted_verlet.verlet.skin = skin();
+      const std::string variant = "skin=0.3rc,t=" + std::to_string(t);
+      add("sorted-verlet", variant, Phase::build, sorted_verlet, Cost::medium);
+      add("sorted-verlet", variant, Phase::step, sorted_verlet, Cost::medium);
+      if (w.plan.auto_tune) {
+        add("auto-tune", "default,t=" + std::to_string(t), Phase::step,
+            params(Method::auto_tune, t), Cost::fast);
+      }
+    }
+  }
+
+  /// nanoflann's k-d tree, single-threaded, at its default leaf size.
+  void peer() {
 #ifdef SPHNS_BENCH_HAVE_NANOFLANN
-  constexpr std::size_t leaf = 10;  // nanoflann's default leaf size
-  const std::string id = prefix + "nanoflann/leaf=10/build";
-  auto* b = benchmark::RegisterBenchmark(
-      id.c_str(), [&w, id](benchmark::State& s) { run_nanoflann<Dim, Real>(s, w, leaf, id); });
-  configure(b, plan, Cost::slow);
-  names.push_back(id);
+    constexpr std::size_t leaf = 10;
+    const std::string id = w.name + "/" + w.precision + "/nanoflann/leaf=10/build";
+    auto& workload = w;
+    auto* b = benchmark::RegisterBenchmark(id.c_str(), [&workload, id](benchmark::State& s) {
+      run_nanoflann<Dim, Real>(s, workload, leaf, id);
+    });
+    configure(b, w.plan, Cost::slow);
+    names.push_back(id);
 #endif
-  return names;
+  }
+};
+
+/// Registers every benchmark of `w` that its plan allows; returns their names.
+template <int Dim, std::floating_point Real>
+std::vector<std::string> register_workload(Workload<Dim, Real>& w) {
+  Registrar<Dim, Real> r{w, {}};
+  r.paper_methods();
+  r.sorted_cells();
+  r.verlet_and_tuner();
+  r.peer();
+  return std::move(r.names);
 }
 
 template <std::floating_point Real>
