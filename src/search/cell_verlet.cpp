@@ -9,7 +9,7 @@ namespace sphns {
 
 template <int Dim, std::floating_point Real>
 CellVerletSearch<Dim, Real>::CellVerletSearch(const SearchParams<Dim, Real>& params)
-    : NeighbourSearch<Dim, Real>(params) {}
+    : detail::VerletMethod<Dim, Real>(params) {}
 
 template <int Dim, std::floating_point Real>
 void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions, std::size_t i,
@@ -41,9 +41,7 @@ void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions
 }
 
 template <int Dim, std::floating_point Real>
-void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
-                                                  NeighbourList& out) {
-  check_positions(positions);
+bool CellVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& positions) {
   const auto& p = this->params_;
   auto& stats = this->stats_;
   using State = detail::VerletState<Dim, Real>;
@@ -74,9 +72,8 @@ void CellVerletSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
         refresh_, [&](std::size_t i, std::vector<Index>& r) { fill_row(positions, i, r); }, row_);
     stats.refreshed_particles += refresh_.size();
   }
-  stats.distance_evaluations += state_.filter(positions, p.radius, p.list_kind, out);
-  ++stats.searches;
   stats.bytes = grid_.bytes() + state_.bytes();
+  return decision != State::Decision::none;
 }
 
 #define SPHNS_INST(D, R) template class CellVerletSearch<D, R>;
