@@ -229,11 +229,24 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
       changed = search_->update_potential_lists(p);
       const NeighbourList& potential = *search_->potential_list();
       if (changed || list_.size() != potential.size()) {
-        changed = true;
+        // Copied and sorted row by row in one threaded pass (the copy alone, serial, was a
+        // large part of tau_s with 2 threads).
         list_.kind = potential.kind;
         list_.offsets.assign(potential.offsets.begin(), potential.offsets.end());
-        list_.indices.assign(potential.indices.begin(), potential.indices.end());
+        list_.indices.resize(potential.indices.size());
+        const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(potential.size());
+        const std::size_t* off = potential.offsets.data();
+        const Index* from = potential.indices.data();
+        Index* to = list_.indices.data();
+        const bool sort = sph_.sort_neighbours;
+#pragma omp parallel for schedule(static)
+        for (std::ptrdiff_t i = 0; i < rows; ++i) {
+          std::copy(from + off[i], from + off[i + 1], to + off[i]);
+          if (sort)
+            sort_row(to + off[i], to + off[i + 1]);
+        }
       }
+      changed = false;  // sorted above, or unchanged since the last sort
     } else {
       search_->find_neighbours(p, list_);
     }
