@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: build, then
 #  1. the paper's dam break (sphns run, default configuration: 10 m x 7 m column, d0 = 0.04 m,
-#     rc = 2.6 d0, dt = 1e-4 s, sorted-cells search) with its tau_s / tau_tot report;
+#     rc = 2.6 d0, dt = 1e-4 s, sorted-verlet search with buffered lists) with its tau_s / tau_tot
+#     report;
 #  2. the paper's sensitivity study (sphns study): tau_s / tau_s,b and tau_tot / tau_tot,b for
 #     cell sizes x alpha on windows of the dam break, with study.md and the Fig. 13 / 14 plots;
 #  3. the neighbour-search methods side by side on the paper's initial state (Google Benchmark).
