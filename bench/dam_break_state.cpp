@@ -16,6 +16,7 @@
 #include <system_error>
 
 #include "sphns/core/error.hpp"
+#include "sphns/core/utc_time.hpp"
 #include "sphns/io/csv_points.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/sph/run_config.hpp"
@@ -26,16 +27,6 @@ namespace sphns_bench {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// The current UTC date and time, "YYYY-MM-DD HH:MM UTC".
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M UTC", &tm);
-  return text;
-}
 
 /// How the state was made, from the configuration and the solver that made it.
 std::string describe_run(const sphns::RunConfig& c, const sphns::Solver<2, double>& solver,
@@ -49,7 +40,7 @@ std::string describe_run(const sphns::RunConfig& c, const sphns::Solver<2, doubl
     << " s, search " << sphns::to_string(c.search.method) << "; " << p.n_fluid << " fluid ("
     << solver.lost_particles() << " lost) + " << p.n_boundary()
     << " boundary particles; simulated in " << std::fixed << std::setprecision(0) << wall_seconds
-    << " s on " << utc_now();
+    << " s on " << sphns::utc_now();
   return s.str();
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "sphns/core/error.hpp"
+#include "sphns/core/utc_time.hpp"
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/study/study.hpp"
@@ -96,15 +97,6 @@ std::string load_average() {
   if (!(in >> a >> b >> c))
     return "unknown";
   return fmt(a, 3) + ", " + fmt(b, 3) + ", " + fmt(c, 3);
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
-  return buf;
 }
 
 // Compares every search's list with an exact one at the same positions (the audit).
