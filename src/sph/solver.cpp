@@ -45,6 +45,30 @@ void sort_row(Index* first, Index* last) {
   }
 }
 
+// Copies `from` into `to` (nothing to copy when they are the same list) and sorts each row
+// when `sort`, row by row in one threaded pass (a serial copy of the buffered lists was a large
+// part of tau_s with 2 threads).
+void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort) {
+  if (&from != &to) {
+    to.kind = from.kind;
+    to.offsets.assign(from.offsets.begin(), from.offsets.end());
+    to.indices.resize(from.indices.size());
+  } else if (!sort) {
+    return;
+  }
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(from.size());
+  const std::size_t* off = from.offsets.data();
+  const Index* src = from.indices.data();
+  Index* dst = to.indices.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
+    if (src != dst)
+      std::copy(src + off[i], src + off[i + 1], dst + off[i]);
+    if (sort)
+      sort_row(dst + off[i], dst + off[i + 1]);
+  }
+}
+
 // Whether every id is below `bound` and none repeats.
 bool distinct_below(const std::vector<std::uint32_t>& ids, std::size_t bound) {
   std::vector<bool> seen(bound, false);
@@ -164,9 +188,10 @@ ParticleSet<Dim, Real> Solver<Dim, Real>::particles_in_input_order() const {
   std::sort(fluid_end, by_id.end(), by_input);
   ParticleSet<Dim, Real> out = particles_;
   out.for_each_field([&](auto& field) {
-    const auto working = field;
+    std::remove_reference_t<decltype(field)> gathered(n);
     for (std::size_t s = 0; s < n; ++s)
-      field[s] = working[by_id[s]];
+      gathered[s] = field[by_id[s]];
+    field.swap(gathered);
   });
   return out;
 }
@@ -221,47 +246,23 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
   for (int k = 0; k < Dim; ++k)
     p.coord[k] = pos[k];
   p.n_moving = particles_.n_fluid;
-  bool changed = true;
   try {
     if (buffered()) {
       // Buffered lists: the pair loops cut at 2h themselves, so the potential lists are used
-      // as they are and copied (and sorted) only when the search rebuilt them.
-      changed = search_->update_potential_lists(p);
+      // as they are, copied (and sorted) only when the search rebuilt them.
+      const bool rebuilt = search_->update_potential_lists(p);
       const NeighbourList& potential = *search_->potential_list();
-      if (changed || list_.size() != potential.size()) {
-        // Copied and sorted row by row in one threaded pass (the copy alone, serial, was a
-        // large part of tau_s with 2 threads).
-        list_.kind = potential.kind;
-        list_.offsets.assign(potential.offsets.begin(), potential.offsets.end());
-        list_.indices.resize(potential.indices.size());
-        const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(potential.size());
-        const std::size_t* off = potential.offsets.data();
-        const Index* from = potential.indices.data();
-        Index* to = list_.indices.data();
-        const bool sort = sph_.sort_neighbours;
-#pragma omp parallel for schedule(static)
-        for (std::ptrdiff_t i = 0; i < rows; ++i) {
-          std::copy(from + off[i], from + off[i + 1], to + off[i]);
-          if (sort)
-            sort_row(to + off[i], to + off[i + 1]);
-        }
-      }
-      changed = false;  // sorted above, or unchanged since the last sort
+      if (rebuilt || list_.size() != potential.size())
+        copy_rows(potential, list_, sph_.sort_neighbours);
     } else {
       search_->find_neighbours(p, list_);
+      if (sph_.sort_neighbours)
+        copy_rows(list_, list_, true);
     }
   } catch (const InvalidInput& e) {
     timers_.search += seconds_since(t0);
     throw SimulationDiverged("the run blew up at " + where(steps_ + 1, time_) +
                              ": the neighbour search rejected the positions: " + e.what());
-  }
-  if (sph_.sort_neighbours && changed) {
-    const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(list_.size());
-    Index* data = list_.indices.data();
-    const std::size_t* off = list_.offsets.data();
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < rows; ++i)
-      sort_row(data + off[i], data + off[i + 1]);
   }
   timers_.search += seconds_since(t0);
   if (observer_) {
