@@ -1,14 +1,6 @@
 # Runs `sphns run` with bad input and checks the exit status is 2 and the message names the key.
-function(expect_status code pattern)
-  execute_process(COMMAND ${SPHNS} run ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err
-                  OUTPUT_VARIABLE out)
-  if(NOT rc EQUAL code)
-    message(FATAL_ERROR "sphns run ${ARGN}: exit ${rc}, expected ${code}\n${err}")
-  endif()
-  if(NOT err MATCHES "${pattern}")
-    message(FATAL_ERROR "sphns run ${ARGN}: message '${err}' does not match '${pattern}'")
-  endif()
-endfunction()
+set(SUBCOMMAND run)
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/expect_status.cmake)
 expect_status(2 "sph.xsph: must be in" --set sph.xsph=2)
 expect_status(2 "unknown section" --set foo.bar=1)
 expect_status(2 "expected section.key=value" --set time.step)

@@ -1,14 +1,6 @@
 # Runs `sphns study` with bad input and checks the exit status is 2 and the message names the key.
-function(expect_status code pattern)
-  execute_process(COMMAND ${SPHNS} study ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err
-                  OUTPUT_VARIABLE out)
-  if(NOT rc EQUAL code)
-    message(FATAL_ERROR "sphns study ${ARGN}: exit ${rc}, expected ${code}\n${err}")
-  endif()
-  if(NOT err MATCHES "${pattern}")
-    message(FATAL_ERROR "sphns study ${ARGN}: message '${err}' does not match '${pattern}'")
-  endif()
-endfunction()
+set(SUBCOMMAND study)
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/expect_status.cmake)
 expect_status(2 "study.alphaz: unknown key" --quick --set study.alphaz=1)
 expect_status(2 "study.alphas: alpha = rv / rc must be in" --quick --set study.alphas=[0.5,1.1])
 expect_status(2 "study.repeats: must be in" --quick --set study.repeats=0)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_split.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/study/study.hpp"
 
@@ -170,17 +171,6 @@ TEST(StudyOptions, BadInputNamesTheKey) {
   EXPECT_NE(message_of({"study.repeats"}).find("expected section.key=value"), std::string::npos);
   EXPECT_NE(message_of({"study.refresh=[]"}).find("study.refresh"), std::string::npos);
   EXPECT_NE(message_of({"case.colum_width=3"}).find("case.colum_width"), std::string::npos);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(line);
-  while (std::getline(in, item, ','))
-    out.push_back(item);
-  if (!line.empty() && line.back() == ',')
-    out.emplace_back();
-  return out;
 }
 
 TEST(StudyCsv, HeaderHoldsTheIssuesColumns) {

@@ -11,23 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "csv_split.hpp"
 #include "sphns/study/study.hpp"
 
 namespace sphns::study {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(line);
-  while (std::getline(in, item, ','))
-    out.push_back(item);
-  if (!line.empty() && line.back() == ',')
-    out.emplace_back();
-  return out;
-}
 
 TEST(QuickStudy, WritesCompleteAndConsistentOutputs) {
   const fs::path dir = fs::temp_directory_path() / "sphns_study_quick_test";
