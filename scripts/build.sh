@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Configures and builds the default (Release, -march=native) preset into build/default.
+# Configures and builds the default (Release, portable: no -march=native) preset into build/default.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset default >/dev/null

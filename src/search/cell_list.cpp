@@ -7,9 +7,10 @@ namespace sphns {
 template <int Dim, std::floating_point Real>
 void maintain_grid(SparseCellGrid<Dim, Real>& grid, bool& built, std::size_t& built_size,
                    const Positions<Dim, Real>& positions, Real reach_radius,
-                   const GridOptions<Dim, Real>& options, SearchStats& stats) {
+                   const GridOptions<Dim, Real>& options, const Domain<Dim, Real>& domain,
+                   SearchStats& stats) {
   if (!built || positions.size() != built_size) {
-    grid.build(positions, reach_radius, options);
+    grid.build(positions, reach_radius, options, domain);
     built = true;
     built_size = positions.size();
     ++stats.grid_rebuilds;
@@ -22,7 +23,7 @@ void maintain_grid(SparseCellGrid<Dim, Real>& grid, bool& built, std::size_t& bu
       // A particle left the box. With a fixed domain build() throws the error naming it;
       // otherwise the grid is re-laid over the grown bounding box.
       built = false;
-      grid.build(positions, reach_radius, options);
+      grid.build(positions, reach_radius, options, domain);
       built = true;
       ++stats.grid_rebuilds;
     }
@@ -41,7 +42,7 @@ void CellListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& posi
   check_positions(positions);
   const auto& p = this->params_;
   auto& stats = this->stats_;
-  maintain_grid(grid_, built_, built_size_, positions, p.radius, p.grid, stats);
+  maintain_grid(grid_, built_, built_size_, positions, p.radius, p.grid, p.domain, stats);
 
   const Real radius2 = p.radius * p.radius;
   const bool half = p.list_kind == ListKind::half;
@@ -73,7 +74,7 @@ void CellListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& posi
   template class CellListSearch<D, R>;                                                   \
   template void maintain_grid<D, R>(SparseCellGrid<D, R>&, bool&, std::size_t&,          \
                                     const Positions<D, R>&, R, const GridOptions<D, R>&, \
-                                    SearchStats&);
+                                    const Domain<D, R>&, SearchStats&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST
 

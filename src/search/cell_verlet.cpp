@@ -53,7 +53,7 @@ bool CellVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
   if (!built_ || positions.size() != built_size_) {
     list_radius_ = State::list_radius(positions, p.verlet_radius());
   }
-  maintain_grid(grid_, built_, built_size_, positions, list_radius_, p.grid, stats);
+  maintain_grid(grid_, built_, built_size_, positions, list_radius_, p.grid, p.domain, stats);
   if (stats.grid_rebuilds != relays)
     decision = State::Decision::all;
 

@@ -110,6 +110,28 @@ void TunerOptions::validate() const {
   }
 }
 
+template <int Dim, std::floating_point Real>
+void Domain<Dim, Real>::validate(Real radius) const {
+  if (box)
+    box->validate("domain.box");
+  for (int k = 0; k < Dim; ++k) {
+    if (!periodic[k])
+      continue;
+    if (!box)
+      throw InvalidParameter("domain: axis " + str(k) + " is periodic but no box is given");
+    const Real length = box->upper[k] - box->lower[k];
+    if (!(length > 0) || !std::isfinite(length)) {
+      throw InvalidParameter("domain: periodic axis " + str(k) + " has length " + str(length) +
+                             "; it must be finite and > 0");
+    }
+    if (!(radius < length / 2)) {
+      throw InvalidParameter("domain: the cut-off radius " + str(radius) +
+                             " must be below half the periodic length " + str(length) +
+                             " on axis " + str(k));
+    }
+  }
+}
+
 template <std::floating_point Real>
 void VerletOptions<Real>::validate() const {
   if (!std::isfinite(skin) || skin < 0) {
@@ -127,8 +149,6 @@ void GridOptions<Dim, Real>::validate() const {
     throw InvalidParameter("grid.cell_size must be finite and >= 0 (got " + str(cell_size) +
                            "; 0 means the search radius)");
   }
-  if (domain)
-    domain->validate("grid.domain");
   if (memory_limit_bytes == 0)
     throw InvalidParameter("grid.memory_limit_bytes must be > 0");
 }
@@ -148,6 +168,7 @@ void SearchParams<Dim, Real>::validate() const {
     throw InvalidParameter("radius + skin overflows");
   }
   grid.validate();
+  domain.validate(radius);
   if (threads < 0)
     throw InvalidParameter("threads must be >= 0 (0 = OpenMP's default)");
   if (method == Method::auto_tune)
@@ -211,6 +232,7 @@ template struct VerletOptions<double>;
 #define SPHNS_INST(D, R)                                       \
   template struct Box<D, R>;                                   \
   template struct GridOptions<D, R>;                           \
+  template struct Domain<D, R>;                                \
   template struct SearchParams<D, R>;                          \
   template void check_positions<D, R>(const Positions<D, R>&); \
   template std::unique_ptr<NeighbourSearch<D, R>> make_search<D, R>(const SearchParams<D, R>&);

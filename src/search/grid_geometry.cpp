@@ -14,7 +14,8 @@ namespace sphns::detail {
 template <int Dim>
 GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
                            const std::array<double, Dim>& upper, double requested_side,
-                           double reach_radius, double eps_real) {
+                           double reach_radius, double eps_real,
+                           const std::array<bool, Dim>& periodic) {
   GridGeometry<Dim> g;
   g.lower = lower;
   g.upper = upper;
@@ -44,8 +45,17 @@ GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
   g.inv_side = 1.0 / side;
   g.reach = static_cast<int>(m);
   g.cells = 1;
+  g.periodic = periodic;
   for (int k = 0; k < Dim; ++k) {
-    const double per_axis = std::floor((upper[k] - lower[k]) * g.inv_side) + 1.0;
+    double per_axis = std::floor((upper[k] - lower[k]) * g.inv_side) + 1.0;
+    g.axis_inv_side[k] = g.inv_side;
+    if (periodic[k]) {
+      const double length = upper[k] - lower[k];
+      per_axis = std::max(1.0, std::floor(length / side));
+      while (per_axis > 1 && length / per_axis < side)  // rounding of the division
+        per_axis -= 1;
+      g.axis_inv_side[k] = per_axis / length;
+    }
     g.n_axis[k] = static_cast<std::int64_t>(std::min(per_axis, 9.0e18));
     g.cells *= per_axis;
   }
@@ -53,34 +63,50 @@ GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
 }
 
 template <int Dim, std::floating_point Real>
-void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Box<Dim, Real>& domain,
-                         std::array<double, Dim>& lower, std::array<double, Dim>& upper) {
+void check_in_domain(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain) {
+  if (!domain.box)
+    return;
   const std::size_t n = positions.size();
   for (int k = 0; k < Dim; ++k) {
-    lower[k] = domain.lower[k];
-    upper[k] = domain.upper[k];
+    const Real lo = domain.box->lower[k], hi = domain.box->upper[k];
+    const bool wraps = domain.periodic[k];
     const Real* x = positions.coord[k].data();
     for (std::size_t i = 0; i < n; ++i) {
-      if (double(x[i]) < lower[k] || double(x[i]) > upper[k]) {
+      if (x[i] < lo || x[i] > hi || (wraps && x[i] == hi)) {
         std::ostringstream s;
-        s.precision(10);
-        s << "particle " << i << " lies outside the domain: coordinate " << double(x[i])
-          << " on axis " << k << " is not in [" << lower[k] << ", " << upper[k] << "]";
+        s.precision(std::numeric_limits<Real>::max_digits10);
+        s << "particle " << i << " lies outside the domain: coordinate " << x[i] << " on axis "
+          << k << " is not in [" << lo << ", " << hi << (wraps ? ") (periodic axis: wrap it)" : "]");
         throw InvalidInput(s.str());
       }
     }
   }
 }
 
-#define SPHNS_INST(D, R)                                                            \
-  template void fixed_domain_bounds<D, R>(const Positions<D, R>&, const Box<D, R>&, \
+template <int Dim, std::floating_point Real>
+void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain,
+                         std::array<double, Dim>& lower, std::array<double, Dim>& upper) {
+  check_in_domain(positions, domain);
+  for (int k = 0; k < Dim; ++k) {
+    lower[k] = domain.box->lower[k];
+    upper[k] = domain.box->upper[k];
+    // The grid's period is the contract's L, computed in Real (MinimumImage), so that cells
+    // and the wrapped distance agree on where the seam is.
+    if (domain.periodic[k])
+      upper[k] = lower[k] + double(Real(domain.box->upper[k] - domain.box->lower[k]));
+  }
+}
+
+#define SPHNS_INST(D, R)                                                                 \
+  template void check_in_domain<D, R>(const Positions<D, R>&, const Domain<D, R>&);      \
+  template void fixed_domain_bounds<D, R>(const Positions<D, R>&, const Domain<D, R>&,   \
                                           std::array<double, D>&, std::array<double, D>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST
 
 template GridGeometry<2> lay_grid<2>(const std::array<double, 2>&, const std::array<double, 2>&,
-                                     double, double, double);
+                                     double, double, double, const std::array<bool, 2>&);
 template GridGeometry<3> lay_grid<3>(const std::array<double, 3>&, const std::array<double, 3>&,
-                                     double, double, double);
+                                     double, double, double, const std::array<bool, 3>&);
 
 }  // namespace sphns::detail

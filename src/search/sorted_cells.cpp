@@ -148,8 +148,9 @@ void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Re
   const auto& options = this->params_.grid;
   check_positions(positions);
   std::array<double, Dim> lower{}, upper{};
-  if (options.domain) {
-    detail::fixed_domain_bounds<Dim, Real>(positions, *options.domain, lower, upper);
+  const auto& domain = this->params_.domain;
+  if (domain.box) {
+    detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower, upper);
   } else if (n > 0) {
     for (int k = 0; k < Dim; ++k) {
       const auto [mn, mx] =
@@ -160,12 +161,12 @@ void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Re
   }
   double requested = options.cell_size > 0 ? double(options.cell_size) : double(radius);
   const double eps = double(std::numeric_limits<Real>::epsilon());
-  geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps);
+  geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps, domain.periodic);
   // A dense grid over a sparse box (far outliers) would be mostly empty cells: coarsen it.
   const double max_cells = std::max(4.0 * double(n), 4096.0);
   while (geometry_.cells > max_cells) {
     requested *= std::pow(geometry_.cells / max_cells, 1.0 / Dim) * 1.01;
-    geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps);
+    geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps, domain.periodic);
   }
   const std::size_t cells = static_cast<std::size_t>(geometry_.cells);
   const double bytes = double(cells) * 4.0 + double(n) * (12.0 + Dim * sizeof(Real));
@@ -180,9 +181,7 @@ void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Re
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t c = 0;
     for (int k = 0; k < Dim; ++k) {
-      auto ix = static_cast<std::int64_t>((double(positions.coord[k][i]) - geometry_.lower[k]) *
-                                          geometry_.inv_side);
-      ix = std::clamp<std::int64_t>(ix, 0, geometry_.n_axis[k] - 1);
+      const std::int64_t ix = detail::cell_coordinate(geometry_, k, double(positions.coord[k][i]));
       c = c * static_cast<std::uint64_t>(geometry_.n_axis[k]) + static_cast<std::uint64_t>(ix);
     }
     key_[i] = static_cast<std::uint32_t>(c);

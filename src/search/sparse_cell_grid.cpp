@@ -28,7 +28,8 @@ std::uint32_t spare_for(std::uint32_t count) {
 
 template <int Dim, std::floating_point Real>
 void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Real reach_radius,
-                                      const GridOptions<Dim, Real>& options) {
+                                      const GridOptions<Dim, Real>& options,
+                                      const Domain<Dim, Real>& domain) {
   options.validate();
   check_positions(positions);
   if (!std::isfinite(reach_radius) || reach_radius <= 0) {
@@ -41,8 +42,8 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
 
   // The box: the fixed domain, or the particles' bounding box padded by an eighth of its extent
   // and one cell on each side, so that a spreading flow does not force a re-lay every step.
-  if (options.domain) {
-    detail::fixed_domain_bounds<Dim, Real>(positions, *options.domain, lower_, upper_);
+  if (domain.box) {
+    detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower_, upper_);
   } else {
     for (int k = 0; k < Dim; ++k) {
       double lo = 0, hi = 0;

@@ -36,10 +36,10 @@ TYPED_TEST(CellGrid, IncrementalUpdateEqualsAFreshBuildAfterRandomMoves) {
   Box<Dim, Real> box;
   box.lower.fill(Real(-1));
   box.upper.fill(Real(5));
-  options.domain = box;
+  const Domain<Dim, Real> domain{box, {}};
   options.cell_size = Real(0.25);
   SparseCellGrid<Dim, Real> grid;
-  grid.build(cloud.positions(), Real(0.25), options);
+  grid.build(cloud.positions(), Real(0.25), options, domain);
   grid.check_invariants();
   std::mt19937_64 rng(5);
   std::normal_distribution<double> step(0.0, 0.08);
@@ -54,7 +54,7 @@ TYPED_TEST(CellGrid, IncrementalUpdateEqualsAFreshBuildAfterRandomMoves) {
     migrations += grid.last_migrations();
     grid.check_invariants();
     SparseCellGrid<Dim, Real> fresh;
-    fresh.build(cloud.positions(), Real(0.25), options);
+    fresh.build(cloud.positions(), Real(0.25), options, domain);
     ASSERT_EQ(grid.filled_cells(), fresh.filled_cells()) << "step " << s;
     ASSERT_EQ(membership(grid), membership(fresh)) << "step " << s;
     for (std::size_t i = 0; i < cloud.size(); ++i)
@@ -71,9 +71,9 @@ TYPED_TEST(CellGrid, CellsEmptyAndFillAsParticlesMove) {
   GridOptions<Dim, Real> options;
   Box<Dim, Real> box;
   box.upper.fill(Real(6));
-  options.domain = box;
+  const Domain<Dim, Real> domain{box, {}};
   SparseCellGrid<Dim, Real> grid;
-  grid.build(cloud.positions(), Real(0.2), options);
+  grid.build(cloud.positions(), Real(0.2), options, domain);
   const auto start = membership(grid);
   for (int s = 0; s < 50; ++s) {
     for (auto& x : cloud.coord[0])
@@ -103,9 +103,9 @@ TYPED_TEST(CellGrid, SparseStorageAndEquation4Indexing) {
   GridOptions<Dim, Real> options;
   Box<Dim, Real> box;
   box.upper.fill(Real(9.5));
-  options.domain = box;
+  const Domain<Dim, Real> domain{box, {}};
   SparseCellGrid<Dim, Real> grid;
-  grid.build(c.positions(), Real(1), options);
+  grid.build(c.positions(), Real(1), options, domain);
   EXPECT_EQ(grid.filled_cells(), 2u);
   const auto& n = grid.cells_per_axis();
   for (int k = 0; k < Dim; ++k)
@@ -136,7 +136,7 @@ TYPED_TEST(CellGrid, AdjoiningCellTableHasTheStencilOfTheReach) {
   GridOptions<Dim, Real> options;
   Box<Dim, Real> box;
   box.upper.fill(top);
-  options.domain = box;
+  const Domain<Dim, Real> domain{box, {}};
   // Side rc: 3^Dim cells (8 / 26 adjoining); rc / 2: 5^Dim (24 / 124); 2.4 rc: still 3^Dim;
   // rc / 3: 7^Dim.
   const std::vector<std::pair<double, std::size_t>> cases = {{1.0, Dim == 2 ? 9u : 27u},
@@ -146,7 +146,7 @@ TYPED_TEST(CellGrid, AdjoiningCellTableHasTheStencilOfTheReach) {
   for (const auto& [ratio, expected] : cases) {
     options.cell_size = static_cast<Real>(ratio * 0.5);
     SparseCellGrid<Dim, Real> grid;
-    grid.build(c.positions(), Real(0.5), options);
+    grid.build(c.positions(), Real(0.5), options, domain);
     const std::uint32_t cell = grid.locate(mid);
     ASSERT_NE(cell, (SparseCellGrid<Dim, Real>::empty));
     EXPECT_EQ(grid.cell_of(1), cell);

@@ -172,7 +172,7 @@ void expect_all_methods_match(const PointCloud<Dim, Real>& cloud, Real radius,
   const auto pos = cloud.positions();
   const auto rows = oracle(pos, radius);
   for (auto p : configurations<Dim, Real>(radius, fine)) {
-    p.grid.domain = domain;
+    p.domain.box = domain;
     auto search = make_search(p);
     NeighbourList list;
     search->find_neighbours(pos, list);
@@ -299,7 +299,7 @@ TYPED_TEST(Conformance, ParticleOutsideAFixedDomainIsAnError) {
   p.radius = Real(0.2);
   Box<Dim, Real> box;
   box.upper.fill(Real(1));
-  p.grid.domain = box;
+  p.domain.box = box;
   NeighbourList list;
   try {
     make_search(p)->find_neighbours(c.positions(), list);
@@ -342,7 +342,7 @@ TYPED_TEST(Conformance, InvalidParametersAreRejected) {
   p.grid.cell_size = 0;
   Box<Dim, Real> box;
   box.lower.fill(Real(1));
-  p.grid.domain = box;  // lower > upper
+  p.domain.box = box;  // lower > upper
   EXPECT_THROW((void)make_search(p), InvalidParameter);
 }
 
@@ -390,7 +390,7 @@ TYPED_TEST(Conformance, PairsAtTheCutOffStraddlingCellFaces) {
       p.radius = rc;
       p.verlet.skin = m == Method::cell_verlet ? rc / 4 : Real(0);
       p.grid.cell_size = static_cast<Real>(cell * double(p.verlet_radius()));
-      p.grid.domain = box;
+      p.domain.box = box;
       NeighbourList list;
       make_search(p)->find_neighbours(c.positions(), list);
       EXPECT_EQ(compare_with_oracle(list, rows, describe(p)), 0u);

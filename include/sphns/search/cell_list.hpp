@@ -33,6 +33,7 @@ class CellListSearch final : public NeighbourSearch<Dim, Real> {
 template <int Dim, std::floating_point Real>
 void maintain_grid(SparseCellGrid<Dim, Real>& grid, bool& built, std::size_t& built_size,
                    const Positions<Dim, Real>& positions, Real reach_radius,
-                   const GridOptions<Dim, Real>& options, SearchStats& stats);
+                   const GridOptions<Dim, Real>& options, const Domain<Dim, Real>& domain,
+                   SearchStats& stats);
 
 }  // namespace sphns

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "sphns/search/neighbour_list.hpp"
+#include "sphns/search/positions.hpp"
 
 namespace sphns {
 
@@ -81,6 +82,44 @@ struct Box {
   void validate(std::string_view name = "domain") const;
 };
 
+/// The search domain: an optional fixed box and a periodic flag per axis.
+///
+/// Contract (docs/design.md, "Periodic domains"):
+/// - Without a box the domain is unbounded (grids follow the particles' bounding box).
+/// - With a box, every particle must lie in it: in [lower, upper] on a non-periodic axis and in
+///   [lower, upper) on a periodic one. A particle outside is InvalidInput naming the particle and
+///   the axis; the caller wraps positions into the box.
+/// - On a periodic axis of length L = upper - lower (computed in Real) the displacement follows
+///   the minimum-image convention: d = x_j - x_i, then d -= L if d > L/2, or d += L if
+///   d < -L/2 (MinimumImage::wrap), in the working precision. The squared distance sums these d
+///   in the fixed axis order; a pair is a neighbour when it is strictly below rc^2.
+/// - rc must be below L/2 on every periodic axis (InvalidParameter otherwise), so that at most
+///   one image of a particle is within rc.
+template <int Dim, std::floating_point Real>
+struct Domain {
+  std::optional<Box<Dim, Real>> box;  ///< Fixed bounds; required when any axis is periodic.
+  std::array<bool, Dim> periodic{};   ///< periodic[k]: axis k wraps around.
+
+  [[nodiscard]] bool any_periodic() const noexcept {
+    for (const bool p : periodic)
+      if (p)
+        return true;
+    return false;
+  }
+  /// The minimum-image lengths of the periodic axes (infinite on the others).
+  [[nodiscard]] MinimumImage<Dim, Real> minimum_image() const noexcept {
+    MinimumImage<Dim, Real> image;
+    for (int k = 0; k < Dim; ++k) {
+      if (periodic[k] && box)
+        image.set_length(k, box->upper[k] - box->lower[k]);
+    }
+    return image;
+  }
+  /// Throws InvalidParameter for an invalid box, a periodic axis without a box or with an empty
+  /// extent, or a cut-off `radius` not below L/2 on a periodic axis.
+  void validate(Real radius) const;
+};
+
 /// Verlet-list options (`verlet_list`, `cell_verlet`).
 template <std::floating_point Real>
 struct VerletOptions {
@@ -100,9 +139,6 @@ struct GridOptions {
   /// enlarge the side by a few ulps so that pairs exactly at the cut-off stay within the stencil
   /// despite rounding (see SparseCellGrid).
   Real cell_size = 0;
-  /// A fixed domain. Particles outside it are an error (InvalidInput). Without one the grid is
-  /// laid over the particles' bounding box and re-laid, larger, when particles leave it.
-  std::optional<Box<Dim, Real>> domain;
   /// Memory cap for the grid structures (PosCel, NeiCel, PoNeiCel, per-particle data); a grid
   /// that would need more throws ResourceLimit before allocating.
   std::size_t memory_limit_bytes = std::size_t{4} << 30;
@@ -129,6 +165,7 @@ struct SearchParams {
   VerletOptions<Real> verlet;   ///< Used by verlet_list and cell_verlet.
   GridOptions<Dim, Real> grid;  ///< Used by cell_list and cell_verlet.
   TunerOptions tuner;           ///< Used by auto_tune.
+  Domain<Dim, Real> domain;     ///< Fixed box and periodic axes, for every method.
 
   /// rv = rc + skin: the radius of the Verlet lists (rc when the method keeps none).
   [[nodiscard]] Real verlet_radius() const noexcept {

@@ -5,6 +5,8 @@
 #include <array>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <span>
 
 namespace sphns {
@@ -54,6 +56,53 @@ template <int Dim, std::floating_point Real>
   Real d2 = 0;
   for (int k = 0; k < Dim; ++k) {
     const Real d = p.coord[k][i] - p.coord[k][j];
+    d2 += d * d;
+  }
+  return d2;
+}
+
+/// The minimum-image convention of a box with periodic axes (see Domain in params.hpp):
+/// on a periodic axis of length L, a displacement d becomes d - L if d > L/2, d + L if
+/// d < -L/2, and stays d otherwise. Non-periodic axes have L = +infinity, so nothing wraps.
+/// The wrap is odd (wrap(-d) == -wrap(d) exactly, rounding being symmetric), so the squared
+/// distance is the same whether d is taken as x_j - x_i or x_i - x_j.
+template <int Dim, std::floating_point Real>
+struct MinimumImage {
+  std::array<Real, Dim> length = filled(std::numeric_limits<Real>::infinity());
+  std::array<Real, Dim> half = filled(std::numeric_limits<Real>::infinity());
+  bool any = false;  ///< Some axis is periodic.
+
+  void set_length(int k, Real L) noexcept {
+    length[k] = L;
+    half[k] = L / 2;
+    any = true;
+  }
+  [[nodiscard]] Real wrap(int k, Real d) const noexcept {
+    if (d > half[k])
+      return d - length[k];
+    if (d < -half[k])
+      return d + length[k];
+    return d;
+  }
+
+ private:
+  static constexpr std::array<Real, Dim> filled(Real v) noexcept {
+    std::array<Real, Dim> a{};
+    a.fill(v);
+    return a;
+  }
+};
+
+/// The squared minimum-image distance of particles i and j: squared_distance with each axis
+/// displacement wrapped by `image`, same operations and order. Equal to squared_distance when
+/// no axis is periodic.
+template <int Dim, std::floating_point Real>
+[[nodiscard]] inline Real squared_distance(const Positions<Dim, Real>& p, std::size_t i,
+                                           std::size_t j,
+                                           const MinimumImage<Dim, Real>& image) noexcept {
+  Real d2 = 0;
+  for (int k = 0; k < Dim; ++k) {
+    const Real d = image.wrap(k, p.coord[k][i] - p.coord[k][j]);
     d2 += d * d;
   }
   return d2;

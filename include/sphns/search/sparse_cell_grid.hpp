@@ -55,7 +55,7 @@ class SparseCellGrid {
   /// any two particles closer than `reach_radius` are at most reach() cells apart per axis, then
   /// bins all particles. Throws InvalidParameter, InvalidInput or ResourceLimit.
   void build(const Positions<Dim, Real>& positions, Real reach_radius,
-             const GridOptions<Dim, Real>& options);
+             const GridOptions<Dim, Real>& options, const Domain<Dim, Real>& domain = {});
 
   /// Moves the particles that changed cell (Fig. 10). Returns false, leaving the grid unchanged,
   /// if a particle lies outside the grid's box; the caller then re-lays the grid (build()) or

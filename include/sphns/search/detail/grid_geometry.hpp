@@ -3,6 +3,7 @@
 /// Internal: laying a regular grid so that a fixed stencil is exact under rounding. Shared by
 /// the paper's SparseCellGrid and the sorted-cells method.
 
+#include <algorithm>
 #include <array>
 #include <concepts>
 #include <cstdint>
@@ -17,9 +18,26 @@ struct GridGeometry {
   std::array<double, Dim> lower{}, upper{};
   std::array<std::int64_t, Dim> n_axis{};  ///< Cells per axis.
   double side = 0, inv_side = 0;           ///< Cell side actually used, and its inverse.
+  /// Per-axis inverse side: inv_side, except on a periodic axis, whose n_axis cells divide the
+  /// period exactly (side L / n >= side), so that the cells tile the box with no partial cell
+  /// at the seam.
+  std::array<double, Dim> axis_inv_side{};
+  std::array<bool, Dim> periodic{};  ///< Axes whose cell columns wrap around.
   int reach = 1;                           ///< Stencil half-width m in cells.
   double cells = 0;                        ///< Product of n_axis (as double: may overflow ints).
 };
+
+/// The cell coordinate of x on axis k, computed in double: INT((x - lower) * inv_side),
+/// clamped into the grid on an open axis and taken modulo n_axis on a periodic one (a point in
+/// [lower + L, upper) after rounding belongs to the first cell, the seam's other side).
+template <int Dim>
+[[nodiscard]] inline std::int64_t cell_coordinate(const GridGeometry<Dim>& g, int k,
+                                                  double x) noexcept {
+  auto ix = static_cast<std::int64_t>((x - g.lower[k]) * g.axis_inv_side[k]);
+  if (g.periodic[k] && ix >= g.n_axis[k])
+    ix -= g.n_axis[k];
+  return std::clamp<std::int64_t>(ix, 0, g.n_axis[k] - 1);
+}
 
 /// Lays cells of side >= requested_side over the box [lower, upper] and picks the stencil
 /// half-width m = ceil(reach_radius / requested_side) such that any two points whose squared
@@ -28,16 +46,24 @@ struct GridGeometry {
 /// INT((x - lower) * inv_side). The side may exceed the request by a relative O(eps) for that
 /// (see docs/design.md, "Exactness of the cell methods under rounding"). Throws ResourceLimit
 /// when m would exceed 1000.
-/// The bounds of a fixed domain in double, after checking that every particle lies in it
-/// (faces included). Throws InvalidInput naming the first particle outside, its coordinate and
-/// the domain's extent on that axis. Shared by every grid that accepts a fixed domain.
-template <int Dim, std::floating_point Real>
-void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Box<Dim, Real>& domain,
-                         std::array<double, Dim>& lower, std::array<double, Dim>& upper);
-
+/// On a periodic axis the box [lower, upper) is cut into n = floor(L / side) cells of side
+/// L / n (at least one cell), which is never below the side an open axis gets.
 template <int Dim>
 GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
                            const std::array<double, Dim>& upper, double requested_side,
-                           double reach_radius, double eps_real);
+                           double reach_radius, double eps_real,
+                           const std::array<bool, Dim>& periodic = {});
+
+/// Checks that every particle lies in the domain's box: [lower, upper] on an open axis,
+/// [lower, upper) on a periodic one. Throws InvalidInput naming the first particle outside, its
+/// coordinate, the axis and the interval. Does nothing without a box. Shared by every method.
+template <int Dim, std::floating_point Real>
+void check_in_domain(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain);
+
+/// The bounds of a fixed box in double, after check_in_domain. Shared by every grid that
+/// accepts a fixed box.
+template <int Dim, std::floating_point Real>
+void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain,
+                         std::array<double, Dim>& lower, std::array<double, Dim>& upper);
 
 }  // namespace sphns::detail
