@@ -35,6 +35,8 @@ endif()
 find_package(OpenMP COMPONENTS CXX)
 # Run configurations (src/sph/run_config.cpp) are TOML files.
 find_package(tomlplusplus REQUIRED)
+# Portable SIMD with run-time dispatch (src/search/cell_scan.cpp).
+find_package(hwy CONFIG REQUIRED)
 
 # Every .cpp under src/ belongs to the library (src/search, src/cases, src/io, src/sph, ...).
 file(GLOB_RECURSE SPHNS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
@@ -48,6 +50,9 @@ target_compile_features(sphns PUBLIC cxx_std_20)
 # writes them; fused multiply-adds would let vectorized and scalar code round differently.
 target_compile_options(sphns PUBLIC -ffp-contract=off)
 target_link_libraries(sphns PRIVATE $<BUILD_INTERFACE:sphns_warnings> tomlplusplus::tomlplusplus)
+target_link_libraries(sphns PUBLIC hwy::hwy)
+# Highway's foreach_target re-includes src/search/cell_scan.cpp by a path below src/.
+target_include_directories(sphns PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(sphns PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -74,65 +74,6 @@ void VerletState<Dim, Real>::mark_all_built(const Positions<Dim, Real>& position
 }
 
 template <int Dim, std::floating_point Real>
-std::uint64_t VerletState<Dim, Real>::filter(const Positions<Dim, Real>& positions, Real radius,
-                                             ListKind kind, NeighbourList& out) const {
-  const Real radius2 = radius * radius;
-  const std::size_t rows = potential_.size();
-  out.kind = kind;
-  out.offsets.resize(rows + 1);
-  // Branch-free (PERFORMANCE.md: a candidate is kept about half the time in a Verlet list with
-  // skin 0.3 rc, the worst case for a predicted branch): every candidate is written, and the
-  // write position advances by the comparison's result. Room for all candidates is made first;
-  // the list is cut to its length at the end (resize keeps the capacity).
-  out.indices.resize(potential_.pair_count());
-  Index* dst = out.indices.data();
-  const Index* src = potential_.indices.data();
-  const std::size_t* src_offsets = potential_.offsets.data();
-  std::array<const Real*, Dim> x{};
-  for (int k = 0; k < Dim; ++k)
-    x[k] = positions.coord[k].data();
-  std::size_t written = 0;
-  std::uint64_t evaluations = 0;
-  const bool half = kind == ListKind::half;
-  out.offsets[0] = 0;
-  for (std::size_t i = 0; i < rows; ++i) {
-    std::array<Real, Dim> xi{};
-    for (int k = 0; k < Dim; ++k)
-      xi[k] = x[k][i];
-    std::size_t e = src_offsets[i];
-    const std::size_t end = src_offsets[i + 1];
-    if (half) {
-      // Rows are not sorted: j <= i is part of the mask, not a skipped prefix.
-      for (; e < end; ++e) {
-        const Index j = src[e];
-        Real d2 = 0;
-        for (int k = 0; k < Dim; ++k) {
-          const Real d = xi[k] - x[k][j];
-          d2 += d * d;
-        }
-        dst[written] = j;
-        written += static_cast<std::size_t>((d2 < radius2) & (j > i));
-      }
-    } else {
-      for (; e < end; ++e) {
-        const Index j = src[e];
-        Real d2 = 0;
-        for (int k = 0; k < Dim; ++k) {
-          const Real d = xi[k] - x[k][j];  // the operations of squared_distance, in its order
-          d2 += d * d;
-        }
-        dst[written] = j;
-        written += static_cast<std::size_t>(d2 < radius2);
-      }
-    }
-    evaluations += end - src_offsets[i];
-    out.offsets[i + 1] = written;
-  }
-  out.indices.resize(written);
-  return evaluations;
-}
-
-template <int Dim, std::floating_point Real>
 std::size_t VerletState<Dim, Real>::bytes() const noexcept {
   std::size_t b = potential_.bytes() + scratch_.bytes() + travelled_.capacity() * sizeof(Real);
   for (int k = 0; k < Dim; ++k) {

@@ -4,6 +4,7 @@ add_executable(search_tests
   verlet_refresh_test.cpp
   params_test.cpp
   sorted_cells_test.cpp
+  simd_targets_test.cpp
   spatial_order_test.cpp
 )
 target_link_libraries(search_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)

@@ -24,7 +24,7 @@ enum class Method : std::uint8_t {
   cell_verlet,  ///< Verlet lists filled from the cell list with the axis pre-filter (Fig. 7).
   /// Beyond the paper: cells rebuilt each search by counting sort into a dense grid, particles
   /// copied in cell order, contiguous runs of cells scanned as ranges by a branch-free
-  /// (AVX-512 where available) distance filter, OpenMP threads. The fastest exact method.
+  /// SIMD distance filter (run-time dispatch), OpenMP threads. The fastest exact method.
   sorted_cells,
   /// Beyond the paper: Verlet lists built by sorted_cells at rv, with the safe (or paper)
   /// refresh policy, filtered to rc each search.
@@ -174,8 +174,9 @@ struct SearchParams {
   /// sorted_cells / sorted_verlet: threads to use (0 = OpenMP's default). Output is identical
   /// for any thread count.
   int threads = 0;
-  /// sorted_cells / sorted_verlet: use the AVX-512 kernel when compiled in (false = the plain
-  /// branch-free reference kernel, kept beside it and tested against it).
+  /// Distance filters of sorted_cells and of the Verlet methods: the SIMD kernels (the target
+  /// is chosen at run time, search/simd.hpp) or, false, the plain branch-free reference loops
+  /// kept beside them and tested against them. Both give identical lists.
   bool simd = true;
 
   [[nodiscard]] bool uses_verlet() const noexcept {

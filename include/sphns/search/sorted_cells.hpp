@@ -3,10 +3,12 @@
 /// Beyond the paper: the fast exact search (issue 5), and Verlet lists on top of it.
 
 #include <array>
+#include <span>
 #include <cstdint>
 #include <utility>
 #include <vector>
 
+#include "sphns/search/detail/cell_scan.hpp"
 #include "sphns/search/detail/grid_geometry.hpp"
 #include "sphns/search/detail/verlet_method.hpp"
 #include "sphns/search/neighbour_search.hpp"
@@ -17,7 +19,11 @@ namespace sphns {
 /// box (or a fixed domain), the particles' coordinates copied in cell order, and for each query
 /// the (2m+1)^(Dim-1) contiguous runs of 2m+1 cells along the last axis scanned as plain slot
 /// ranges by a branch-free filter (compute the mask, write the candidate unconditionally,
-/// advance by the mask), with an AVX-512 compress-store kernel where compiled in.
+/// advance by the mask), with SIMD compress-store kernels for every Highway target, chosen at
+/// run time (detail/cell_scan.hpp, search/simd.hpp).
+/// - Periodic axes (SearchParams::domain): the grid tiles the box with n = floor(L / side)
+///   cells per periodic axis, the stencil's columns wrap around the seam (a wrapped column is
+///   two slot ranges), and the filter applies the minimum image.
 ///
 /// - Cell side: GridOptions::cell_size (0 = rc, the measured best with the AVX-512 kernel on the
 ///   dam break and the 3D block: fewer, longer ranges; see docs/performance.md), any positive
@@ -44,7 +50,10 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
 
   /// The permutation of the last search: slot s of the cell-ordered arrays holds particle
   /// cell_order()[s]. A solver reorders its particle fields by it for locality.
-  [[nodiscard]] const std::vector<Index>& cell_order() const noexcept { return order_; }
+  /// (The span covers the particles only, not the SIMD padding behind them.)
+  [[nodiscard]] std::span<const Index> cell_order() const noexcept {
+    return {order_.data(), slot_of_.size()};
+  }
   /// The side and cell counts of the last search's grid.
   [[nodiscard]] const detail::GridGeometry<Dim>& geometry() const noexcept { return geometry_; }
   [[nodiscard]] double cell_side() const noexcept override { return geometry_.side; }
@@ -58,17 +67,7 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   [[nodiscard]] const PhaseSeconds& last_phases() const noexcept { return phases_; }
 
  private:
-  struct alignas(64) ThreadBuffer {
-    std::vector<Index> indices;
-    std::uint64_t evaluations = 0;
-    std::size_t first_query = 0, end_query = 0;  // this thread's queries (original indices)
-    std::size_t used = 0;                        // entries written
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  // slot ranges of one cell
-  };
-
   void bin(const Positions<Dim, Real>& positions, Real radius);
-  template <bool Simd, bool Half>
-  void scan_queries(ThreadBuffer& buffer, Real radius2, std::size_t n_moving);
 
   detail::GridGeometry<Dim> geometry_{};
   std::array<std::vector<Real>, Dim> sorted_{};  // coordinates in cell order
@@ -77,7 +76,7 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   std::vector<std::uint32_t> cell_start_;        // cell -> first slot (cells + 1 entries)
   std::vector<std::uint32_t> row_count_;         // query particle -> neighbours
   std::vector<Index> slot_of_;                   // particle -> slot
-  std::vector<ThreadBuffer> buffers_;
+  std::vector<detail::ScanBuffer> buffers_;
   PhaseSeconds phases_;
 };
 

@@ -4,6 +4,7 @@
 /// find_neighbours is "refresh the potential lists, then filter them to rc", and
 /// update_potential_lists is the refresh alone. Each method supplies refresh_lists().
 
+#include "sphns/search/detail/cell_scan.hpp"
 #include "sphns/search/detail/verlet_state.hpp"
 #include "sphns/search/neighbour_search.hpp"
 
@@ -17,8 +18,10 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
   void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) final {
     check_positions(positions);
     refresh_lists(positions);
+    const auto& p = this->params_;
     this->stats_.distance_evaluations +=
-        state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
+        filter_potential_lists(state_.potential(), positions, p.radius * p.radius, p.list_kind,
+                               p.domain.minimum_image(), p.simd, out);
     ++this->stats_.searches;
   }
   bool update_potential_lists(const Positions<Dim, Real>& positions) final {

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Internal: the Verlet bookkeeping shared by VerletListSearch and CellVerletSearch (potential
-/// lists, refresh policies, the exact filter).
+/// lists, refresh policies; the exact filter is detail::filter_potential_lists).
 
 #include <array>
 #include <cstdint>
@@ -54,11 +54,6 @@ class VerletState {
     }
     std::swap(potential_, next);
   }
-
-  /// Writes the exact neighbours (squared distance < radius^2) from the potential lists.
-  /// Returns the distance evaluations.
-  std::uint64_t filter(const Positions<Dim, Real>& positions, Real radius, ListKind kind,
-                       NeighbourList& out) const;
 
   void invalidate() noexcept { built_ = false; }
   [[nodiscard]] NeighbourList& potential() noexcept { return potential_; }

@@ -1,0 +1,84 @@
+#pragma once
+/// \file
+/// Internal: the distance filters of sorted-cells and of the Verlet methods, compiled once per
+/// SIMD target with Google Highway and dispatched at run time (src/search/cell_scan.cpp).
+///
+/// Every target evaluates the contract's expression: per axis d = x_i - x_j (wrapped by the
+/// minimum image on periodic axes), then d2 = ((0 + d0*d0) + d1*d1) + d2*d2, separate
+/// multiplies and adds (no fused multiply-add: the library is compiled with
+/// -ffp-contract=off), compared strictly with rc^2. IEEE arithmetic makes each lane's result
+/// bit-identical to the scalar code, so every target returns the same lists.
+
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "sphns/search/detail/grid_geometry.hpp"
+#include "sphns/search/neighbour_list.hpp"
+#include "sphns/search/positions.hpp"
+
+namespace sphns::detail {
+
+/// Entries past the end of the cell-ordered arrays that a full vector load may read (the
+/// widest Highway vector is 2048 bits = 64 floats). The padding is never part of a result.
+inline constexpr std::size_t scan_padding = 64;
+
+/// Output of one thread's run of queries [first_query, end_query).
+struct alignas(64) ScanBuffer {
+  std::vector<Index> indices;  ///< Rows of the run, concatenated.
+  std::uint64_t evaluations = 0;
+  std::size_t first_query = 0, end_query = 0;
+  std::size_t used = 0;  ///< Entries of `indices` written.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  ///< Slot ranges of one cell.
+};
+
+/// What a sorted-cells scan reads: the particles binned by SortedCellsSearch.
+template <int Dim, std::floating_point Real>
+struct CellScan {
+  std::array<const Real*, Dim> xs{};        ///< Coordinates in cell order, + scan_padding.
+  const Index* order = nullptr;             ///< Slot -> particle, + scan_padding.
+  const std::uint32_t* key = nullptr;       ///< Particle -> cell.
+  const Index* slot_of = nullptr;           ///< Particle -> slot.
+  const std::uint32_t* cell_start = nullptr;  ///< Cell c: slots [start[c], start[c + 1]).
+  const GridGeometry<Dim>* geometry = nullptr;
+  MinimumImage<Dim, Real> image;  ///< Periodic axes (image.any) or none.
+  Real radius2 = 0;
+  bool half = false;  ///< Keep only j > i.
+  bool simd = true;   ///< false: the plain branch-free reference filter.
+  std::uint32_t* row_count = nullptr;  ///< Out: neighbours of each query particle.
+};
+
+/// Scans the queries [buffer.first_query, buffer.end_query) in that order, writing each row's
+/// neighbours (original indices, in slot order of the (2m+1)^(Dim-1) column ranges) to
+/// buffer.indices and its length to scan.row_count. Periodic axes wrap the stencil; on an axis
+/// with fewer than 2m+1 cells every cell is visited once.
+template <int Dim, std::floating_point Real>
+void scan_cell_queries(const CellScan<Dim, Real>& scan, ScanBuffer& buffer);
+
+/// What the Verlet exact filter reads and writes (filled by filter_potential_lists).
+template <int Dim, std::floating_point Real>
+struct VerletFilter {
+  std::array<const Real*, Dim> x{};
+  const NeighbourList* potential = nullptr;
+  NeighbourList* out = nullptr;
+  MinimumImage<Dim, Real> image;
+  Real radius2 = 0;
+  bool half = false, simd = true;
+};
+
+/// The Verlet exact filter: row i of `out` keeps the entries j of row i of `potential` with
+/// (minimum-image) squared distance < radius2 (and j > i for a half list), in their order.
+/// `simd` false runs the plain reference loop. Returns the distance evaluations.
+template <int Dim, std::floating_point Real>
+std::uint64_t filter_potential_lists(const NeighbourList& potential,
+                                     const Positions<Dim, Real>& positions, Real radius2,
+                                     ListKind kind, const MinimumImage<Dim, Real>& image,
+                                     bool simd, NeighbourList& out);
+
+/// The name of the target HWY_DYNAMIC_DISPATCH picks now (see sphns/search/simd.hpp).
+const char* dispatched_target_name();
+
+}  // namespace sphns::detail

@@ -1,0 +1,467 @@
+// The distance filters of sorted-cells and of the Verlet methods, once per SIMD target.
+//
+// Google Highway's foreach_target re-includes this file for every compiled target (SSSE3,
+// SSE4, AVX2, AVX-512 and the EMU128 fallback on x86-64); HWY_EXPORT / HWY_DYNAMIC_DISPATCH
+// pick the best target the CPU supports at run time. Contracts: detail/cell_scan.hpp.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "search/cell_scan.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+// foreach_target must come before highway.h.
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "sphns/search/detail/cell_scan.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace sphns::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+/// Lanes of the widest Real vector of this target (a compile-time upper bound of Lanes(d)).
+template <class Real>
+constexpr std::size_t max_lanes() {
+  return HWY_MAX_BYTES / sizeof(Real);
+}
+
+/// The contract's displacement on axis k, wrapped by the minimum image when Periodic: both
+/// candidates are computed from the unwrapped d, exactly as MinimumImage::wrap does.
+template <bool Periodic, class D, class V>
+HWY_INLINE V displacement(D d, V xi, V xj, V length, V half) {
+  const V dk = hn::Sub(xi, xj);
+  if constexpr (!Periodic) {
+    (void)d, (void)length, (void)half;
+    return dk;
+  } else {
+    const V wrapped_down = hn::IfThenElse(hn::Gt(dk, half), hn::Sub(dk, length), dk);
+    return hn::IfThenElse(hn::Lt(dk, hn::Neg(half)), hn::Add(dk, length), wrapped_down);
+  }
+}
+
+/// Mask bits (lane l at bit l) of `keep`, limited to the first `valid` lanes.
+template <class D, class M>
+HWY_INLINE std::uint64_t mask_bits(D d, M keep, std::size_t valid) {
+  std::uint8_t bytes[8] = {};
+  hn::StoreMaskBits(d, keep, bytes);
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, bytes, sizeof(bits));
+  if (valid < 64)
+    bits &= (std::uint64_t{1} << valid) - 1;
+  return bits;
+}
+
+/// Broadcast query coordinates and periodic lengths, shared by both filters.
+template <int Dim, class Real>
+struct QueryVectors {
+  using D = hn::ScalableTag<Real>;
+  using V = hn::Vec<D>;
+  V x[Dim], length[Dim], half[Dim];
+  V radius2;
+  HWY_INLINE QueryVectors(D d, const std::array<Real, Dim>& xi, const MinimumImage<Dim, Real>& im,
+                          Real r2)
+      : radius2(hn::Set(d, r2)) {
+    for (int k = 0; k < Dim; ++k) {
+      x[k] = hn::Set(d, xi[k]);
+      length[k] = hn::Set(d, im.length[k]);
+      half[k] = hn::Set(d, im.half[k]);
+    }
+  }
+};
+
+/// SIMD filter of sorted-cells: slots [b, e) of the cell-ordered arrays against the query at
+/// slot `self` (particle qi). Candidates are compressed and stored a whole vector at a time;
+/// the caller reserved room for that.
+template <int Dim, class Real, bool Half, bool Periodic>
+HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVectors<Dim, Real>& q,
+                                    std::size_t b, std::size_t e, std::size_t self, Index qi,
+                                    Index* HWY_RESTRICT out) {
+  const hn::ScalableTag<Real> d;
+  const hn::Rebind<Index, decltype(d)> du;  // the same lane count, 32-bit indices
+  const std::size_t lanes = hn::Lanes(d);
+  const auto vqi = hn::Set(du, qi);
+  std::size_t w = 0;
+  for (std::size_t j = b; j < e; j += lanes) {
+    auto d2 = hn::Zero(d);
+    for (int k = 0; k < Dim; ++k) {
+      const auto dk = displacement<Periodic>(d, q.x[k], hn::LoadU(d, s.xs[k] + j), q.length[k],
+                                             q.half[k]);
+      d2 = hn::Add(d2, hn::Mul(dk, dk));
+    }
+    std::uint64_t bits = mask_bits(d, hn::Lt(d2, q.radius2), e - j);
+    if (self - j < lanes)
+      bits &= ~(std::uint64_t{1} << (self - j));
+    const auto idx = hn::LoadU(du, s.order + j);
+    if constexpr (Half)
+      bits &= mask_bits(du, hn::Gt(idx, vqi), lanes);
+    std::uint8_t bytes[8];
+    std::memcpy(bytes, &bits, sizeof(bytes));
+    w += hn::CompressBitsStore(idx, bytes, du, out + w);
+  }
+  return w;
+}
+
+/// The plain reference filter, branch-free: every candidate is written and the write position
+/// advances by the comparison.
+template <int Dim, class Real, bool Half, bool Periodic>
+HWY_INLINE std::size_t filter_slots_plain(const CellScan<Dim, Real>& s,
+                                          const std::array<Real, Dim>& xi, std::size_t b,
+                                          std::size_t e, std::size_t self, Index qi, Index* out) {
+  std::size_t w = 0;
+  for (std::size_t j = b; j < e; ++j) {
+    Real d2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      Real dk = xi[k] - s.xs[k][j];
+      if constexpr (Periodic)
+        dk = s.image.wrap(k, dk);
+      d2 += dk * dk;
+    }
+    const Index oj = s.order[j];
+    out[w] = oj;
+    bool keep = (d2 < s.radius2) & (j != self);
+    if constexpr (Half)
+      keep &= oj > qi;
+    w += keep;
+  }
+  return w;
+}
+
+/// Appends the slot ranges of column `column` (cells z0..z1 of the last axis; on a periodic
+/// last axis the wrapped part is a second range).
+struct ColumnRanges {
+  const std::uint32_t* start;
+  std::int64_t last;  // cells on the last axis
+  std::vector<std::pair<std::uint32_t, std::uint32_t>>* ranges;
+  std::size_t candidates = 0;
+  HWY_INLINE void add(std::int64_t column, std::int64_t z0, std::int64_t z1) {
+    const std::uint32_t rb = start[column * last + z0];
+    const std::uint32_t re = start[column * last + z1 + 1];
+    if (rb != re) {
+      ranges->emplace_back(rb, re);
+      candidates += re - rb;
+    }
+  }
+};
+
+/// The cells visited on axis k around cell coordinate c: [lo, hi] in wrapped-around order
+/// (hi may exceed n - 1 on a periodic axis, meaning lo..n-1 then 0..hi-n).
+template <int Dim>
+HWY_INLINE std::pair<std::int64_t, std::int64_t> axis_window(const GridGeometry<Dim>& g, int k,
+                                                             std::int64_t c) {
+  const std::int64_t m = g.reach, n = g.n_axis[k];
+  if (!g.periodic[k])
+    return {std::max<std::int64_t>(c - m, 0), std::min<std::int64_t>(c + m, n - 1)};
+  if (2 * m + 1 >= n)
+    return {0, n - 1};  // the whole axis, each cell once
+  return {c - m < 0 ? c - m + n : c - m, (c - m < 0 ? c - m + n : c - m) + 2 * m};
+}
+
+/// The (2m+1)^(Dim-1) column ranges of the cells around `cell`.
+template <int Dim>
+HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32_t* start,
+                                   std::uint32_t cell,
+                                   std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges) {
+  std::array<std::int64_t, Dim> c;
+  std::uint64_t rem = cell;
+  for (int k = Dim - 1; k >= 0; --k) {
+    c[k] = static_cast<std::int64_t>(rem % static_cast<std::uint64_t>(g.n_axis[k]));
+    rem /= static_cast<std::uint64_t>(g.n_axis[k]);
+  }
+  ranges.clear();
+  ColumnRanges cols{start, g.n_axis[Dim - 1], &ranges};
+  const auto [z0, z1] = axis_window(g, Dim - 1, c[Dim - 1]);
+  const std::int64_t nz = g.n_axis[Dim - 1];
+  auto column = [&](std::int64_t col) {
+    cols.add(col, z0, std::min(z1, nz - 1));
+    if (z1 >= nz)
+      cols.add(col, 0, z1 - nz);
+  };
+  const auto [a0, a1] = axis_window(g, 0, c[0]);
+  for (std::int64_t a = a0; a <= a1; ++a) {
+    const std::int64_t ax = a % g.n_axis[0];
+    if constexpr (Dim == 2) {
+      column(ax);
+    } else {
+      const auto [y0, y1] = axis_window(g, 1, c[1]);
+      for (std::int64_t y = y0; y <= y1; ++y)
+        column(ax * g.n_axis[1] + y % g.n_axis[1]);
+    }
+  }
+  return cols.candidates;
+}
+
+/// Makes room for `len` unconditional writes (plus a full vector) at position w.
+HWY_INLINE void reserve_room(std::vector<Index>& v, std::size_t w, std::size_t len) {
+  const std::size_t need = w + len + scan_padding;
+  if (v.size() < need)
+    v.resize(std::max(need, 2 * v.size()));
+}
+
+template <int Dim, class Real, bool Simd, bool Half, bool Periodic>
+void scan_queries(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
+  const hn::ScalableTag<Real> d;
+  std::size_t w = 0, candidates = 0;
+  std::uint64_t evaluations = 0;
+  std::uint32_t ranges_cell = std::numeric_limits<std::uint32_t>::max();
+  // Queries in the caller's order, so that rows land where the CSR wants them; simulation
+  // particles are spatially ordered, so consecutive queries usually share a cell and its ranges.
+  for (std::size_t i = buffer.first_query; i < buffer.end_query; ++i) {
+    const std::uint32_t cell = s.key[i];
+    if (cell != ranges_cell) {
+      ranges_cell = cell;
+      candidates = cell_ranges(*s.geometry, s.cell_start, cell, buffer.ranges);
+    }
+    const std::size_t slot = s.slot_of[i];
+    std::array<Real, Dim> xi;
+    for (int k = 0; k < Dim; ++k)
+      xi[k] = s.xs[k][slot];
+    reserve_room(buffer.indices, w, candidates);
+    evaluations += candidates;
+    const std::size_t row_begin = w;
+    Index* out = buffer.indices.data();
+    const auto qi = static_cast<Index>(i);
+    if constexpr (Simd) {
+      const QueryVectors<Dim, Real> q(d, xi, s.image, s.radius2);
+      for (const auto& [rb, re] : buffer.ranges)
+        w += filter_slots<Dim, Real, Half, Periodic>(s, q, rb, re, slot, qi, out + w);
+    } else {
+      for (const auto& [rb, re] : buffer.ranges)
+        w += filter_slots_plain<Dim, Real, Half, Periodic>(s, xi, rb, re, slot, qi, out + w);
+    }
+    s.row_count[i] = static_cast<std::uint32_t>(w - row_begin);
+  }
+  buffer.used = w;
+  buffer.evaluations = evaluations;
+}
+
+template <int Dim, class Real>
+void scan_any(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
+  const bool periodic = s.image.any;
+  if (s.simd) {
+    if (s.half)
+      periodic ? scan_queries<Dim, Real, true, true, true>(s, buffer)
+               : scan_queries<Dim, Real, true, true, false>(s, buffer);
+    else
+      periodic ? scan_queries<Dim, Real, true, false, true>(s, buffer)
+               : scan_queries<Dim, Real, true, false, false>(s, buffer);
+  } else {
+    if (s.half)
+      periodic ? scan_queries<Dim, Real, false, true, true>(s, buffer)
+               : scan_queries<Dim, Real, false, true, false>(s, buffer);
+    else
+      periodic ? scan_queries<Dim, Real, false, false, true>(s, buffer)
+               : scan_queries<Dim, Real, false, false, false>(s, buffer);
+  }
+}
+
+// HWY_EXPORT takes plain functions: one per dimension and precision.
+void ScanCells2f(const CellScan<2, float>& s, ScanBuffer& b) { scan_any(s, b); }
+void ScanCells2d(const CellScan<2, double>& s, ScanBuffer& b) { scan_any(s, b); }
+void ScanCells3f(const CellScan<3, float>& s, ScanBuffer& b) { scan_any(s, b); }
+void ScanCells3d(const CellScan<3, double>& s, ScanBuffer& b) { scan_any(s, b); }
+
+/// Coordinates k of the particles in `idx` (gathered; an index vector of the same lane count).
+template <class D, class VU>
+HWY_INLINE hn::Vec<D> gather(D d, const hn::TFromD<D>* HWY_RESTRICT base, VU idx) {
+  const hn::RebindToSigned<D> di;
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    const hn::Rebind<std::uint64_t, D> du64;
+    return hn::GatherIndex(d, base, hn::BitCast(di, hn::PromoteTo(du64, idx)));
+  } else {
+    return hn::GatherIndex(d, base, hn::BitCast(di, idx));
+  }
+}
+
+/// SIMD filter of one potential-list row: the entries src[0, len) against particle qi.
+/// A partial last vector is read from a copy padded with qi, so no load leaves the row.
+template <int Dim, class Real, bool Half, bool Periodic>
+HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
+                                  const QueryVectors<Dim, Real>& q, const Index* HWY_RESTRICT src,
+                                  std::size_t len, Index qi, Index* HWY_RESTRICT out) {
+  const hn::ScalableTag<Real> d;
+  const hn::Rebind<Index, decltype(d)> du;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto vqi = hn::Set(du, qi);
+  HWY_ALIGN Index tail[max_lanes<Real>()];
+  std::size_t w = 0;
+  for (std::size_t j = 0; j < len; j += lanes) {
+    const Index* from = src + j;
+    if (len - j < lanes) {
+      std::fill(tail, tail + lanes, qi);
+      std::copy(src + j, src + len, tail);
+      from = tail;
+    }
+    const auto idx = hn::LoadU(du, from);
+    auto d2 = hn::Zero(d);
+    for (int k = 0; k < Dim; ++k) {
+      const auto dk = displacement<Periodic>(d, q.x[k], gather(d, x[k], idx), q.length[k],
+                                             q.half[k]);
+      d2 = hn::Add(d2, hn::Mul(dk, dk));
+    }
+    std::uint64_t bits = mask_bits(d, hn::Lt(d2, q.radius2), len - j);
+    if constexpr (Half)
+      bits &= mask_bits(du, hn::Gt(idx, vqi), lanes);
+    std::uint8_t bytes[8];
+    std::memcpy(bytes, &bits, sizeof(bytes));
+    w += hn::CompressBitsStore(idx, bytes, du, out + w);
+  }
+  return w;
+}
+
+/// The plain reference of filter_row, branch-free.
+template <int Dim, class Real, bool Half, bool Periodic>
+HWY_INLINE std::size_t filter_row_plain(const std::array<const Real*, Dim>& x,
+                                        const std::array<Real, Dim>& xi,
+                                        const MinimumImage<Dim, Real>& image, Real radius2,
+                                        const Index* src, std::size_t len, Index qi, Index* out) {
+  std::size_t w = 0;
+  for (std::size_t e = 0; e < len; ++e) {
+    const Index j = src[e];
+    Real d2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      Real dk = xi[k] - x[k][j];  // the operations of squared_distance, in its order
+      if constexpr (Periodic)
+        dk = image.wrap(k, dk);
+      d2 += dk * dk;
+    }
+    out[w] = j;
+    bool keep = d2 < radius2;
+    if constexpr (Half)
+      keep &= j > qi;  // rows are not sorted: j <= i is part of the mask, not a skipped prefix
+    w += keep;
+  }
+  return w;
+}
+
+template <int Dim, class Real, bool Simd, bool Half, bool Periodic>
+std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
+  const hn::ScalableTag<Real> d;
+  const NeighbourList& potential = *f.potential;
+  NeighbourList& out = *f.out;
+  const std::size_t rows = potential.size();
+  out.offsets.resize(rows + 1);
+  out.indices.resize(potential.pair_count() + scan_padding);  // room for whole-vector stores
+  const Index* src = potential.indices.data();
+  const std::size_t* src_offsets = potential.offsets.data();
+  Index* dst = out.indices.data();
+  std::size_t written = 0;
+  out.offsets[0] = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
+    std::array<Real, Dim> xi;
+    for (int k = 0; k < Dim; ++k)
+      xi[k] = f.x[k][i];
+    const std::size_t b = src_offsets[i], len = src_offsets[i + 1] - b;
+    const auto qi = static_cast<Index>(i);
+    if constexpr (Simd) {
+      const QueryVectors<Dim, Real> q(d, xi, f.image, f.radius2);
+      written += filter_row<Dim, Real, Half, Periodic>(f.x, q, src + b, len, qi, dst + written);
+    } else {
+      written += filter_row_plain<Dim, Real, Half, Periodic>(f.x, xi, f.image, f.radius2, src + b,
+                                                            len, qi, dst + written);
+    }
+    out.offsets[i + 1] = written;
+  }
+  out.indices.resize(written);  // shrinks the size only; the capacity stays
+  return src_offsets[rows] - src_offsets[0];
+}
+
+template <int Dim, class Real>
+std::uint64_t filter_any(const VerletFilter<Dim, Real>& f) {
+  const bool periodic = f.image.any;
+  if (f.simd) {
+    if (f.half)
+      return periodic ? filter_lists<Dim, Real, true, true, true>(f)
+                      : filter_lists<Dim, Real, true, true, false>(f);
+    return periodic ? filter_lists<Dim, Real, true, false, true>(f)
+                    : filter_lists<Dim, Real, true, false, false>(f);
+  }
+  if (f.half)
+    return periodic ? filter_lists<Dim, Real, false, true, true>(f)
+                    : filter_lists<Dim, Real, false, true, false>(f);
+  return periodic ? filter_lists<Dim, Real, false, false, true>(f)
+                  : filter_lists<Dim, Real, false, false, false>(f);
+}
+
+std::uint64_t FilterLists2f(const VerletFilter<2, float>& f) { return filter_any(f); }
+std::uint64_t FilterLists2d(const VerletFilter<2, double>& f) { return filter_any(f); }
+std::uint64_t FilterLists3f(const VerletFilter<3, float>& f) { return filter_any(f); }
+std::uint64_t FilterLists3d(const VerletFilter<3, double>& f) { return filter_any(f); }
+
+const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace sphns::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace sphns::detail {
+
+HWY_EXPORT(ScanCells2f);
+HWY_EXPORT(ScanCells2d);
+HWY_EXPORT(ScanCells3f);
+HWY_EXPORT(ScanCells3d);
+HWY_EXPORT(FilterLists2f);
+HWY_EXPORT(FilterLists2d);
+HWY_EXPORT(FilterLists3f);
+HWY_EXPORT(FilterLists3d);
+HWY_EXPORT(TargetName);
+
+namespace {
+template <int Dim, class Real>
+VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
+                                      const Positions<Dim, Real>& positions, Real radius2,
+                                      ListKind kind, const MinimumImage<Dim, Real>& image,
+                                      bool simd, NeighbourList& out) {
+  VerletFilter<Dim, Real> f;
+  for (int k = 0; k < Dim; ++k)
+    f.x[k] = positions.coord[k].data();
+  f.potential = &potential;
+  f.out = &out;
+  f.image = image;
+  f.radius2 = radius2;
+  f.half = kind == ListKind::half;
+  // Gathers take signed 32-bit offsets for float: beyond 2^31 particles use the plain loop.
+  f.simd = simd && (sizeof(Real) == 8 || positions.size() < (std::size_t{1} << 31));
+  out.kind = kind;
+  return f;
+}
+}  // namespace
+
+#define SPHNS_FILTER(D, R, NAME)                                                                 \
+  template <>                                                                                    \
+  std::uint64_t filter_potential_lists<D, R>(                                                    \
+      const NeighbourList& potential, const Positions<D, R>& positions, R radius2, ListKind kind, \
+      const MinimumImage<D, R>& image, bool simd, NeighbourList& out) {                          \
+    return HWY_DYNAMIC_DISPATCH(NAME)(                                                           \
+        verlet_filter(potential, positions, radius2, kind, image, simd, out));                   \
+  }
+SPHNS_FILTER(2, float, FilterLists2f)
+SPHNS_FILTER(2, double, FilterLists2d)
+SPHNS_FILTER(3, float, FilterLists3f)
+SPHNS_FILTER(3, double, FilterLists3d)
+#undef SPHNS_FILTER
+
+template <>
+void scan_cell_queries<2, float>(const CellScan<2, float>& s, ScanBuffer& b) {
+  HWY_DYNAMIC_DISPATCH(ScanCells2f)(s, b);
+}
+template <>
+void scan_cell_queries<2, double>(const CellScan<2, double>& s, ScanBuffer& b) {
+  HWY_DYNAMIC_DISPATCH(ScanCells2d)(s, b);
+}
+template <>
+void scan_cell_queries<3, float>(const CellScan<3, float>& s, ScanBuffer& b) {
+  HWY_DYNAMIC_DISPATCH(ScanCells3f)(s, b);
+}
+template <>
+void scan_cell_queries<3, double>(const CellScan<3, double>& s, ScanBuffer& b) {
+  HWY_DYNAMIC_DISPATCH(ScanCells3d)(s, b);
+}
+
+/// The name of the target the dispatcher picks now.
+const char* dispatched_target_name() {
+  return HWY_DYNAMIC_DISPATCH(TargetName)();
+}
+
+}  // namespace sphns::detail
+#endif  // HWY_ONCE
