@@ -33,25 +33,40 @@ if(SPHNS_WARNINGS_AS_ERRORS)
 endif()
 
 find_package(OpenMP COMPONENTS CXX)
+# Portable SIMD kernels of the search (src/search) are written with Google Highway.
+find_package(hwy CONFIG REQUIRED)
 # Run configurations (src/sph/run_config.cpp) are TOML files.
 find_package(tomlplusplus REQUIRED)
 
-# Every .cpp under src/ belongs to the library (src/search, src/cases, src/io, src/sph, ...).
-file(GLOB_RECURSE SPHNS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-add_library(sphns ${SPHNS_SOURCES})
-add_library(sphns::sphns ALIAS sphns)
-target_include_directories(sphns PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(sphns PUBLIC cxx_std_20)
+# The library comes in two components, each one library (see docs/design.md, "Packaging"):
+#   sphns::search  the neighbour search: include/sphns/{core,search}, src/search; OpenMP, Highway
+#   sphns::sph     solver, cases, files, study: the other folders; needs search and toml++
+# and sphns::sphns, both. The folders of each component:
+set(SPHNS_SEARCH_PARTS core search)
+set(SPHNS_SPH_PARTS cases io sph study)
+include(cmake/sphns_library.cmake)
+sphns_check_parts(${SPHNS_SEARCH_PARTS} ${SPHNS_SPH_PARTS})
+
+sphns_add_library(sphns_search search ${SPHNS_SEARCH_PARTS})
 # The neighbour contract compares squared distances computed exactly as squared_distance()
 # writes them; fused multiply-adds would let vectorized and scalar code round differently.
-target_compile_options(sphns PUBLIC -ffp-contract=off)
-target_link_libraries(sphns PRIVATE $<BUILD_INTERFACE:sphns_warnings> tomlplusplus::tomlplusplus)
+# PUBLIC, because the inline squared_distance() is compiled in the users' code too.
+target_compile_options(sphns_search PUBLIC -ffp-contract=off)
+# PRIVATE: no public header includes Highway. sphns_search is static by default, so CMake still
+# exports $<LINK_ONLY:hwy::hwy> and the package config finds hwy for the search component.
+target_link_libraries(sphns_search PRIVATE hwy::hwy)
 if(OpenMP_CXX_FOUND)
-  target_link_libraries(sphns PUBLIC OpenMP::OpenMP_CXX)
+  target_link_libraries(sphns_search PUBLIC OpenMP::OpenMP_CXX)
 endif()
-set_target_properties(sphns PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sphns)
+
+sphns_add_library(sphns_sph sph ${SPHNS_SPH_PARTS})
+target_link_libraries(sphns_sph PUBLIC sphns_search PRIVATE tomlplusplus::tomlplusplus)
+
+# Everything: what the program, the tests and the benchmarks link.
+add_library(sphns INTERFACE)
+add_library(sphns::sphns ALIAS sphns)
+target_link_libraries(sphns INTERFACE sphns_search sphns_sph)
+set_target_properties(sphns PROPERTIES EXPORT_NAME sphns)
 
 if(SPHNS_BUILD_APPS)
   add_subdirectory(apps)
@@ -67,17 +82,21 @@ if(SPHNS_BUILD_BENCH)
 endif()
 
 if(SPHNS_INSTALL)
+  # One export set and one install component per library component, so that a search-only
+  # user never reads a file that names toml++ (cmake --install --component search installs
+  # just the search headers, library and the package files).
   include(CMakePackageConfigHelpers)
-  install(TARGETS sphns EXPORT sphnsTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY include/sphns DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(EXPORT sphnsTargets NAMESPACE sphns:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphns)
+  sphns_install_component(sphns_search search sphnsSearchTargets ${SPHNS_SEARCH_PARTS})
+  sphns_install_component(sphns_sph sph sphnsSphTargets ${SPHNS_SPH_PARTS})
+  install(TARGETS sphns EXPORT sphnsTargets COMPONENT sph)
+  install(EXPORT sphnsTargets NAMESPACE sphns:: DESTINATION ${SPHNS_INSTALL_CMAKEDIR} COMPONENT sph)
+
+  set(SPHNS_WITH_OPENMP ${OpenMP_CXX_FOUND})
   configure_package_config_file(cmake/sphnsConfig.cmake.in
     ${PROJECT_BINARY_DIR}/sphnsConfig.cmake
-    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphns)
+    INSTALL_DESTINATION ${SPHNS_INSTALL_CMAKEDIR})
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/sphnsConfigVersion.cmake
     COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/sphnsConfig.cmake ${PROJECT_BINARY_DIR}/sphnsConfigVersion.cmake
-          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sphns)
+          DESTINATION ${SPHNS_INSTALL_CMAKEDIR} COMPONENT search)
 endif()

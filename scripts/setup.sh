@@ -5,8 +5,7 @@ set -euo pipefail
 packages=(
   build-essential g++ cmake ninja-build git
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
-  libnanoflann-dev
+  libcli11-dev libfmt-dev libhwy-dev libnanoflann-dev libtomlplusplus-dev nlohmann-json3-dev
   clang-format
   python3 python3-matplotlib
 )

@@ -1,6 +1,10 @@
-# Driver of the consumer.find_package test (cmake -P). Steps: install the sphns build tree into
-# WORK_DIR/prefix, configure project/ with CMAKE_PREFIX_PATH set to that prefix alone, build it,
-# run it. Any failing step fails the test with that step's output.
+# Driver of the consumer tests (cmake -P). Steps: install the sphns build tree (or only its
+# INSTALL_COMPONENT) into WORK_DIR/prefix, configure CONSUMER_SOURCE_DIR with CMAKE_PREFIX_PATH
+# set to that prefix alone (plus CONFIGURE_ARGS), build it, run its bin/sphns_consumer. Any
+# failing step fails the test with that step's output.
+#
+# With EXPECT_CONFIGURE_ERROR (regular expressions), the configuration must instead fail with an
+# output that matches every one of them (white space taken as single spaces); nothing is built.
 cmake_minimum_required(VERSION 3.25)
 
 if(SKIP_REASON)
@@ -33,7 +37,12 @@ if(CONFIG)
   set(config_args --config "${CONFIG}")
 endif()
 
-step(install ${CMAKE_COMMAND} --install "${SPHNS_BINARY_DIR}" --prefix "${prefix}" ${config_args})
+set(component_args "")
+if(INSTALL_COMPONENT)
+  set(component_args --component "${INSTALL_COMPONENT}")
+endif()
+step(install ${CMAKE_COMMAND} --install "${SPHNS_BINARY_DIR}" --prefix "${prefix}" ${config_args}
+     ${component_args})
 
 set(configure_args
   -S "${CONSUMER_SOURCE_DIR}" -B "${build}" -G "${GENERATOR}"
@@ -45,7 +54,8 @@ set(configure_args
   -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF
   "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
   "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}"
-  "-DCMAKE_SHARED_LINKER_FLAGS=${SHARED_LINKER_FLAGS}")
+  "-DCMAKE_SHARED_LINKER_FLAGS=${SHARED_LINKER_FLAGS}"
+  ${CONFIGURE_ARGS})
 if(MAKE_PROGRAM)
   list(APPEND configure_args "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}")
 endif()
@@ -53,6 +63,25 @@ if(BUILD_TYPE)
   string(TOUPPER "${BUILD_TYPE}" upper)
   list(APPEND configure_args "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}"
        "-DCMAKE_CXX_FLAGS_${upper}=${CXX_FLAGS_CONFIG}")
+endif()
+
+if(EXPECT_CONFIGURE_ERROR)
+  execute_process(COMMAND ${CMAKE_COMMAND} ${configure_args}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "consumer test: the configuration succeeded, but it must fail:\n${out}")
+  endif()
+  # CMake wraps the lines of error messages: match against the output with its white space
+  # runs made single spaces.
+  string(REGEX REPLACE "[ \t\r\n]+" " " flat "${out}")
+  foreach(pattern IN LISTS EXPECT_CONFIGURE_ERROR)
+    if(NOT flat MATCHES "${pattern}")
+      message(FATAL_ERROR "consumer test: the failed configuration's output does not match "
+                          "'${pattern}':\n${out}")
+    endif()
+  endforeach()
+  message(STATUS "consumer test: configure failed as expected")
+  return()
 endif()
 step(configure ${CMAKE_COMMAND} ${configure_args})
 step(build ${CMAKE_COMMAND} --build "${build}" ${config_args})

@@ -1,10 +1,9 @@
 // Uses an installed sphns: every search method on cases whose pair counts are known in closed
 // form, and a small dam break against brute force. Exit status 0 only when every count matches.
 #include <cstddef>
-#include <cstdio>
-#include <exception>
 #include <string>
 
+#include "consumer_checks.hpp"
 #include "sphns/cases/dam_break.hpp"
 #include "sphns/cases/point_cloud.hpp"
 #include "sphns/core/error.hpp"
@@ -13,15 +12,9 @@
 
 namespace {
 
-int failures = 0;
-
 void expect(const std::string& what, std::size_t got, std::size_t want) {
-  if (got != want) {
-    std::printf("FAIL %s: %zu pairs, expected %zu\n", what.c_str(), got, want);
-    ++failures;
-  } else {
-    std::printf("ok   %s: %zu pairs\n", what.c_str(), got);
-  }
+  consumer::check(got == want, what + ": " + std::to_string(got) + " pairs" +
+                                   (got == want ? "" : ", expected " + std::to_string(want)));
 }
 
 template <int Dim, class Real>
@@ -87,11 +80,9 @@ void small_dam_break() {
   const double rc = 2.6 * g.spacing;
   const std::size_t reference =
       count_pairs(cloud, sphns::Method::brute_force, rc, sphns::ListKind::full);
-  if (reference < 10 * cloud.n_moving) {
-    std::printf("FAIL small dam break: brute force found only %zu pairs for %zu particles\n",
-                reference, cloud.size());
-    ++failures;
-  }
+  consumer::check(reference >= 10 * cloud.n_moving,
+                  "small dam break: brute force finds " + std::to_string(reference) +
+                      " pairs for " + std::to_string(cloud.size()) + " particles");
   for (const auto m : sphns::all_methods) {
     expect("small dam break " + std::string(sphns::to_string(m)),
            count_pairs(cloud, m, rc, sphns::ListKind::full), reference);
@@ -101,7 +92,7 @@ void small_dam_break() {
 }  // namespace
 
 int main() {
-  try {
+  return consumer::run("consumer", [] {
     square_lattice();
     cubic_lattice();
     small_dam_break();
@@ -110,19 +101,9 @@ int main() {
       sphns::SearchParams<2, double> bad;
       bad.radius = -1;
       (void)sphns::make_search(bad);
-      std::printf("FAIL a negative radius was accepted\n");
-      ++failures;
+      consumer::check(false, "a negative radius was accepted");
     } catch (const sphns::InvalidParameter& e) {
-      std::printf("ok   negative radius rejected: %s\n", e.what());
+      consumer::check(true, std::string("negative radius rejected: ") + e.what());
     }
-  } catch (const std::exception& e) {
-    std::printf("FAIL unexpected exception: %s\n", e.what());
-    return 1;
-  }
-  if (failures != 0) {
-    std::printf("%d check(s) failed\n", failures);
-    return 1;
-  }
-  std::printf("consumer: all checks passed\n");
-  return 0;
+  });
 }
