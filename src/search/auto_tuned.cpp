@@ -12,6 +12,8 @@ AutoTunedSearch<Dim, Real>::AutoTunedSearch(const SearchParams<Dim, Real>& param
     : NeighbourSearch<Dim, Real>(params) {
   const Real rc = params.radius;
   auto add = [&](Method m, double cell_ratio, double skin_ratio) {
+    // A copy of the caller's parameters: the domain (box, periodic axes), list kind, threads
+    // and limits are every candidate's; only method, skin, policy and cell side vary.
     SearchParams<Dim, Real> p = params;
     p.method = m;
     p.verlet.refresh = RefreshPolicy::safe;

@@ -19,6 +19,8 @@ void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions
   std::array<Real, Dim> xi;
   for (int k = 0; k < Dim; ++k)
     xi[k] = positions.coord[k][i];
+  // The wrapped displacement on periodic axes (an infinite length elsewhere: no wrap).
+  const auto& image = state_.image();
   std::uint64_t tests = 0;
   for (const std::uint32_t cell : grid_.adjoining(grid_.cell_of(i))) {
     const std::uint32_t k = grid_.filled_index(cell);
@@ -29,10 +31,11 @@ void CellVerletSearch<Dim, Real>::fill_row(const Positions<Dim, Real>& positions
         continue;
       ++tests;
       // Fig. 7: a surrounding particle is a potential neighbour when every coordinate
-      // difference is below rv; no distance is computed.
+      // difference is below rv; no distance is computed. On a periodic axis the difference is
+      // the minimum-image one, so pairs across the seam pass.
       bool inside = true;
       for (int a = 0; a < Dim; ++a)
-        inside &= std::abs(positions.coord[a][j] - xi[a]) < rl;
+        inside &= std::abs(image.wrap(a, positions.coord[a][j] - xi[a])) < rl;
       if (inside)
         row.push_back(j);
     }

@@ -24,9 +24,19 @@ GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
   // cell coordinate, two such points differ by less than T = reach (1 + delta1) / side +
   // 2 delta2 cell coordinates, hence by at most ceil(T) cells. side >= reach (1 + delta1) /
   // (m - 2 delta2) makes T <= m, also when the side divides the reach exactly.
-  double extent = 0;
-  for (int k = 0; k < Dim; ++k)
+  // Periodic axes add two errors (docs/design.md, "Periodic domains"): the wrapped displacement
+  // fl(fl(x_j - x_i) -+ L) is off by up to eps_real L / 2 (x_j - x_i rounds at the scale of L,
+  // the subtraction of L is exact), which delta1 absorbs relative to the reach; and the grid's
+  // period upper - lower may differ from the contract's L by the rounding of lower + L in double,
+  // shifting the image of a cell by up to eps_d |bound| / side, which delta2 absorbs.
+  double extent = 0, period = 0, far = 0;
+  for (int k = 0; k < Dim; ++k) {
     extent = std::max(extent, upper[k] - lower[k]);
+    if (periodic[k]) {
+      period = std::max(period, upper[k] - lower[k]);
+      far = std::max({far, std::abs(lower[k]), std::abs(upper[k])});
+    }
+  }
   const double t = reach_radius / requested_side;
   const double m = std::max(1.0, std::ceil(t * (1.0 - 1e-12)));
   if (m > 1000) {
@@ -37,8 +47,8 @@ GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
     throw ResourceLimit(s.str());
   }
   const double eps_d = std::numeric_limits<double>::epsilon();
-  const double delta1 = 8.0 * eps_real;
-  const double delta2 = 4.0 * eps_d * (2.0 + extent / requested_side);
+  const double delta1 = 8.0 * eps_real + eps_real * period / reach_radius;
+  const double delta2 = 4.0 * eps_d * (2.0 + (extent + far) / requested_side);
   double side = std::max(requested_side, reach_radius * (1.0 + delta1) / (m - 2.0 * delta2));
   side *= 1.0 + 4.0 * eps_d;
   g.side = side;
@@ -75,8 +85,8 @@ void check_in_domain(const Positions<Dim, Real>& positions, const Domain<Dim, Re
       if (x[i] < lo || x[i] > hi || (wraps && x[i] == hi)) {
         std::ostringstream s;
         s.precision(std::numeric_limits<Real>::max_digits10);
-        s << "particle " << i << " lies outside the domain: coordinate " << x[i] << " on axis "
-          << k << " is not in [" << lo << ", " << hi << (wraps ? ") (periodic axis: wrap it)" : "]");
+        s << "particle " << i << " lies outside the domain: coordinate " << x[i] << " on axis " << k
+          << " is not in [" << lo << ", " << hi << (wraps ? ") (periodic axis: wrap it)" : "]");
         throw InvalidInput(s.str());
       }
     }
@@ -97,9 +107,9 @@ void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Domain<Dim
   }
 }
 
-#define SPHNS_INST(D, R)                                                                 \
-  template void check_in_domain<D, R>(const Positions<D, R>&, const Domain<D, R>&);      \
-  template void fixed_domain_bounds<D, R>(const Positions<D, R>&, const Domain<D, R>&,   \
+#define SPHNS_INST(D, R)                                                               \
+  template void check_in_domain<D, R>(const Positions<D, R>&, const Domain<D, R>&);    \
+  template void fixed_domain_bounds<D, R>(const Positions<D, R>&, const Domain<D, R>&, \
                                           std::array<double, D>&, std::array<double, D>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

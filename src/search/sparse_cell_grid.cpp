@@ -42,8 +42,9 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
 
   // The box: the fixed domain, or the particles' bounding box padded by an eighth of its extent
   // and one cell on each side, so that a spreading flow does not force a re-lay every step.
+  std::array<double, Dim> lower{}, upper{};
   if (domain.box) {
-    detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower_, upper_);
+    detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower, upper);
   } else {
     for (int k = 0; k < Dim; ++k) {
       double lo = 0, hi = 0;
@@ -54,31 +55,34 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
         hi = *mx;
       }
       const double pad = std::max(requested, 0.125 * (hi - lo));
-      lower_[k] = lo - pad;
-      upper_[k] = hi + pad;
+      lower[k] = lo - pad;
+      upper[k] = hi + pad;
     }
   }
 
-  // Stencil reach and effective side: exact under rounding (docs/design.md).
-  const auto geometry = detail::lay_grid<Dim>(lower_, upper_, requested, reach,
-                                              double(std::numeric_limits<Real>::epsilon()));
-  side_ = geometry.side;
-  inv_side_ = geometry.inv_side;
-  reach_ = geometry.reach;
-  n_axis_ = geometry.n_axis;
-  const double cells = geometry.cells;
-  const double m = geometry.reach;
+  // Stencil reach and effective side: exact under rounding (docs/design.md); periodic axes get
+  // n = floor(L / side) cells of side L / n.
+  geometry_ = detail::lay_grid<Dim>(lower, upper, requested, reach,
+                                    double(std::numeric_limits<Real>::epsilon()), domain.periodic);
+  accept_upper_ = geometry_.upper;
+  for (int k = 0; k < Dim; ++k) {
+    if (domain.periodic[k])
+      accept_upper_[k] = double(domain.box->upper[k]);
+  }
+  const auto& n_axis = geometry_.n_axis;
+  const double cells = geometry_.cells;
+  const double m = geometry_.reach;
 
   double stencil = 1;
   for (int k = 0; k < Dim; ++k)
-    stencil *= std::min(2.0 * m + 1.0, double(n_axis_[k]));
+    stencil *= std::min(2.0 * m + 1.0, double(n_axis[k]));
   // PosCel (4 B) and PoNeiCel (8 B) per grid cell, NeiCel for at most min(cells, n) filled
   // cells, and five 32-bit arrays per particle.
   const double table_cells = std::min(cells, double(std::max<std::size_t>(n, 1)));
   const double bytes_needed = cells * 12.0 + table_cells * stencil * 4.0 + double(n) * 20.0;
   std::string shape;
   for (int k = 0; k < Dim; ++k)
-    shape += (k ? " x " : "") + num(double(n_axis_[k]));
+    shape += (k ? " x " : "") + num(double(n_axis[k]));
   if (cells >= double(empty)) {
     throw ResourceLimit("cell grid: cell size " + num(requested) + " over the box gives " + shape +
                         " cells, beyond the 32-bit cell index");
@@ -112,35 +116,50 @@ void SparseCellGrid<Dim, Real>::ensure_adjoining(std::uint32_t grid_cell) {
   CellRange& range = po_nei_cel_[grid_cell];
   if (range.end != range.begin)
     return;
+  const auto& n_axis = geometry_.n_axis;
+  const std::int64_t m = geometry_.reach;
   std::array<std::int64_t, Dim> idx{};
   std::size_t rem = grid_cell;
   for (int k = Dim - 1; k >= 0; --k) {
-    idx[k] = static_cast<std::int64_t>(rem % static_cast<std::size_t>(n_axis_[k]));
-    rem /= static_cast<std::size_t>(n_axis_[k]);
+    idx[k] = static_cast<std::int64_t>(rem % static_cast<std::size_t>(n_axis[k]));
+    rem /= static_cast<std::size_t>(n_axis[k]);
   }
-  std::array<std::int64_t, Dim> lo{}, hi{};
-  std::size_t count = 1;
+  // Per axis the cells first, first + 1, ..., first + count - 1, taken modulo n_axis: clamped
+  // into the grid on an open axis; on a periodic one idx - m .. idx + m around the seam, or all
+  // n cells once when the stencil is as wide as the axis (no cell, hence no candidate, twice).
+  std::array<std::int64_t, Dim> first{}, count{};
+  std::size_t total = 1;
   for (int k = 0; k < Dim; ++k) {
-    lo[k] = std::max<std::int64_t>(0, idx[k] - reach_);
-    hi[k] = std::min<std::int64_t>(n_axis_[k] - 1, idx[k] + reach_);
-    count *= static_cast<std::size_t>(hi[k] - lo[k] + 1);
+    if (!geometry_.periodic[k]) {
+      first[k] = std::max<std::int64_t>(0, idx[k] - m);
+      count[k] = std::min<std::int64_t>(n_axis[k] - 1, idx[k] + m) - first[k] + 1;
+    } else if (2 * m + 1 >= n_axis[k]) {
+      first[k] = 0;
+      count[k] = n_axis[k];
+    } else {
+      first[k] = (idx[k] - m + n_axis[k]) % n_axis[k];
+      count[k] = 2 * m + 1;
+    }
+    total *= static_cast<std::size_t>(count[k]);
   }
-  const std::size_t after = nei_cel_.size() + count;
+  const std::size_t after = nei_cel_.size() + total;
   if (after >= empty || fixed_bytes_ + after * sizeof(std::uint32_t) > memory_limit_) {
     throw ResourceLimit("cell grid: the adjoining-cell table would exceed the memory limit of " +
                         num(double(memory_limit_) / 1048576.0) + " MiB (" +
                         std::to_string(tabulated_) + " cells tabulated); use larger cells");
   }
+  auto at = [&](int k, std::int64_t t) { return (first[k] + t) % n_axis[k]; };
   const auto begin = static_cast<std::uint32_t>(nei_cel_.size());
   if constexpr (Dim == 2) {
-    for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
-      for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
-        nei_cel_.push_back(static_cast<std::uint32_t>(a * n_axis_[1] + b));
+    for (std::int64_t a = 0; a < count[0]; ++a)
+      for (std::int64_t b = 0; b < count[1]; ++b)
+        nei_cel_.push_back(static_cast<std::uint32_t>(at(0, a) * n_axis[1] + at(1, b)));
   } else {
-    for (std::int64_t a = lo[0]; a <= hi[0]; ++a)
-      for (std::int64_t b = lo[1]; b <= hi[1]; ++b)
-        for (std::int64_t d = lo[2]; d <= hi[2]; ++d)
-          nei_cel_.push_back(static_cast<std::uint32_t>((a * n_axis_[1] + b) * n_axis_[2] + d));
+    for (std::int64_t a = 0; a < count[0]; ++a)
+      for (std::int64_t b = 0; b < count[1]; ++b)
+        for (std::int64_t d = 0; d < count[2]; ++d)
+          nei_cel_.push_back(
+              static_cast<std::uint32_t>((at(0, a) * n_axis[1] + at(1, b)) * n_axis[2] + at(2, d)));
   }
   range.begin = begin;
   range.end = static_cast<std::uint32_t>(nei_cel_.size());
@@ -152,13 +171,14 @@ std::uint32_t SparseCellGrid<Dim, Real>::locate(const std::array<Real, Dim>& x) 
   std::uint64_t c = 0;
   for (int k = 0; k < Dim; ++k) {
     const double v = x[k];
-    if (!(v >= lower_[k] && v <= upper_[k]))
+    const bool inside = v >= geometry_.lower[k] &&
+                        (geometry_.periodic[k] ? v < accept_upper_[k] : v <= accept_upper_[k]);
+    if (!inside)
       return empty;  // NaN lands here too
-    // Eq. 4: INT((x - x_lo) / D_cell), computed in double; clamped because a point on the upper
-    // face, or rounding, can give n_axis.
-    std::int64_t i = static_cast<std::int64_t>((v - lower_[k]) * inv_side_);
-    i = std::min(i, n_axis_[k] - 1);
-    c = c * static_cast<std::uint64_t>(n_axis_[k]) + static_cast<std::uint64_t>(i);
+    // Eq. 4: INT((x - x_lo) / D_cell), computed in double, clamped on an open axis (a point on
+    // the upper face, or rounding, can give n_axis), modulo n_axis on a periodic one.
+    const std::int64_t i = detail::cell_coordinate(geometry_, k, v);
+    c = c * static_cast<std::uint64_t>(geometry_.n_axis[k]) + static_cast<std::uint64_t>(i);
   }
   return static_cast<std::uint32_t>(c);
 }

@@ -30,30 +30,31 @@ typename VerletState<Dim, Real>::Decision VerletState<Dim, Real>::decide(
     return Decision::all;
   }
   const std::size_t n = positions.size();
+  // Displacements are minimum-image ones: a particle wrapped across a periodic seam by the
+  // caller moved by its wrapped displacement, and the triangle inequality of the safe policy
+  // holds in the torus metric.
+  auto moved2 = [&](std::size_t i, const std::array<std::vector<Real>, Dim>& from) {
+    Real d2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      const Real d = image_.wrap(k, positions.coord[k][i] - from[k][i]);
+      d2 += d * d;
+    }
+    return d2;
+  };
   if (options.refresh == RefreshPolicy::safe) {
     // Rebuild when 2 max|r_i - r_i(build)| >= skin, i.e. 4 max d^2 >= skin^2. Every particle
     // counts, fixed ones too, since any particle can be a neighbour.
     Real max_d2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      Real d2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        const Real d = positions.coord[k][i] - reference_[k][i];
-        d2 += d * d;
-      }
-      max_d2 = std::max(max_d2, d2);
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      max_d2 = std::max(max_d2, moved2(i, reference_));
     return Real(4) * max_d2 >= options.skin * options.skin ? Decision::all : Decision::none;
   }
   // The paper's Eq. 3: s_i accumulates the distance travelled in each step since i's refresh.
   const Real threshold = options.paper_factor * options.skin;
   for (std::size_t i = 0; i < n_moving_; ++i) {
-    Real d2 = 0;
-    for (int k = 0; k < Dim; ++k) {
-      const Real d = positions.coord[k][i] - previous_[k][i];
-      d2 += d * d;
+    travelled_[i] += std::sqrt(moved2(i, previous_));
+    for (int k = 0; k < Dim; ++k)
       previous_[k][i] = positions.coord[k][i];
-    }
-    travelled_[i] += std::sqrt(d2);
     if (travelled_[i] >= threshold)
       to_refresh.push_back(static_cast<Index>(i));
   }
@@ -73,63 +74,71 @@ void VerletState<Dim, Real>::mark_all_built(const Positions<Dim, Real>& position
   travelled_.assign(n_moving_, Real(0));
 }
 
-template <int Dim, std::floating_point Real>
-std::uint64_t VerletState<Dim, Real>::filter(const Positions<Dim, Real>& positions, Real radius,
-                                             ListKind kind, NeighbourList& out) const {
-  const Real radius2 = radius * radius;
-  const std::size_t rows = potential_.size();
-  out.kind = kind;
-  out.offsets.resize(rows + 1);
-  // Branch-free (PERFORMANCE.md: a candidate is kept about half the time in a Verlet list with
-  // skin 0.3 rc, the worst case for a predicted branch): every candidate is written, and the
-  // write position advances by the comparison's result. Room for all candidates is made first;
-  // the list is cut to its length at the end (resize keeps the capacity).
-  out.indices.resize(potential_.pair_count());
+namespace {
+
+/// The rows of VerletState::filter. Branch-free (PERFORMANCE.md: a candidate is kept about half
+/// the time in a Verlet list with skin 0.3 rc, the worst case for a predicted branch): every
+/// candidate is written, and the write position advances by the comparison's result. Wrap is a
+/// template parameter so that a domain without periodic axes pays nothing for the image.
+template <bool Wrap, bool Half, int Dim, std::floating_point Real>
+std::size_t filter_rows(const Positions<Dim, Real>& positions, const NeighbourList& potential,
+                        Real radius2, const MinimumImage<Dim, Real>& image, NeighbourList& out) {
   Index* dst = out.indices.data();
-  const Index* src = potential_.indices.data();
-  const std::size_t* src_offsets = potential_.offsets.data();
+  const Index* src = potential.indices.data();
+  const std::size_t* src_offsets = potential.offsets.data();
   std::array<const Real*, Dim> x{};
   for (int k = 0; k < Dim; ++k)
     x[k] = positions.coord[k].data();
   std::size_t written = 0;
-  std::uint64_t evaluations = 0;
-  const bool half = kind == ListKind::half;
-  out.offsets[0] = 0;
-  for (std::size_t i = 0; i < rows; ++i) {
+  for (std::size_t i = 0; i < potential.size(); ++i) {
     std::array<Real, Dim> xi{};
     for (int k = 0; k < Dim; ++k)
       xi[k] = x[k][i];
-    std::size_t e = src_offsets[i];
-    const std::size_t end = src_offsets[i + 1];
-    if (half) {
-      // Rows are not sorted: j <= i is part of the mask, not a skipped prefix.
-      for (; e < end; ++e) {
-        const Index j = src[e];
-        Real d2 = 0;
-        for (int k = 0; k < Dim; ++k) {
-          const Real d = xi[k] - x[k][j];
-          d2 += d * d;
-        }
-        dst[written] = j;
+    for (std::size_t e = src_offsets[i]; e < src_offsets[i + 1]; ++e) {
+      const Index j = src[e];
+      Real d2 = 0;
+      for (int k = 0; k < Dim; ++k) {
+        Real d = xi[k] - x[k][j];  // the operations of squared_distance, in its order
+        if constexpr (Wrap)
+          d = image.wrap(k, d);
+        d2 += d * d;
+      }
+      dst[written] = j;
+      // Half: rows are not sorted, so j <= i is part of the mask, not a skipped prefix.
+      if constexpr (Half)
         written += static_cast<std::size_t>((d2 < radius2) & (j > i));
-      }
-    } else {
-      for (; e < end; ++e) {
-        const Index j = src[e];
-        Real d2 = 0;
-        for (int k = 0; k < Dim; ++k) {
-          const Real d = xi[k] - x[k][j];  // the operations of squared_distance, in its order
-          d2 += d * d;
-        }
-        dst[written] = j;
+      else
         written += static_cast<std::size_t>(d2 < radius2);
-      }
     }
-    evaluations += end - src_offsets[i];
     out.offsets[i + 1] = written;
   }
+  return written;
+}
+
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+std::uint64_t VerletState<Dim, Real>::filter(const Positions<Dim, Real>& positions, Real radius,
+                                             ListKind kind, const MinimumImage<Dim, Real>& image,
+                                             NeighbourList& out) const {
+  const Real radius2 = radius * radius;
+  out.kind = kind;
+  out.offsets.resize(potential_.size() + 1);
+  out.offsets[0] = 0;
+  // Room for all candidates first; the list is cut to its length at the end (resize keeps the
+  // capacity).
+  out.indices.resize(potential_.pair_count());
+  const bool half = kind == ListKind::half;
+  std::size_t written = 0;
+  if (image.any) {
+    written = half ? filter_rows<true, true>(positions, potential_, radius2, image, out)
+                   : filter_rows<true, false>(positions, potential_, radius2, image, out);
+  } else {
+    written = half ? filter_rows<false, true>(positions, potential_, radius2, image, out)
+                   : filter_rows<false, false>(positions, potential_, radius2, image, out);
+  }
   out.indices.resize(written);
-  return evaluations;
+  return potential_.pair_count();
 }
 
 template <int Dim, std::floating_point Real>
@@ -157,7 +166,8 @@ bool VerletListSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
     const Real rl = State::list_radius(positions, p.verlet_radius());
     first_.clear();
     second_.clear();
-    stats.distance_evaluations += brute_force_pairs(positions, rl * rl, true, first_, second_);
+    stats.distance_evaluations +=
+        brute_force_pairs(positions, rl * rl, true, state_.image(), first_, second_);
     build_from_pairs(positions.n_moving, first_, second_, ListKind::full, state_.potential());
     state_.mark_all_built(positions);
     ++stats.full_rebuilds;
@@ -166,12 +176,13 @@ bool VerletListSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
     const Real rl = State::list_radius(positions, p.verlet_radius());
     const Real rl2 = rl * rl;
     const std::size_t n = positions.size();
+    const auto& image = state_.image();
     std::vector<Index> row;
     state_.refresh_rows(
         refresh_,
         [&](std::size_t i, std::vector<Index>& r) {
           for (std::size_t j = 0; j < n; ++j) {
-            if (j != i && squared_distance(positions, i, j) < rl2) {
+            if (j != i && squared_distance(positions, i, j, image) < rl2) {
               r.push_back(static_cast<Index>(j));
             }
           }

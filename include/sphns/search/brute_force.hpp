@@ -23,11 +23,12 @@ class BruteForceSearch final : public NeighbourSearch<Dim, Real> {
 };
 
 /// The brute-force pair scan shared by BruteForceSearch and VerletListSearch: appends every pair
-/// (i, j), i < n_moving, i < j, with squared_distance < radius2 to (first, second), both
-/// directions when `both_directions` and j is moving. Returns the distance evaluations.
+/// (i, j), i < n_moving, i < j, with minimum-image squared_distance(p, i, j, image) < radius2 to
+/// (first, second), both directions when `both_directions` and j is moving. Without a periodic
+/// axis the loop does no wrap. Returns the distance evaluations.
 template <int Dim, std::floating_point Real>
 std::uint64_t brute_force_pairs(const Positions<Dim, Real>& positions, Real radius2,
-                                bool both_directions, std::vector<Index>& first,
-                                std::vector<Index>& second);
+                                bool both_directions, const MinimumImage<Dim, Real>& image,
+                                std::vector<Index>& first, std::vector<Index>& second);
 
 }  // namespace sphns

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "sphns/search/detail/grid_geometry.hpp"
 #include "sphns/search/params.hpp"
 #include "sphns/search/positions.hpp"
 
@@ -39,6 +40,12 @@ namespace sphns {
 /// side actually used (`cell_side()`) may exceed the requested one by a relative ~1e-6 (float) or
 /// ~1e-14 (double) so that ceil(reach radius / side) cells always cover every pair whose
 /// working-precision squared distance is below the reach radius squared, rounding included.
+///
+/// Periodic axes (Domain::periodic, docs/design.md "Periodic domains"): the grid is fixed to the
+/// box, the axis holds n = floor(L / side) cells of side L / n, and adjoining cells wrap around
+/// the seam: the stencil visits cells idx - m .. idx + m modulo n, or each of the n cells once
+/// when 2 m + 1 >= n, so no candidate is seen twice. The structures are the paper's; only the
+/// adjoining-cell table knows about the wrap.
 template <int Dim, std::floating_point Real>
 class SparseCellGrid {
  public:
@@ -51,9 +58,11 @@ class SparseCellGrid {
     std::uint32_t capacity;   ///< One past the last slot the block owns (>= end).
   };
 
-  /// Lays the grid over `box` (or over the particles' bounding box when `box` is empty) so that
-  /// any two particles closer than `reach_radius` are at most reach() cells apart per axis, then
-  /// bins all particles. Throws InvalidParameter, InvalidInput or ResourceLimit.
+  /// Lays the grid over `domain.box` (or over the particles' bounding box when there is none) so
+  /// that any two particles closer than `reach_radius` (minimum image on periodic axes) are at
+  /// most reach() cells apart per axis, the count taken modulo n on a periodic axis, then bins
+  /// all particles. Throws InvalidParameter, InvalidInput (a particle outside the box) or
+  /// ResourceLimit.
   void build(const Positions<Dim, Real>& positions, Real reach_radius,
              const GridOptions<Dim, Real>& options, const Domain<Dim, Real>& domain = {});
 
@@ -71,13 +80,14 @@ class SparseCellGrid {
   [[nodiscard]] std::size_t grid_cells() const noexcept { return pos_cel_.size(); }
   [[nodiscard]] std::size_t filled_cells() const noexcept { return filled_.size(); }
   [[nodiscard]] const std::array<std::int64_t, Dim>& cells_per_axis() const noexcept {
-    return n_axis_;
+    return geometry_.n_axis;
   }
-  [[nodiscard]] double cell_side() const noexcept { return side_; }
-  [[nodiscard]] const std::array<double, Dim>& lower() const noexcept { return lower_; }
-  [[nodiscard]] const std::array<double, Dim>& upper() const noexcept { return upper_; }
+  /// The side of an open axis's cells (a periodic axis's are L / n, at least this).
+  [[nodiscard]] double cell_side() const noexcept { return geometry_.side; }
+  [[nodiscard]] const std::array<double, Dim>& lower() const noexcept { return geometry_.lower; }
+  [[nodiscard]] const std::array<double, Dim>& upper() const noexcept { return geometry_.upper; }
   /// Cells to scan on each side of a particle's own cell.
-  [[nodiscard]] int reach() const noexcept { return reach_; }
+  [[nodiscard]] int reach() const noexcept { return geometry_.reach; }
   /// PosCel: the filled-list entry of a grid cell, or `empty`.
   [[nodiscard]] std::uint32_t filled_index(std::uint32_t grid_cell) const noexcept {
     return pos_cel_[grid_cell];
@@ -99,7 +109,8 @@ class SparseCellGrid {
   [[nodiscard]] std::size_t tabulated_cells() const noexcept { return tabulated_; }
   /// The grid cell particle i was binned into by the last build/update.
   [[nodiscard]] std::uint32_t cell_of(std::size_t i) const noexcept { return particle_cell_[i]; }
-  /// The grid cell of a point, or `empty` if it is outside the box. Throws on NaN.
+  /// The grid cell of a point, or `empty` if it is outside the box ([lower, upper] on an open
+  /// axis, the domain's [lo, hi) on a periodic one) or NaN.
   [[nodiscard]] std::uint32_t locate(const std::array<Real, Dim>& x) const noexcept;
   /// Particles moved between cells by the last update().
   [[nodiscard]] std::size_t last_migrations() const noexcept { return last_migrations_; }
@@ -120,10 +131,10 @@ class SparseCellGrid {
     std::uint32_t begin = 0, end = 0;  // begin == end: not built yet (a stencil is never empty)
   };
 
-  std::array<double, Dim> lower_{}, upper_{};
-  std::array<std::int64_t, Dim> n_axis_{};
-  double side_ = 0, inv_side_ = 0;
-  int reach_ = 1;
+  detail::GridGeometry<Dim> geometry_;
+  // Largest coordinate accepted per axis: upper (included) on an open axis, the domain's hi
+  // (excluded) on a periodic one, which may differ from lower + L by the rounding of L.
+  std::array<double, Dim> accept_upper_{};
 
   std::vector<std::uint32_t> pos_cel_;        // PosCel: grid cell -> filled index or empty
   std::vector<FilledCell> filled_;            // the NuHeCels filled cells

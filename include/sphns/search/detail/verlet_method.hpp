@@ -4,6 +4,7 @@
 /// find_neighbours is "refresh the potential lists, then filter them to rc", and
 /// update_potential_lists is the refresh alone. Each method supplies refresh_lists().
 
+#include "sphns/search/detail/grid_geometry.hpp"
 #include "sphns/search/detail/verlet_state.hpp"
 #include "sphns/search/neighbour_search.hpp"
 
@@ -12,17 +13,21 @@ namespace sphns::detail {
 template <int Dim, std::floating_point Real>
 class VerletMethod : public NeighbourSearch<Dim, Real> {
  public:
-  using NeighbourSearch<Dim, Real>::NeighbourSearch;
+  /// The state measures displacements and distances with the domain's minimum image.
+  explicit VerletMethod(const SearchParams<Dim, Real>& params)
+      : NeighbourSearch<Dim, Real>(params), state_(params.domain.minimum_image()) {}
 
   void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) final {
     check_positions(positions);
+    check_in_domain(positions, this->params_.domain);
     refresh_lists(positions);
-    this->stats_.distance_evaluations +=
-        state_.filter(positions, this->params_.radius, this->params_.list_kind, out);
+    this->stats_.distance_evaluations += state_.filter(
+        positions, this->params_.radius, this->params_.list_kind, state_.image(), out);
     ++this->stats_.searches;
   }
   bool update_potential_lists(const Positions<Dim, Real>& positions) final {
     check_positions(positions);
+    check_in_domain(positions, this->params_.domain);
     const bool changed = refresh_lists(positions);
     ++this->stats_.searches;
     return changed;
@@ -34,7 +39,7 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
 
  protected:
   /// Brings the potential lists up to date for `positions` by the refresh policy (positions
-  /// already checked); returns true when any row changed.
+  /// already checked, also against a fixed box); returns true when any row changed.
   virtual bool refresh_lists(const Positions<Dim, Real>& positions) = 0;
 
   VerletState<Dim, Real> state_;

@@ -19,6 +19,11 @@ class VerletState {
  public:
   enum class Decision : std::uint8_t { none, all, some };
 
+  /// `image`: the domain's minimum image (SearchParams::domain), used for every displacement
+  /// and distance this state computes: a particle the caller wrapped across a periodic seam has
+  /// moved by its wrapped displacement, not by L.
+  explicit VerletState(const MinimumImage<Dim, Real>& image = {}) : image_(image) {}
+
   /// The radius up to which lists are built: rv enlarged by a rounding margin
   /// (32 eps (rv + largest |coordinate|)) so that the safe policy's guarantee survives rounding
   /// in the working precision. Extra entries are harmless: the exact filter decides.
@@ -27,6 +32,8 @@ class VerletState {
   /// Decides what to refresh before this search. Decision::all when nothing is built yet, the
   /// particle count changed, or the safe criterion fires; Decision::some with the particles in
   /// `to_refresh` (ascending) for the paper's per-particle criterion; Decision::none otherwise.
+  /// Displacements since the build (safe) or the previous search (paper) are minimum-image
+  /// displacements.
   Decision decide(const Positions<Dim, Real>& positions, const VerletOptions<Real>& options,
                   std::vector<Index>& to_refresh);
 
@@ -55,10 +62,15 @@ class VerletState {
     std::swap(potential_, next);
   }
 
-  /// Writes the exact neighbours (squared distance < radius^2) from the potential lists.
-  /// Returns the distance evaluations.
+  /// Writes the exact neighbours from the potential lists: j stays in row i when the
+  /// minimum-image squared distance (squared_distance(p, i, j, image), its operations in its
+  /// order) is below radius^2. `image` is normally image(); with no periodic axis the loop does
+  /// no wrap. A plain scalar loop (branch-free compaction). Returns the distance evaluations.
   std::uint64_t filter(const Positions<Dim, Real>& positions, Real radius, ListKind kind,
-                       NeighbourList& out) const;
+                       const MinimumImage<Dim, Real>& image, NeighbourList& out) const;
+
+  /// The minimum image given at construction.
+  [[nodiscard]] const MinimumImage<Dim, Real>& image() const noexcept { return image_; }
 
   void invalidate() noexcept { built_ = false; }
   [[nodiscard]] NeighbourList& potential() noexcept { return potential_; }
@@ -66,6 +78,7 @@ class VerletState {
   [[nodiscard]] std::size_t bytes() const noexcept;
 
  private:
+  MinimumImage<Dim, Real> image_;
   bool built_ = false;
   std::size_t size_ = 0, n_moving_ = 0;
   NeighbourList potential_, scratch_;
