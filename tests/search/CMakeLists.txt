@@ -3,6 +3,7 @@ add_executable(search_tests
   cell_grid_test.cpp
   verlet_refresh_test.cpp
   params_test.cpp
+  periodic_test.cpp
   sorted_cells_test.cpp
   spatial_order_test.cpp
 )

@@ -85,15 +85,6 @@ std::vector<SearchParams<Dim, Real>> configurations(Real radius, bool fine = tru
   return out;
 }
 
-template <int Dim, class Real>
-std::string describe(const SearchParams<Dim, Real>& p) {
-  std::ostringstream s;
-  s << to_string(p.method) << " " << to_string(p.list_kind) << " skin=" << p.verlet.skin
-    << " refresh=" << to_string(p.verlet.refresh) << " cell=" << p.grid.cell_size
-    << " update=" << to_string(p.grid.update);
-  return s.str();
-}
-
 TYPED_TEST(Conformance, EveryMethodMatchesBruteForceOnStandardInputs) {
   constexpr int Dim = TypeParam::dim;
   using Real = typename TypeParam::real;

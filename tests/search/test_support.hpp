@@ -8,12 +8,14 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "sphns/cases/dam_break.hpp"
 #include "sphns/cases/point_cloud.hpp"
 #include "sphns/search/neighbour_list.hpp"
+#include "sphns/search/params.hpp"
 #include "sphns/search/positions.hpp"
 
 namespace sphns::test {
@@ -75,6 +77,16 @@ inline std::size_t compare_with_oracle(NeighbourList list,
     }
   }
   return bad;
+}
+
+/// A search configuration in one line, for failure messages.
+template <int Dim, class Real>
+std::string describe(const SearchParams<Dim, Real>& p) {
+  std::ostringstream s;
+  s << to_string(p.method) << " " << to_string(p.list_kind) << " skin=" << p.verlet.skin
+    << " refresh=" << to_string(p.verlet.refresh) << " cell=" << p.grid.cell_size
+    << " update=" << to_string(p.grid.update);
+  return s.str();
 }
 
 inline std::uint64_t count_pairs(const std::vector<std::vector<Index>>& rows) {
