@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -48,6 +49,8 @@ struct RawOptions {
   std::string refresh = "safe";
   std::string max_memory = "4096";
   std::string threads = "1";
+  std::string box;       // LO,HI per axis
+  std::string periodic;  // axis letters, e.g. x,z
   bool summary = false;
   bool half = false;
 };
@@ -69,6 +72,8 @@ struct Request {
   std::size_t repeat = 1;
   std::size_t memory_limit_bytes = 0;
   int threads = 1;
+  std::vector<double> box;         // lo, hi per axis; empty: no fixed box
+  std::array<bool, 3> periodic{};  // per axis x, y, z
 };
 
 constexpr std::size_t max_repeat = 1'000'000;
@@ -99,6 +104,47 @@ double real_option(std::string_view option, const std::string& text) {
     throw InvalidParameter(std::string(option) + ": " + quote(text) + " is not a finite number");
   }
   return v;
+}
+
+// The comma-separated fields of an option's value ("a,b,c"); an empty field is kept.
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    fields.push_back(text.substr(start, comma - start));
+    if (comma == std::string::npos)
+      return fields;
+    start = comma + 1;
+  }
+}
+
+// --box LO,HI[,LO,HI[,LO,HI]] and --periodic x[,y[,z]]; the counts against the dimension are
+// checked once the input's dimension is known (domain_of).
+void validate_domain(const RawOptions& raw, Request& r) {
+  if (!raw.box.empty()) {
+    const auto fields = split_commas(raw.box);
+    for (const auto& f : fields)
+      r.box.push_back(real_option("--box", f));
+    if (r.box.size() % 2 != 0 || r.box.size() < 4 || r.box.size() > 6) {
+      throw InvalidParameter("--box: " + quote(raw.box) + " has " + std::to_string(fields.size()) +
+                             " values; give LO,HI for each axis (4 values in 2D, 6 in 3D)");
+    }
+  }
+  if (raw.periodic.empty())
+    return;
+  if (raw.box.empty())
+    throw InvalidParameter("--periodic needs --box: a periodic axis wraps around the box");
+  for (const auto& axis : split_commas(raw.periodic)) {
+    const auto k = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+    if (k < 0) {
+      throw InvalidParameter("--periodic: " + quote(axis) +
+                             " is not an axis; give letters x, y, z separated by commas");
+    }
+    if (r.periodic[k])
+      throw InvalidParameter("--periodic: axis " + axis + " is given twice");
+    r.periodic[k] = true;
+  }
 }
 
 // A non-negative decimal integer.
@@ -212,6 +258,7 @@ Request validate(const RawOptions& raw) {
     throw InvalidParameter("--threads must be between 0 and 256 (got " + raw.threads + ")");
   }
   r.threads = static_cast<int>(threads);
+  validate_domain(raw, r);
   return r;
 }
 
@@ -224,6 +271,53 @@ Real working(double v, std::string_view option) {
                            (sizeof(Real) == sizeof(float) ? "float" : "double"));
   }
   return r;
+}
+
+constexpr std::string_view axis_names = "xyz";
+
+// The search domain of a Dim-dimensional input: the --box bounds in the working precision and
+// the --periodic axes.
+template <int Dim, std::floating_point Real>
+Domain<Dim, Real> domain_of(const Request& r) {
+  Domain<Dim, Real> domain;
+  if (r.box.empty())
+    return domain;
+  if (r.box.size() != 2 * Dim) {
+    throw InvalidParameter("--box has " + std::to_string(r.box.size() / 2) +
+                           " LO,HI pairs but the input is " + std::to_string(Dim) +
+                           "-dimensional: give one pair per axis");
+  }
+  Box<Dim, Real> box;
+  for (int k = 0; k < Dim; ++k) {
+    box.lower[k] = working<Real>(r.box[2 * k], "--box");
+    box.upper[k] = working<Real>(r.box[2 * k + 1], "--box");
+  }
+  domain.box = box;
+  for (int k = 0; k < 3; ++k) {
+    if (r.periodic[k] && k >= Dim) {
+      throw InvalidParameter("--periodic: axis " + std::string(1, axis_names[k]) +
+                             " does not exist in a " + std::to_string(Dim) + "-dimensional input");
+    }
+    if (k < Dim)
+      domain.periodic[k] = r.periodic[k];
+  }
+  return domain;
+}
+
+// The summary's "box" ([lo, hi] per axis, or null) and "periodic" (the periodic axes' letters).
+template <int Dim, std::floating_point Real>
+void add_domain(const Domain<Dim, Real>& domain, nlohmann::ordered_json& j) {
+  j["box"] = nullptr;
+  if (domain.box) {
+    j["box"] = nlohmann::ordered_json::array();
+    for (int k = 0; k < Dim; ++k)
+      j["box"].push_back({double(domain.box->lower[k]), double(domain.box->upper[k])});
+  }
+  j["periodic"] = nlohmann::ordered_json::array();
+  for (int k = 0; k < Dim; ++k) {
+    if (domain.periodic[k])
+      j["periodic"].push_back(std::string(1, axis_names[k]));
+  }
 }
 
 // The pairs file, written to a temporary file beside the target and renamed over it only when
@@ -346,6 +440,7 @@ int run(const Request& r, std::string_view text) {
   params.grid.cell_size = working<Real>(r.cell_size, "--cell-size");
   params.grid.memory_limit_bytes = r.memory_limit_bytes;
   params.threads = r.threads;
+  params.domain = domain_of<Dim, Real>(r);
 
   // Created before the search so that an unwritable output fails at once; removed on any error.
   std::optional<AtomicOutput> output;
@@ -404,6 +499,7 @@ int run(const Request& r, std::string_view text) {
     j["list"] = std::string(to_string(r.list_kind));
     j["pairs"] = list.pair_count();
     j["radius"] = r.radius;
+    add_domain(params.domain, j);
     const bool sorted =
         params.method == Method::sorted_cells || params.method == Method::sorted_verlet;
     const double default_cell =
@@ -485,6 +581,11 @@ Action add_neighbours_command(CLI::App& app) {
       ->type_name("N");
   cmd->add_option("--max-memory", raw->max_memory, "Memory cap of the cell grid in MiB (4096)")
       ->type_name("MIB");
+  cmd->add_option("--box", raw->box, "Fixed box, LO,HI per axis (points outside it are an error)")
+      ->type_name("LO,HI,...");
+  cmd->add_option("--periodic", raw->periodic,
+                  "Periodic axes (minimum image), letters x,y,z separated by commas; needs --box")
+      ->type_name("AXES");
   cmd->add_option("--output", raw->output, "Write the pairs i,j (sorted) to this CSV file")
       ->type_name("PAIRS.csv");
   cmd->add_flag("--half", raw->half, "Half lists: each pair once, j > i");

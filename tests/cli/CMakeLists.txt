@@ -105,6 +105,37 @@ sphns_cli_test(cell-list.explicit_dim_small_cap MODE pairs
                     --max-memory 1
                EXPECTED_FILE ${data}/small3d_full.expected.csv)
 
+# --- periodic domains -----------------------------------------------------------------------------
+# periodic2d.csv: pairs across the x and y seams of the box [0, 10) x [0, 4), one pair exactly at
+# the radius across the x seam (excluded); see the file's header.
+set(box2d --box 0,10,0,4)
+foreach(method brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet auto)
+  set(method_args --method ${method})
+  if(method MATCHES "verlet")
+    list(APPEND method_args --skin 0.5)
+  endif()
+  foreach(precision double float)
+    set(common neighbours --input ${data}/periodic2d.csv --radius 1 ${method_args} ${box2d}
+               --precision ${precision})
+    sphns_cli_test(periodic.${method}.${precision}.x_full MODE pairs
+                   ARGS ${common} --periodic x EXPECTED_FILE ${data}/periodic2d_x_full.expected.csv)
+    sphns_cli_test(periodic.${method}.${precision}.xy_half MODE pairs
+                   ARGS ${common} --periodic x,y --half
+                   EXPECTED_FILE ${data}/periodic2d_xy_half.expected.csv)
+  endforeach()
+endforeach()
+sphns_cli_test(periodic.summary MODE summary NO_OUTPUT
+               ARGS neighbours --input ${data}/periodic2d.csv --radius 1 --method cell-list
+                    ${box2d} --periodic x --summary
+               SUMMARY_EXPECT pairs=6 box.0.0=0 box.0.1=10 box.1.0=0 box.1.1=4 periodic.0=x)
+sphns_cli_test(periodic.summary_box_only MODE summary NO_OUTPUT
+               ARGS neighbours --input ${data}/periodic2d.csv --radius 1 --method brute-force
+                    ${box2d} --summary
+               SUMMARY_EXPECT pairs=2 box.1.1=4 periodic=[])
+sphns_cli_test(periodic.summary_no_box MODE summary NO_OUTPUT
+               ARGS neighbours --input ${data}/periodic2d.csv --radius 1 --summary
+               SUMMARY_EXPECT pairs=2 box= periodic=[])
+
 # --- summaries and the human-readable line -------------------------------------------------------
 sphns_cli_test(summary.3d_float_half_moving MODE summary
                ARGS neighbours --input ${data}/small3d.csv --radius 1 --method cell-verlet
@@ -216,6 +247,27 @@ bad(precision_unknown [[--precision: 'half' is not float or double]]
     ${ok2d} --radius 1 --precision half)
 bad(refresh_unknown [[--refresh: unknown refresh policy 'never']]
     ${ok2d} --radius 1 --method verlet-list --skin 0.5 --refresh never)
+# Periodic domains and the fixed box.
+set(per2d neighbours --input ${data}/periodic2d.csv --radius 1)
+bad(periodic_without_box [[--periodic needs --box]] ${per2d} --periodic x)
+bad(box_odd_count [[--box: '0,10,0' has 3 values; give LO,HI for each axis]]
+    ${per2d} --box 0,10,0 --periodic x)
+bad(box_one_pair [[--box: '0,10' has 2 values]] ${per2d} --box 0,10)
+bad(box_3d_pairs_for_2d [[--box has 3 LO,HI pairs but the input is 2-dimensional]]
+    ${per2d} --box 0,10,0,4,0,4)
+bad(box_2d_pairs_for_3d [[--box has 2 LO,HI pairs but the input is 3-dimensional]]
+    neighbours --input ${data}/small3d.csv --radius 1 --box 0,10,0,4)
+bad(box_not_a_number [[--box: 'top' is not a number]] ${per2d} --box 0,10,0,top)
+bad(periodic_unknown_axis [[--periodic: 'w' is not an axis]] ${per2d} ${box2d} --periodic x,w)
+bad(periodic_axis_twice [[--periodic: axis x is given twice]] ${per2d} ${box2d} --periodic x,x)
+bad(periodic_z_in_2d [[--periodic: axis z does not exist in a 2-dimensional input]]
+    ${per2d} ${box2d} --periodic z)
+bad(point_outside_box [[particle 1 lies outside the domain: coordinate 9\.[56].* on axis 0]]
+    ${per2d} --box 0,9,0,4 --periodic x)
+bad(point_on_periodic_upper_face [[particle 4 lies outside the domain: .* on axis 1 .*periodic]]
+    ${per2d} --box 0,10,0,3.8 --periodic y)
+bad(radius_not_below_half_period [[must be below half the periodic length 4 on axis 1]]
+    neighbours --input ${data}/periodic2d.csv --radius 2 ${box2d} --periodic y)
 # Output paths that cannot be written.
 sphns_cli_test(error.output_directory_missing MODE error NO_SENTINEL
                ERROR_REGEX [[--output '.*no/such/dir/pairs\.csv': cannot create]]

@@ -4,7 +4,9 @@
 # MODE pairs:   exit 0; the --output file equals EXPECTED_FILE byte for byte. The output path is
 #               filled with a sentinel first, so the run must replace an existing file.
 # MODE summary: exit 0; stdout is exactly one line holding one JSON object with every required
-#               key, and each KEY=VALUE of SUMMARY_EXPECT holds (numbers compared numerically).
+#               key, and each KEY=VALUE of SUMMARY_EXPECT holds (numbers compared numerically;
+#               KEY may be a path, box.0.1 = element 1 of element 0 of member box; arrays and
+#               objects compare as JSON without spaces).
 # MODE text:    exit 0; stdout matches STDOUT_REGEX.
 # MODE error:   run twice, with no file at the output path and with a sentinel there: each time
 #               exit status 2, empty stdout, stderr "sphns: error: ..." matching ERROR_REGEX, the
@@ -171,7 +173,9 @@ else()
         string(SUBSTRING "${item}" 0 ${eq} key)
         math(EXPR start "${eq} + 1")
         string(SUBSTRING "${item}" ${start} -1 want)
-        string(JSON value ERROR_VARIABLE key_error GET "${line}" ${key})
+        string(REPLACE "." ";" path "${key}")  # box.0.1: member box, element 0, element 1
+        string(JSON value ERROR_VARIABLE key_error GET "${line}" ${path})
+        string(REGEX REPLACE "[ \n]" "" value "${value}")  # an array as compact JSON: []
         if(key_error)
           fail("key '${key}' missing from the summary")
         elseif(want MATCHES "^-?[0-9.]+([eE][-+]?[0-9]+)?$" AND value MATCHES
