@@ -42,13 +42,20 @@ function(sphns_cli_test name)
   set_tests_properties(cli.neighbours.${name} PROPERTIES TIMEOUT 60 LABELS cli)
 endfunction()
 
+set(all_methods brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet auto)
+# method_arguments(<method> <out>): --method <method>, and a skin for the Verlet methods.
+function(method_arguments method out)
+  set(args --method ${method})
+  if(method MATCHES "verlet")
+    list(APPEND args --skin 0.5)
+  endif()
+  set(${out} ${args} PARENT_SCOPE)
+endfunction()
+
 # --- exact pair files, every method --------------------------------------------------------------
 # small2d.csv / small3d.csv hold pairs exactly at the radius, which must not appear.
-foreach(method brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet auto)
-  set(method_args --method ${method})
-  if(method MATCHES "verlet")
-    list(APPEND method_args --skin 0.5)
-  endif()
+foreach(method IN LISTS all_methods)
+  method_arguments(${method} method_args)
   foreach(precision double float)
     set(common neighbours --radius 1 ${method_args} --precision ${precision})
     sphns_cli_test(${method}.${precision}.2d_full MODE pairs
@@ -109,11 +116,8 @@ sphns_cli_test(cell-list.explicit_dim_small_cap MODE pairs
 # periodic2d.csv: pairs across the x and y seams of the box [0, 10) x [0, 4), one pair exactly at
 # the radius across the x seam (excluded); see the file's header.
 set(box2d --box 0,10,0,4)
-foreach(method brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet auto)
-  set(method_args --method ${method})
-  if(method MATCHES "verlet")
-    list(APPEND method_args --skin 0.5)
-  endif()
+foreach(method IN LISTS all_methods)
+  method_arguments(${method} method_args)
   foreach(precision double float)
     set(common neighbours --input ${data}/periodic2d.csv --radius 1 ${method_args} ${box2d}
                --precision ${precision})
