@@ -30,30 +30,31 @@ typename VerletState<Dim, Real>::Decision VerletState<Dim, Real>::decide(
     return Decision::all;
   }
   const std::size_t n = positions.size();
+  // Displacements are minimum-image ones: a particle wrapped across a periodic seam by the
+  // caller moved by its wrapped displacement, and the triangle inequality of the safe policy
+  // holds in the torus metric.
+  auto moved2 = [&](std::size_t i, const std::array<std::vector<Real>, Dim>& from) {
+    Real d2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      const Real d = image_.wrap(k, positions.coord[k][i] - from[k][i]);
+      d2 += d * d;
+    }
+    return d2;
+  };
   if (options.refresh == RefreshPolicy::safe) {
     // Rebuild when 2 max|r_i - r_i(build)| >= skin, i.e. 4 max d^2 >= skin^2. Every particle
     // counts, fixed ones too, since any particle can be a neighbour.
     Real max_d2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      Real d2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        const Real d = positions.coord[k][i] - reference_[k][i];
-        d2 += d * d;
-      }
-      max_d2 = std::max(max_d2, d2);
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      max_d2 = std::max(max_d2, moved2(i, reference_));
     return Real(4) * max_d2 >= options.skin * options.skin ? Decision::all : Decision::none;
   }
   // The paper's Eq. 3: s_i accumulates the distance travelled in each step since i's refresh.
   const Real threshold = options.paper_factor * options.skin;
   for (std::size_t i = 0; i < n_moving_; ++i) {
-    Real d2 = 0;
-    for (int k = 0; k < Dim; ++k) {
-      const Real d = positions.coord[k][i] - previous_[k][i];
-      d2 += d * d;
+    travelled_[i] += std::sqrt(moved2(i, previous_));
+    for (int k = 0; k < Dim; ++k)
       previous_[k][i] = positions.coord[k][i];
-    }
-    travelled_[i] += std::sqrt(d2);
     if (travelled_[i] >= threshold)
       to_refresh.push_back(static_cast<Index>(i));
   }
@@ -98,7 +99,8 @@ bool VerletListSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
     const Real rl = State::list_radius(positions, p.verlet_radius());
     first_.clear();
     second_.clear();
-    stats.distance_evaluations += brute_force_pairs(positions, rl * rl, true, first_, second_);
+    stats.distance_evaluations +=
+        brute_force_pairs(positions, rl * rl, true, state_.image(), first_, second_);
     build_from_pairs(positions.n_moving, first_, second_, ListKind::full, state_.potential());
     state_.mark_all_built(positions);
     ++stats.full_rebuilds;
@@ -107,12 +109,13 @@ bool VerletListSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
     const Real rl = State::list_radius(positions, p.verlet_radius());
     const Real rl2 = rl * rl;
     const std::size_t n = positions.size();
+    const auto& image = state_.image();
     std::vector<Index> row;
     state_.refresh_rows(
         refresh_,
         [&](std::size_t i, std::vector<Index>& r) {
           for (std::size_t j = 0; j < n; ++j) {
-            if (j != i && squared_distance(positions, i, j) < rl2) {
+            if (j != i && squared_distance(positions, i, j, image) < rl2) {
               r.push_back(static_cast<Index>(j));
             }
           }
