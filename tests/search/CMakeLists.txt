@@ -5,6 +5,7 @@ add_executable(search_tests
   params_test.cpp
   sorted_cells_test.cpp
   spatial_order_test.cpp
+  point_sets_test.cpp
 )
 target_link_libraries(search_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 # Passive OpenMP waiting: the 2-thread cases must not spin against a loaded CI machine.

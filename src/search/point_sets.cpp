@@ -1,0 +1,351 @@
+// Point sets over one combined search: layout, gather, search, split by source set.
+#include "sphns/search/point_sets.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "instantiate.hpp"
+#include "sphns/core/error.hpp"
+
+namespace sphns {
+
+namespace {
+template <int Dim, std::floating_point Real>
+SearchParams<Dim, Real> combined_params(SearchParams<Dim, Real> params) {
+  // The combined search gives full rows; half lists of a set against itself are cut from them
+  // in the split (a combined half list would put a pair of two sets in whichever row comes
+  // first in the layout, not in the query set's row).
+  params.list_kind = ListKind::full;
+  return params;
+}
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+PointSets<Dim, Real>::PointSets(const SearchParams<Dim, Real>& params)
+    : search_(make_search<Dim, Real>(combined_params(params))), kind_(params.list_kind) {}
+
+template <int Dim, std::floating_point Real>
+PointSets<Dim, Real>::~PointSets() = default;
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::check_set(std::size_t set, const char* what) const {
+  if (set >= sets_.size()) {
+    throw InvalidParameter(std::string("point sets: ") + what + " " + std::to_string(set) +
+                           " does not exist (" + std::to_string(sets_.size()) + " sets)");
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::check_lengths(const Coordinates& coordinates, std::size_t set) const {
+  for (int k = 1; k < Dim; ++k) {
+    if (coordinates[k].size() != coordinates[0].size()) {
+      throw InvalidInput("point set " + std::to_string(set) + ": axis " + std::to_string(k) +
+                         " has " + std::to_string(coordinates[k].size()) +
+                         " values but axis 0 has " + std::to_string(coordinates[0].size()));
+    }
+  }
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t PointSets<Dim, Real>::add_set(Coordinates coordinates) {
+  const std::size_t n = sets_.size();
+  check_lengths(coordinates, n);
+  // Grow the n x n tables to (n + 1) x (n + 1); the new set is active against every set.
+  std::vector<char> active((n + 1) * (n + 1), 1);
+  std::vector<NeighbourList> lists((n + 1) * (n + 1));
+  for (std::size_t q = 0; q < n; ++q) {
+    for (std::size_t s = 0; s < n; ++s) {
+      active[q * (n + 1) + s] = active_[q * n + s];
+      lists[q * (n + 1) + s] = std::move(lists_[q * n + s]);
+    }
+  }
+  active_.swap(active);
+  lists_.swap(lists);
+  sets_.push_back(coordinates);
+  return n;
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::update_set(std::size_t set, Coordinates coordinates) {
+  check_set(set, "set");
+  check_lengths(coordinates, set);
+  sets_[set] = coordinates;
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::set_active(std::size_t query_set, std::size_t source_set, bool active) {
+  check_set(query_set, "query set");
+  check_set(source_set, "source set");
+  active_[query_set * sets_.size() + source_set] = active ? 1 : 0;
+}
+
+template <int Dim, std::floating_point Real>
+bool PointSets<Dim, Real>::is_active(std::size_t query_set, std::size_t source_set) const {
+  check_set(query_set, "query set");
+  check_set(source_set, "source set");
+  return active_[query_set * sets_.size() + source_set] != 0;
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t PointSets<Dim, Real>::set_size(std::size_t set) const {
+  check_set(set, "set");
+  return sets_[set][0].size();
+}
+
+template <int Dim, std::floating_point Real>
+const NeighbourList& PointSets<Dim, Real>::neighbours(std::size_t query_set,
+                                                      std::size_t source_set) const {
+  check_set(query_set, "query set");
+  check_set(source_set, "source set");
+  return lists_[query_set * sets_.size() + source_set];
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t PointSets<Dim, Real>::combined_offset(std::size_t set) const {
+  check_set(set, "set");
+  for (const Segment& s : layout_) {
+    if (s.set == set)
+      return s.begin;
+  }
+  return not_searched;
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t PointSets<Dim, Real>::bytes() const noexcept {
+  std::size_t b = search_->stats().bytes + combined_list_.bytes();
+  for (const auto& axis : buffer_)
+    b += axis.capacity() * sizeof(Real);
+  for (const NeighbourList& l : lists_)
+    b += l.bytes();
+  return b;
+}
+
+template <int Dim, std::floating_point Real>
+bool PointSets<Dim, Real>::is_query(std::size_t set) const noexcept {
+  const std::size_t n = sets_.size();
+  return std::any_of(active_.begin() + static_cast<std::ptrdiff_t>(set * n),
+                     active_.begin() + static_cast<std::ptrdiff_t>((set + 1) * n),
+                     [](char a) { return a != 0; });
+}
+
+template <int Dim, std::floating_point Real>
+bool PointSets<Dim, Real>::is_source(std::size_t set) const noexcept {
+  const std::size_t n = sets_.size();
+  for (std::size_t q = 0; q < n; ++q) {
+    if (active_[q * n + set] != 0)
+      return true;
+  }
+  return false;
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::lay_out() {
+  // Query sets first, then the sets that are only sources: the paper's moving / fixed blocks.
+  next_layout_.clear();
+  std::size_t end = 0;
+  for (const bool queries : {true, false}) {
+    for (std::size_t s = 0; s < sets_.size(); ++s) {
+      const bool query = is_query(s);
+      if (query != queries || !(query || is_source(s)))
+        continue;
+      const std::size_t begin = end;
+      end += sets_[s][0].size();
+      next_layout_.push_back({s, begin, end, query});
+    }
+  }
+  if (next_layout_ != layout_) {
+    // The combined numbering changed: NeighbourSearch's contract for renumbered particles.
+    // (Same sizes in another arrangement would otherwise look unchanged to the method.)
+    layout_.swap(next_layout_);
+    search_->invalidate();
+  }
+  segment_end_.clear();
+  combined_.n_moving = 0;
+  for (const Segment& s : layout_) {
+    segment_end_.push_back(s.end);
+    if (s.query)
+      combined_.n_moving = s.end;
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::gather_axis(int k) {
+  // Borrow the axis when the sets' arrays follow one another in layout order (empty sets do not
+  // break the chain); otherwise copy it into the buffer.
+  const Real* first = nullptr;
+  const Real* next = nullptr;
+  bool contiguous = true;
+  for (const Segment& s : layout_) {
+    const std::span<const Real> x = sets_[s.set][k];
+    if (x.empty())
+      continue;
+    if (first == nullptr)
+      first = x.data();
+    else if (x.data() != next)
+      contiguous = false;
+    next = x.data() + x.size();
+  }
+  const std::size_t total = layout_.empty() ? 0 : layout_.back().end;
+  if (contiguous) {
+    combined_.coord[k] = first == nullptr ? std::span<const Real>{} : std::span(first, total);
+    return;
+  }
+  buffer_[k].resize(total);
+  for (const Segment& s : layout_) {
+    const std::span<const Real> x = sets_[s.set][k];
+    std::copy(x.begin(), x.end(), buffer_[k].begin() + static_cast<std::ptrdiff_t>(s.begin));
+  }
+  combined_.coord[k] = buffer_[k];
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::prepare() {
+  lay_out();
+  for (int k = 0; k < Dim; ++k)
+    gather_axis(k);
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::rethrow_located(const InvalidInput& error) const {
+  // The method names a particle of the combined numbering; name the set and its point instead.
+  for (const Segment& s : layout_) {
+    for (int k = 0; k < Dim; ++k) {
+      const std::span<const Real> x = sets_[s.set][k];
+      const auto bad = std::find_if(x.begin(), x.end(), [](Real v) { return !std::isfinite(v); });
+      if (bad != x.end()) {
+        std::ostringstream m;
+        m << "point set " << s.set << ": point " << (bad - x.begin())
+          << " has a non-finite coordinate " << *bad << " on axis " << k;
+        throw InvalidInput(m.str());
+      }
+    }
+  }
+  std::ostringstream m;
+  m << error.what() << " (point sets: particle numbers are combined; the sets start at";
+  for (const Segment& s : layout_)
+    m << " " << s.begin << " (set " << s.set << ")";
+  m << ")";
+  throw InvalidInput(m.str());
+}
+
+template <int Dim, std::floating_point Real>
+template <class Search>
+void PointSets<Dim, Real>::run_located(Search&& search) {
+  try {
+    search();
+  } catch (const InvalidInput& e) {
+    rethrow_located(e);
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::find_combined(NeighbourList& out) {
+  prepare();
+  run_located([&] { search_->find_neighbours(combined_, out); });
+}
+
+template <int Dim, std::floating_point Real>
+bool PointSets<Dim, Real>::update_potential_lists() {
+  prepare();
+  bool changed = false;
+  run_located([&] { changed = search_->update_potential_lists(combined_); });
+  return changed;
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::find_neighbours() {
+  find_combined(combined_list_);
+  split(combined_list_);
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t PointSets<Dim, Real>::segment_of(std::size_t combined_index) const noexcept {
+  // The first segment ending after the index (empty segments end where they begin).
+  const auto it = std::upper_bound(segment_end_.begin(), segment_end_.end(), combined_index);
+  return static_cast<std::size_t>(it - segment_end_.begin());
+}
+
+template <int Dim, std::floating_point Real>
+bool PointSets<Dim, Real>::keeps(const Segment& query, std::size_t segment, std::size_t i,
+                                 std::size_t j) const noexcept {
+  const std::size_t source = layout_[segment].set;
+  if (active_[query.set * sets_.size() + source] == 0)
+    return false;
+  return kind_ == ListKind::full || source != query.set || j > i;
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::split(const NeighbourList& combined) {
+  // Inactive pairs (and every pair of a set that queries nothing): rows of length 0.
+  const std::size_t n = sets_.size();
+  for (std::size_t q = 0; q < n; ++q) {
+    for (std::size_t s = 0; s < n; ++s) {
+      if (active_[q * n + s] == 0) {
+        list(q, s).clear(ListKind::full);
+        list(q, s).offsets.assign(set_size(q) + 1, 0);
+      }
+    }
+  }
+  for (const Segment& query : layout_) {
+    if (query.query)
+      split_query(query, combined);
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::split_query(const Segment& query, const NeighbourList& combined) {
+  // Counting pass, then each active list sized once and filled row by row in the combined
+  // row's order (no allocation once the lists have reached their size).
+  count_entries(query, combined);
+  const std::size_t rows = query.end - query.begin;
+  for (std::size_t g = 0; g < layout_.size(); ++g) {
+    const std::size_t source = layout_[g].set;
+    if (active_[query.set * sets_.size() + source] == 0)
+      continue;
+    NeighbourList& l = list(query.set, source);
+    const bool half = kind_ == ListKind::half && source == query.set;
+    l.clear(half ? ListKind::half : ListKind::full);
+    l.offsets.resize(rows + 1);
+    l.indices.resize(cursor_[g]);
+  }
+  fill_entries(query, combined);
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::count_entries(const Segment& query, const NeighbourList& combined) {
+  cursor_.assign(layout_.size(), 0);
+  for (std::size_t i = query.begin; i < query.end; ++i) {
+    for (const Index j : combined.neighbours(i)) {
+      const std::size_t g = segment_of(j);
+      if (keeps(query, g, i, j))
+        ++cursor_[g];
+    }
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::fill_entries(const Segment& query, const NeighbourList& combined) {
+  cursor_.assign(layout_.size(), 0);
+  for (std::size_t i = query.begin; i < query.end; ++i) {
+    for (const Index j : combined.neighbours(i)) {
+      const std::size_t g = segment_of(j);
+      if (keeps(query, g, i, j)) {
+        list(query.set, layout_[g].set).indices[cursor_[g]++] =
+            static_cast<Index>(j - layout_[g].begin);
+      }
+    }
+    for (std::size_t g = 0; g < layout_.size(); ++g) {
+      if (active_[query.set * sets_.size() + layout_[g].set] != 0)
+        list(query.set, layout_[g].set).offsets[i - query.begin + 1] = cursor_[g];
+    }
+  }
+}
+
+#define SPHNS_INST(D, R) template class PointSets<D, R>;
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns
