@@ -146,7 +146,11 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   }
   search.radius = static_cast<Real>(2.0 * sph_.smoothing_length);
   search.list_kind = ListKind::full;
-  search_ = make_search<Dim, Real>(search);
+  sets_ = std::make_unique<PointSets<Dim, Real>>(search);
+  sets_->add_set({});  // fluid_set; the blocks are lent before every search
+  sets_->add_set({});  // boundary_set: a source only
+  sets_->set_active(boundary_set, fluid_set, false);
+  sets_->set_active(boundary_set, boundary_set, false);
   initial_fluid_ = particles_.n_fluid;
   dt_next_ = time_params_.variable ? 0.0 : time_params_.step;
   // The boundary never moves: one reordering serves the whole run (the fluid is reordered on
@@ -171,7 +175,7 @@ void Solver<Dim, Real>::reorder_particles(std::size_t first, std::size_t last) {
       moved[s] = field[order_[s]];
     std::copy(moved.begin(), moved.end(), field.begin() + static_cast<std::ptrdiff_t>(first));
   });
-  search_->invalidate();
+  sets_->invalidate();
 }
 
 template <int Dim, std::floating_point Real>
@@ -198,7 +202,7 @@ ParticleSet<Dim, Real> Solver<Dim, Real>::particles_in_input_order() const {
 
 template <int Dim, std::floating_point Real>
 bool Solver<Dim, Real>::buffered() const noexcept {
-  return sph_.buffered_lists && search_->has_potential_lists();
+  return sph_.buffered_lists && sets_->search().has_potential_lists();
 }
 
 template <int Dim, std::floating_point Real>
@@ -236,26 +240,23 @@ double Solver<Dim, Real>::stability_bound() const noexcept {
 template <int Dim, std::floating_point Real>
 std::size_t Solver<Dim, Real>::bytes() const noexcept {
   const std::size_t work = (4 * Dim + 6) * drho_.capacity() * sizeof(Real);
-  return particles_.bytes() + work + list_.bytes() + search_->stats().bytes;
+  return particles_.bytes() + work + list_.bytes() + sets_->bytes();
 }
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>& pos) {
   const auto t0 = Clock::now();
-  Positions<Dim, Real> p;
-  for (int k = 0; k < Dim; ++k)
-    p.coord[k] = pos[k];
-  p.n_moving = particles_.n_fluid;
+  lend_positions(pos);
   try {
     if (buffered()) {
       // Buffered lists: the pair loops cut at 2h themselves, so the potential lists are used
       // as they are, copied (and sorted) only when the search rebuilt them.
-      const bool rebuilt = search_->update_potential_lists(p);
-      const NeighbourList& potential = *search_->potential_list();
+      const bool rebuilt = sets_->update_potential_lists();
+      const NeighbourList& potential = *sets_->search().potential_list();
       if (rebuilt || list_.size() != potential.size())
         copy_rows(potential, list_, sph_.sort_neighbours);
     } else {
-      search_->find_neighbours(p, list_);
+      sets_->find_combined(list_);
       if (sph_.sort_neighbours)
         copy_rows(list_, list_, true);
     }
@@ -267,9 +268,23 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
   timers_.search += seconds_since(t0);
   if (observer_) {
     const auto t1 = Clock::now();
-    observer_(p, list_);
+    observer_(sets_->combined_positions(), list_);
     observer_seconds_ += seconds_since(t1);
   }
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::lend_positions(const std::array<std::vector<Real>, Dim>& pos) {
+  // Both blocks are parts of the same arrays, so the point sets borrow them as one combined
+  // array (no copy) in the particles' own numbering, the one the pair loops index.
+  typename PointSets<Dim, Real>::Coordinates fluid, boundary;
+  for (int k = 0; k < Dim; ++k) {
+    const std::span<const Real> all(pos[k]);
+    fluid[k] = all.first(particles_.n_fluid);
+    boundary[k] = all.subspan(particles_.n_fluid);
+  }
+  sets_->update_set(fluid_set, fluid);
+  sets_->update_set(boundary_set, boundary);
 }
 
 template <int Dim, std::floating_point Real>
@@ -598,7 +613,7 @@ void Solver<Dim, Real>::remove_lost_and_check() {
   part.n_fluid = kept;
   lost_ += removed;
   const auto t0 = Clock::now();
-  search_->invalidate();
+  sets_->invalidate();
   timers_.search += seconds_since(t0);
   resize_work();
   if (double(lost_) > domain_.max_lost_fraction * double(initial_fluid_)) {
@@ -716,7 +731,7 @@ void Solver<Dim, Real>::restore_state(std::istream& in) {
   initial_fluid_ = initial;
   time_ = t;
   dt_next_ = dt;
-  search_->invalidate();
+  sets_->invalidate();
   resize_work();
 }
 

@@ -20,6 +20,7 @@
 #include "sphns/cases/point_cloud.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/search/neighbour_search.hpp"
+#include "sphns/search/point_sets.hpp"
 #include "sphns/sph/params.hpp"
 
 namespace sphns {
@@ -106,7 +107,8 @@ struct SolverDomain {
   double max_lost_fraction = 0.05;
 };
 
-/// The WCSPH solver. One object owns the particles and a neighbour search.
+/// The WCSPH solver. One object owns the particles and a neighbour search (held as two point
+/// sets, fluid and boundary: point_sets()).
 ///
 /// Equations (Monaghan 1992, 1994; Gomez-Gesteira et al. 2012 for the same set in SPHysics),
 /// for fluid particle i and neighbours j within 2h, r_ij = r_i - r_j, v_ij = v_i - v_j:
@@ -164,7 +166,14 @@ class Solver {
   [[nodiscard]] std::size_t lost_particles() const noexcept { return lost_; }
   [[nodiscard]] std::size_t initial_fluid() const noexcept { return initial_fluid_; }
   [[nodiscard]] const SolverTimers& timers() const noexcept { return timers_; }
-  [[nodiscard]] const NeighbourSearch<Dim, Real>& search() const noexcept { return *search_; }
+  /// The one search of the fluid and boundary point sets (sets_).
+  [[nodiscard]] const NeighbourSearch<Dim, Real>& search() const noexcept {
+    return sets_->search();
+  }
+  /// Two point sets: fluid (set 0) searches fluid and boundary, boundary (set 1) searches
+  /// nothing. The pair loops use the combined numbering (boundary particle b is n_fluid + b),
+  /// which is the particle numbering itself: the combined positions are the particle arrays.
+  [[nodiscard]] const PointSets<Dim, Real>& point_sets() const noexcept { return *sets_; }
   [[nodiscard]] const SphParams& sph_params() const noexcept { return sph_; }
   [[nodiscard]] const TimeParams& time_params() const noexcept { return time_params_; }
   /// Neighbour pairs (full list entries) of the last search.
@@ -200,6 +209,7 @@ class Solver {
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
   void find_neighbours(const std::array<std::vector<Real>, Dim>& pos);
+  void lend_positions(const std::array<std::vector<Real>, Dim>& pos);
   void update_pressure(const std::vector<Real>& rho, std::vector<Real>& prs,
                        std::vector<Real>& sound, std::vector<Real>& p_rho2) const;
   void remove_lost_and_check();
@@ -211,7 +221,9 @@ class Solver {
   SphParams sph_;
   TimeParams time_params_;
   SolverDomain<Dim, Real> domain_;
-  std::unique_ptr<NeighbourSearch<Dim, Real>> search_;
+  static constexpr std::size_t fluid_set = 0;
+  static constexpr std::size_t boundary_set = 1;
+  std::unique_ptr<PointSets<Dim, Real>> sets_;
   NeighbourList list_;
 
   // Rates of the last evaluation and the predictor state (size n_fluid).
