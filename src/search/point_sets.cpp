@@ -86,7 +86,7 @@ template <int Dim, std::floating_point Real>
 bool PointSets<Dim, Real>::is_active(std::size_t query_set, std::size_t source_set) const {
   check_set(query_set, "query set");
   check_set(source_set, "source set");
-  return active_[query_set * sets_.size() + source_set] != 0;
+  return pair_active(query_set, source_set);
 }
 
 template <int Dim, std::floating_point Real>
@@ -135,7 +135,7 @@ template <int Dim, std::floating_point Real>
 bool PointSets<Dim, Real>::is_source(std::size_t set) const noexcept {
   const std::size_t n = sets_.size();
   for (std::size_t q = 0; q < n; ++q) {
-    if (active_[q * n + set] != 0)
+    if (pair_active(q, set))
       return true;
   }
   return false;
@@ -174,7 +174,8 @@ void PointSets<Dim, Real>::lay_out() {
 template <int Dim, std::floating_point Real>
 void PointSets<Dim, Real>::gather_axis(int k) {
   // Borrow the axis when the sets' arrays follow one another in layout order (empty sets do not
-  // break the chain); otherwise copy it into the buffer.
+  // break the chain), as the blocks of one array do; otherwise copy it into the buffer. The
+  // test is on addresses: the combined span reads exactly the values a copy would hold.
   const Real* first = nullptr;
   const Real* next = nullptr;
   bool contiguous = true;
@@ -272,7 +273,7 @@ template <int Dim, std::floating_point Real>
 bool PointSets<Dim, Real>::keeps(const Segment& query, std::size_t segment, std::size_t i,
                                  std::size_t j) const noexcept {
   const std::size_t source = layout_[segment].set;
-  if (active_[query.set * sets_.size() + source] == 0)
+  if (!pair_active(query.set, source))
     return false;
   return kind_ == ListKind::full || source != query.set || j > i;
 }
@@ -283,7 +284,7 @@ void PointSets<Dim, Real>::split(const NeighbourList& combined) {
   const std::size_t n = sets_.size();
   for (std::size_t q = 0; q < n; ++q) {
     for (std::size_t s = 0; s < n; ++s) {
-      if (active_[q * n + s] == 0) {
+      if (!pair_active(q, s)) {
         list(q, s).clear(ListKind::full);
         list(q, s).offsets.assign(set_size(q) + 1, 0);
       }
@@ -303,7 +304,7 @@ void PointSets<Dim, Real>::split_query(const Segment& query, const NeighbourList
   const std::size_t rows = query.end - query.begin;
   for (std::size_t g = 0; g < layout_.size(); ++g) {
     const std::size_t source = layout_[g].set;
-    if (active_[query.set * sets_.size() + source] == 0)
+    if (!pair_active(query.set, source))
       continue;
     NeighbourList& l = list(query.set, source);
     const bool half = kind_ == ListKind::half && source == query.set;
@@ -315,33 +316,40 @@ void PointSets<Dim, Real>::split_query(const Segment& query, const NeighbourList
 }
 
 template <int Dim, std::floating_point Real>
-void PointSets<Dim, Real>::count_entries(const Segment& query, const NeighbourList& combined) {
-  cursor_.assign(layout_.size(), 0);
+template <class Entry, class RowEnd>
+void PointSets<Dim, Real>::for_each_kept(const Segment& query, const NeighbourList& combined,
+                                         Entry&& entry, RowEnd&& row_end) const {
   for (std::size_t i = query.begin; i < query.end; ++i) {
     for (const Index j : combined.neighbours(i)) {
       const std::size_t g = segment_of(j);
       if (keeps(query, g, i, j))
-        ++cursor_[g];
+        entry(g, j);
     }
+    row_end(i - query.begin);
   }
+}
+
+template <int Dim, std::floating_point Real>
+void PointSets<Dim, Real>::count_entries(const Segment& query, const NeighbourList& combined) {
+  cursor_.assign(layout_.size(), 0);
+  for_each_kept(
+      query, combined, [&](std::size_t g, Index) { ++cursor_[g]; }, [](std::size_t) {});
 }
 
 template <int Dim, std::floating_point Real>
 void PointSets<Dim, Real>::fill_entries(const Segment& query, const NeighbourList& combined) {
   cursor_.assign(layout_.size(), 0);
-  for (std::size_t i = query.begin; i < query.end; ++i) {
-    for (const Index j : combined.neighbours(i)) {
-      const std::size_t g = segment_of(j);
-      if (keeps(query, g, i, j)) {
-        list(query.set, layout_[g].set).indices[cursor_[g]++] =
-            static_cast<Index>(j - layout_[g].begin);
-      }
-    }
+  const auto entry = [&](std::size_t g, Index j) {
+    const Segment& source = layout_[g];
+    list(query.set, source.set).indices[cursor_[g]++] = static_cast<Index>(j - source.begin);
+  };
+  const auto row_end = [&](std::size_t row) {
     for (std::size_t g = 0; g < layout_.size(); ++g) {
-      if (active_[query.set * sets_.size() + layout_[g].set] != 0)
-        list(query.set, layout_[g].set).offsets[i - query.begin + 1] = cursor_[g];
+      if (pair_active(query.set, layout_[g].set))
+        list(query.set, layout_[g].set).offsets[row + 1] = cursor_[g];
     }
-  }
+  };
+  for_each_kept(query, combined, entry, row_end);
 }
 
 #define SPHNS_INST(D, R) template class PointSets<D, R>;

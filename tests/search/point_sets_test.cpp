@@ -174,6 +174,18 @@ void expect_split(const PointSets<Dim, Real>& sets, const Reference<Dim, Real>& 
   }
 }
 
+/// One search of `clouds` with table `active`, against the reference searched by the same
+/// method (half lists for (a, a) when p.list_kind is half).
+template <int Dim, class Real>
+void search_once_and_expect_split(const SearchParams<Dim, Real>& p,
+                                  const std::vector<Cloud<Dim, Real>>& clouds,
+                                  const std::vector<Pair>& active, bool same_order) {
+  auto sets = make_point_sets(p, clouds, active);
+  sets.find_neighbours();
+  expect_split(sets, Reference<Dim, Real>(p, clouds), p.list_kind == ListKind::half, same_order,
+               std::string(to_string(p.method)));
+}
+
 /// The activation tables checked: all pairs; asymmetric (0 searches 0 and 1, 1 nothing, 2 only
 /// 3, 3 only 0, like fluid against fluid and boundary); all but one pair.
 std::vector<std::vector<Pair>> tables(std::size_t n) {
@@ -218,11 +230,8 @@ TYPED_TEST(PointSetsTest, RowsKeepTheOrderOfTheCombinedSearch) {
   for (const Method m : all_methods) {
     if (m == Method::auto_tune)
       continue;  // its choice, hence its row order, depends on measured times
-    const auto p = params_for<Dim, Real>(m);
-    const auto clouds = make_clouds<Dim, Real>(sizes, 8);
-    auto sets = make_point_sets(p, clouds, tables(sizes.size())[0]);
-    sets.find_neighbours();
-    expect_split(sets, Reference<Dim, Real>(p, clouds), false, true, std::string(to_string(m)));
+    search_once_and_expect_split(params_for<Dim, Real>(m), make_clouds<Dim, Real>(sizes, 8),
+                                 tables(sizes.size())[0], true);
   }
 }
 
@@ -252,10 +261,8 @@ TYPED_TEST(PointSetsTest, HalfListsOnlyForASetAgainstItself) {
   for (const Method m : {Method::brute_force, Method::cell_list, Method::sorted_verlet}) {
     auto p = params_for<Dim, Real>(m);
     p.list_kind = ListKind::half;
-    const auto clouds = make_clouds<Dim, Real>(sizes, 21);
-    auto sets = make_point_sets(p, clouds, tables(sizes.size())[2]);
-    sets.find_neighbours();
-    expect_split(sets, Reference<Dim, Real>(p, clouds), true, false, std::string(to_string(m)));
+    search_once_and_expect_split(p, make_clouds<Dim, Real>(sizes, 21), tables(sizes.size())[2],
+                                 false);
   }
 }
 

@@ -142,10 +142,16 @@ class PointSets {
   [[nodiscard]] std::size_t segment_of(std::size_t combined_index) const noexcept;
   void split(const NeighbourList& combined);
   void split_query(const Segment& query, const NeighbourList& combined);
+  template <class Entry, class RowEnd>
+  void for_each_kept(const Segment& query, const NeighbourList& combined, Entry&& entry,
+                     RowEnd&& row_end) const;
   void count_entries(const Segment& query, const NeighbourList& combined);
   void fill_entries(const Segment& query, const NeighbourList& combined);
   [[nodiscard]] bool keeps(const Segment& query, std::size_t segment, std::size_t i,
                            std::size_t j) const noexcept;
+  [[nodiscard]] bool pair_active(std::size_t query_set, std::size_t source_set) const noexcept {
+    return active_[query_set * sets_.size() + source_set] != 0;
+  }
   [[nodiscard]] NeighbourList& list(std::size_t query_set, std::size_t source_set) {
     return lists_[query_set * sets_.size() + source_set];
   }
