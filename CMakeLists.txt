@@ -12,6 +12,10 @@ option(SPHNS_BUILD_TESTS "Build the test suite" ${_sphns_top})
 option(SPHNS_BUILD_APPS "Build the sphns command-line program" ${_sphns_top})
 option(SPHNS_BUILD_BENCH "Build the Google Benchmark programs" ${_sphns_top})
 option(SPHNS_INSTALL "Generate the install target" ON)
+# The Python package (python/) is built by default when sphns is top-level and pybind11 and a
+# Python 3 with its development files are found (python/FindPythonForSphns.cmake).
+include(python/FindPythonForSphns.cmake)
+option(SPHNS_BUILD_PYTHON "Build the Python package sphns (pybind11)" ${SPHNS_PYTHON_FOUND})
 option(SPHNS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -55,6 +59,10 @@ set_target_properties(sphns PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME 
 
 if(SPHNS_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+
+if(SPHNS_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(SPHNS_BUILD_TESTS)

@@ -7,8 +7,9 @@ include(GoogleTest)
 #   consumer find_package(sphns) against an install
 #   sph      kernels, solver, validation (issue 3)
 #   study    the sensitivity study `sphns study` (issue 4)
+#   python   the Python package (pytest; issue 10), when it is built
 # A developer working on one part may configure with -DSPHNS_TEST_FOLDERS=search.
-set(SPHNS_TEST_FOLDERS search cli consumer sph study CACHE STRING "Test folders to build")
+set(SPHNS_TEST_FOLDERS search cli consumer sph study python CACHE STRING "Test folders to build")
 foreach(folder IN LISTS SPHNS_TEST_FOLDERS)
   add_subdirectory(${folder})
 endforeach()
