@@ -9,6 +9,10 @@ packages=(
   libnanoflann-dev
   clang-format
   python3 python3-matplotlib
+  # The Python package (docs/python.md): pybind11, NumPy; SciPy and pytest for its tests and
+  # benchmark; venv, pip and setuptools for the pip route.
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest
+  python3-venv python3-pip python3-setuptools
 )
 missing=()
 for p in "${packages[@]}"; do

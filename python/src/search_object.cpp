@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <sstream>
+#include <string>
 #include <type_traits>
 
 #include "sphns/core/error.hpp"
@@ -13,14 +13,6 @@
 namespace sphns::python {
 
 namespace {
-
-template <class T>
-std::string str(T v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 template <class Real>
 constexpr Precision precision_of() {
@@ -133,13 +125,14 @@ std::optional<int> SearchOptions::dimension() const {
   if (!periodic.empty()) {
     const auto axes = static_cast<int>(periodic.size());
     if (dim && *dim != axes) {
-      throw InvalidParameter("periodic has " + str(axes) + " flags but the box has " + str(*dim) +
-                             " axes");
+      throw InvalidParameter("periodic has " + std::to_string(axes) + " flags but the box has " +
+                             std::to_string(*dim) + " axes");
     }
     dim = axes;
   }
   if (dim && *dim != 2 && *dim != 3)
-    throw InvalidParameter("box / periodic: " + str(*dim) + " axes given; sphns handles 2 or 3");
+    throw InvalidParameter("box / periodic: " + std::to_string(*dim) +
+                           " axes given; sphns handles 2 or 3");
   return dim;
 }
 
@@ -148,7 +141,7 @@ double SearchOptions::resolved_skin() const {
     throw InvalidParameter("give skin or alpha (= rv / rc), not both");
   if (alpha) {
     if (!(*alpha >= 1))
-      throw InvalidParameter("alpha = rv / rc must be >= 1 (got " + str(*alpha) + ")");
+      throw InvalidParameter("alpha = rv / rc must be >= 1 (got " + std::to_string(*alpha) + ")");
     return (*alpha - 1) * radius;
   }
   return skin.value_or(0.0);
@@ -170,8 +163,9 @@ SearchObject::SearchObject(SearchOptions options) : options_(std::move(options))
 
 void SearchObject::ensure_engine(const PointsView& points) {
   if (dim_ && *dim_ != points.dim) {
-    throw InvalidInput("points have " + str(points.dim) + " columns but this search is " +
-                       str(*dim_) + "-dimensional (fixed by its box or its first call)");
+    throw InvalidInput("points have " + std::to_string(points.dim) +
+                       " columns but this search is " + std::to_string(*dim_) +
+                       "-dimensional (fixed by its box or its first call)");
   }
   if (engine_)
     return;
