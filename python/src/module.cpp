@@ -139,6 +139,8 @@ void parse_box(const py::object& box, SearchOptions& o) {
 void parse_periodic(const py::object& periodic, SearchOptions& o) {
   if (periodic.is_none())
     return;
+  if (py::isinstance<py::str>(periodic))
+    throw py::type_error("periodic must be a bool or a sequence of bools, not a string");
   if (!py::isinstance<py::iterable>(periodic)) {
     o.all_periodic = py::bool_(periodic);
     return;

@@ -74,6 +74,11 @@ def test_invalid_parameters_are_a_value_error_at_construction(kwargs, message):
         sphns.NeighbourSearch(radius, **kwargs)
 
 
+def test_periodic_flags_must_be_bools():
+    with pytest.raises(TypeError, match="periodic"):
+        sphns.NeighbourSearch(0.1, box=([0, 0], [1, 1]), periodic="xy")
+
+
 def test_a_particle_outside_the_box_is_a_value_error():
     points = random_points(20, 2, np.float64, seed=3)
     points[4] = [1.5, 0.5]
