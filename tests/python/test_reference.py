@@ -9,19 +9,7 @@ import pytest
 import sphns
 from conftest import assert_lists_equal, method_options, random_points, reference
 
-# Periodic boxes are being added to the methods on another branch; until that is merged, the
-# methods listed here do not wrap yet (on this branch: none does). strict: once a method
-# passes, its test reports XPASS as a failure, so this set must shrink to empty at integration.
-PERIODIC_PENDING: set[str] = set(sphns.METHODS)
-PERIODIC_METHODS = [
-    pytest.param(
-        m,
-        marks=pytest.mark.xfail(strict=True, reason=f"{m}: periodic axes not merged yet"),
-    )
-    if m in PERIODIC_PENDING
-    else m
-    for m in sphns.METHODS
-]
+PERIODIC_METHODS = list(sphns.METHODS)
 
 DTYPES = [np.float32, np.float64]
 

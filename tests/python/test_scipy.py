@@ -44,7 +44,6 @@ def test_the_periodic_reference_equals_ckdtree_with_boxsize(dim):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-@pytest.mark.xfail(strict=True, reason="periodic axes not merged into the methods yet")
 def test_sorted_cells_periodic_equals_ckdtree_with_boxsize(dim):
     box = ([0.0] * dim, [1.0, 0.8, 1.2][:dim])
     points = random_points(400, dim, np.float64, seed=6) * np.array(box[1])
