@@ -56,6 +56,7 @@
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/search/params.hpp"
 #include "sphns/search/positions.hpp"
+#include "sphns/search/simd.hpp"
 #include "sphns/search/sorted_cells.hpp"
 
 #ifdef SPHNS_BENCH_HAVE_NANOFLANN
@@ -121,6 +122,7 @@ struct Workload {
   std::string precision;
   Real radius = 0;
   Plan plan;
+  sphns::Domain<Dim, Real> domain;  ///< A periodic box (W3P) or none.
   std::function<Source<Dim, Real>()> make;
   std::optional<Source<Dim, Real>> source;
   std::unique_ptr<NeighbourList> reference;
@@ -159,6 +161,7 @@ struct Workload {
       sphns::SearchParams<Dim, Real> p;
       p.method = plan.brute_force ? sphns::Method::brute_force : sphns::Method::cell_list;
       p.radius = radius;
+      p.domain = domain;
       auto search = sphns::make_search(p);
       reference = std::make_unique<NeighbourList>();
       search->find_neighbours(positions(), *reference);
@@ -174,13 +177,14 @@ struct Workload {
   void check_sampled_rows(const NeighbourList& sorted) {
     const auto p = positions();
     const Real r2 = radius * radius;
+    const auto image = domain.minimum_image();
     const std::size_t rows = std::min(kSampledRows, p.n_moving);
     std::vector<Index> direct;
     for (std::size_t s = 0; s < rows; ++s) {
       const std::size_t i = rows > 1 ? s * (p.n_moving - 1) / (rows - 1) : 0;
       direct.clear();
       for (std::size_t j = 0; j < p.size(); ++j) {
-        if (j != i && sphns::squared_distance(p, i, j) < r2)
+        if (j != i && sphns::squared_distance(p, i, j, image) < r2)
           direct.push_back(static_cast<Index>(j));
       }
       const auto row = sorted.neighbours(i);
@@ -441,6 +445,7 @@ struct Registrar {
   void add(const std::string& method, const std::string& variant, Phase phase, Params p,
            Cost cost) {
     p.radius = w.radius;
+    p.domain = w.domain;
     const std::string config = w.name + "/" + w.precision + "/" + method + "/" + variant;
     const std::string id = config + (phase == Phase::build ? "/build" : "/step");
     auto& workload = w;
@@ -516,6 +521,8 @@ struct Registrar {
 
   /// nanoflann's k-d tree, single-threaded, at its default leaf size.
   void peer() {
+    if (w.domain.any_periodic())
+      return;  // nanoflann has no periodic boxes
 #ifdef SPHNS_BENCH_HAVE_NANOFLANN
     constexpr std::size_t leaf = 10;
     const std::string id = w.name + "/" + w.precision + "/nanoflann/leaf=10/build";
@@ -620,6 +627,24 @@ Workload<3, Real> block_workload(const std::string& name, const std::array<std::
   return w;
 }
 
+/// W3P: the W3 block in a periodic box, every axis wrapped: the lattice continues across the
+/// seams (box [-d0/2, (n - 1/2) d0) per axis).
+template <std::floating_point Real>
+Workload<3, Real> periodic_block_workload(const char* precision) {
+  constexpr double d0 = 0.04;
+  const std::array<std::size_t, 3> n = {38, 38, 37};
+  auto w = block_workload<Real>("W3P", n, Plan{}, precision);
+  w.plan.verlet_list = false;  // the O(N^2) build says nothing new about the periodic wrap
+  sphns::Box<3, Real> box;
+  for (int k = 0; k < 3; ++k) {
+    box.lower[k] = static_cast<Real>(-0.5 * d0);
+    box.upper[k] = static_cast<Real>((double(n[k]) - 0.5) * d0);
+  }
+  w.domain.box = box;
+  w.domain.periodic = {true, true, true};
+  return w;
+}
+
 /// W3L: a million particles. Brute force (5e11 distance evaluations) and the Verlet list (whose
 /// build is the same O(N^2) pair scan at rv) are not run; the auto-tuner is left out because
 /// its warm-up (200 searches, trial rounds of every candidate) would take minutes. Iterations
@@ -717,6 +742,8 @@ int main(int argc, char** argv) {
   auto w2t1f = running_dam_break_workload<float>("float", cache);
   auto w3d = block_workload<double>("W3", {38, 38, 37}, Plan{}, "double");
   auto w3f = block_workload<float>("W3", {38, 38, 37}, Plan{}, "float");
+  auto w3pd = periodic_block_workload<double>("double");
+  auto w3pf = periodic_block_workload<float>("float");
   auto w3ld = block_workload<double>("W3L", {100, 100, 100}, large_block_plan(), "double");
   auto w3lf = block_workload<float>("W3L", {100, 100, 100}, large_block_plan(), "float");
 
@@ -729,10 +756,15 @@ int main(int argc, char** argv) {
   both(w2d, w2f);
   both(w2t1d, w2t1f);
   both(w3d, w3f);
+  both(w3pd, w3pf);
   both(w3ld, w3lf);
   // The brute-force time of W3L is not measured; the table estimates it from W3's, O(N^2).
   benchmark::AddCustomContext("W3L.brute_force_estimate_from", "W3");
 
+  // SPHNS_BENCH_SIMD=TARGET forces the SIMD target (e.g. EMU128, the portable fallback).
+  if (const char* target = std::getenv("SPHNS_BENCH_SIMD"))
+    sphns::force_simd_target(target);
+  benchmark::AddCustomContext("simd", sphns::simd_target());
   add_thread_context();
   benchmark::AddCustomContext("compiler", __VERSION__);
 #ifdef SPHNS_BENCH_HAVE_NANOFLANN

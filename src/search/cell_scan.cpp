@@ -85,8 +85,8 @@ HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVec
   for (std::size_t j = b; j < e; j += lanes) {
     auto d2 = hn::Zero(d);
     for (int k = 0; k < Dim; ++k) {
-      const auto dk = displacement<Periodic>(d, q.x[k], hn::LoadU(d, s.xs[k] + j), q.length[k],
-                                             q.half[k]);
+      const auto dk =
+          displacement<Periodic>(d, q.x[k], hn::LoadU(d, s.xs[k] + j), q.length[k], q.half[k]);
       d2 = hn::Add(d2, hn::Mul(dk, dk));
     }
     std::uint64_t bits = mask_bits(d, hn::Lt(d2, q.radius2), e - j);
@@ -256,10 +256,18 @@ void scan_any(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
 }
 
 // HWY_EXPORT takes plain functions: one per dimension and precision.
-void ScanCells2f(const CellScan<2, float>& s, ScanBuffer& b) { scan_any(s, b); }
-void ScanCells2d(const CellScan<2, double>& s, ScanBuffer& b) { scan_any(s, b); }
-void ScanCells3f(const CellScan<3, float>& s, ScanBuffer& b) { scan_any(s, b); }
-void ScanCells3d(const CellScan<3, double>& s, ScanBuffer& b) { scan_any(s, b); }
+void ScanCells2f(const CellScan<2, float>& s, ScanBuffer& b) {
+  scan_any(s, b);
+}
+void ScanCells2d(const CellScan<2, double>& s, ScanBuffer& b) {
+  scan_any(s, b);
+}
+void ScanCells3f(const CellScan<3, float>& s, ScanBuffer& b) {
+  scan_any(s, b);
+}
+void ScanCells3d(const CellScan<3, double>& s, ScanBuffer& b) {
+  scan_any(s, b);
+}
 
 /// Coordinates k of the particles in `idx` (gathered; an index vector of the same lane count).
 template <class D, class VU>
@@ -295,8 +303,8 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
     const auto idx = hn::LoadU(du, from);
     auto d2 = hn::Zero(d);
     for (int k = 0; k < Dim; ++k) {
-      const auto dk = displacement<Periodic>(d, q.x[k], gather(d, x[k], idx), q.length[k],
-                                             q.half[k]);
+      const auto dk =
+          displacement<Periodic>(d, q.x[k], gather(d, x[k], idx), q.length[k], q.half[k]);
       d2 = hn::Add(d2, hn::Mul(dk, dk));
     }
     std::uint64_t bits = mask_bits(d, hn::Lt(d2, q.radius2), len - j);
@@ -358,7 +366,7 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
       written += filter_row<Dim, Real, Half, Periodic>(f.x, q, src + b, len, qi, dst + written);
     } else {
       written += filter_row_plain<Dim, Real, Half, Periodic>(f.x, xi, f.image, f.radius2, src + b,
-                                                            len, qi, dst + written);
+                                                             len, qi, dst + written);
     }
     out.offsets[i + 1] = written;
   }
@@ -383,12 +391,22 @@ std::uint64_t filter_any(const VerletFilter<Dim, Real>& f) {
                   : filter_lists<Dim, Real, false, false, false>(f);
 }
 
-std::uint64_t FilterLists2f(const VerletFilter<2, float>& f) { return filter_any(f); }
-std::uint64_t FilterLists2d(const VerletFilter<2, double>& f) { return filter_any(f); }
-std::uint64_t FilterLists3f(const VerletFilter<3, float>& f) { return filter_any(f); }
-std::uint64_t FilterLists3d(const VerletFilter<3, double>& f) { return filter_any(f); }
+std::uint64_t FilterLists2f(const VerletFilter<2, float>& f) {
+  return filter_any(f);
+}
+std::uint64_t FilterLists2d(const VerletFilter<2, double>& f) {
+  return filter_any(f);
+}
+std::uint64_t FilterLists3f(const VerletFilter<3, float>& f) {
+  return filter_any(f);
+}
+std::uint64_t FilterLists3d(const VerletFilter<3, double>& f) {
+  return filter_any(f);
+}
 
-const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+const char* TargetName() {
+  return hwy::TargetName(HWY_TARGET);
+}
 
 }  // namespace sphns::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -427,13 +445,13 @@ VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
 }
 }  // namespace
 
-#define SPHNS_FILTER(D, R, NAME)                                                                 \
-  template <>                                                                                    \
-  std::uint64_t filter_potential_lists<D, R>(                                                    \
+#define SPHNS_FILTER(D, R, NAME)                                                                  \
+  template <>                                                                                     \
+  std::uint64_t filter_potential_lists<D, R>(                                                     \
       const NeighbourList& potential, const Positions<D, R>& positions, R radius2, ListKind kind, \
-      const MinimumImage<D, R>& image, bool simd, NeighbourList& out) {                          \
-    return HWY_DYNAMIC_DISPATCH(NAME)(                                                           \
-        verlet_filter(potential, positions, radius2, kind, image, simd, out));                   \
+      const MinimumImage<D, R>& image, bool simd, NeighbourList& out) {                           \
+    return HWY_DYNAMIC_DISPATCH(NAME)(                                                            \
+        verlet_filter(potential, positions, radius2, kind, image, simd, out));                    \
   }
 SPHNS_FILTER(2, float, FilterLists2f)
 SPHNS_FILTER(2, double, FilterLists2d)

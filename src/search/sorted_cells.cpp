@@ -20,6 +20,14 @@ namespace sphns {
 
 namespace {
 
+int omp_thread() {
+#if defined(_OPENMP)
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
 int thread_count(int requested) {
 #if defined(_OPENMP)
   return requested > 0 ? requested : omp_get_max_threads();
@@ -39,22 +47,28 @@ template <int Dim, std::floating_point Real>
 SortedCellsSearch<Dim, Real>::~SortedCellsSearch() = default;
 
 template <int Dim, std::floating_point Real>
-void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Real radius) {
+void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Real radius,
+                                       int threads) {
+  check_positions(positions);
+  // Below ~50k particles a parallel region costs more than the binning it splits.
+  const int t = positions.size() >= 50000 ? threads : 1;
+  lay_out(positions, radius, t);
+  compute_keys(positions, t);
+  counting_sort(t);
+  gather(positions, t);
+}
+
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::lay_out(const Positions<Dim, Real>& positions, Real radius,
+                                           int threads) {
   const std::size_t n = positions.size();
   const auto& options = this->params_.grid;
-  check_positions(positions);
   std::array<double, Dim> lower{}, upper{};
   const auto& domain = this->params_.domain;
-  if (domain.box) {
+  if (domain.box)
     detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower, upper);
-  } else if (n > 0) {
-    for (int k = 0; k < Dim; ++k) {
-      const auto [mn, mx] =
-          std::minmax_element(positions.coord[k].begin(), positions.coord[k].end());
-      lower[k] = *mn;
-      upper[k] = *mx;
-    }
-  }
+  else if (n > 0)
+    bounding_box(positions, threads, lower, upper);
   double requested = options.cell_size > 0 ? double(options.cell_size) : double(radius);
   const double eps = double(std::numeric_limits<Real>::epsilon());
   geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps, domain.periodic);
@@ -62,48 +76,158 @@ void SortedCellsSearch<Dim, Real>::bin(const Positions<Dim, Real>& positions, Re
   const double max_cells = std::max(4.0 * double(n), 4096.0);
   while (geometry_.cells > max_cells) {
     requested *= std::pow(geometry_.cells / max_cells, 1.0 / Dim) * 1.01;
-    geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps, domain.periodic);
+    geometry_ =
+        detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps, domain.periodic);
   }
-  const std::size_t cells = static_cast<std::size_t>(geometry_.cells);
-  const double bytes = double(cells) * 4.0 + double(n) * (12.0 + Dim * sizeof(Real));
+  const double cells = geometry_.cells;
+  const double bytes =
+      cells * 4.0 * (1 + (threads > 1 ? threads : 0)) + double(n) * (12.0 + Dim * sizeof(Real));
   if (bytes > double(options.memory_limit_bytes)) {
-    throw ResourceLimit("sorted cells: " + std::to_string(cells) + " cells and " +
+    throw ResourceLimit("sorted cells: " + std::to_string(std::size_t(cells)) + " cells and " +
                         std::to_string(n) + " particles need about " +
                         std::to_string(bytes / 1048576.0) + " MiB, above the memory limit");
   }
+}
 
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::bounding_box(const Positions<Dim, Real>& positions, int threads,
+                                                std::array<double, Dim>& lower,
+                                                std::array<double, Dim>& upper) const {
+  const std::size_t n = positions.size();
+  for (int k = 0; k < Dim; ++k) {
+    const Real* x = positions.coord[k].data();
+    Real lo = x[0], hi = x[0];
+#pragma omp parallel for num_threads(threads) if (threads > 1) reduction(min                   \
+                                                                         : lo) reduction(max   \
+                                                                                         : hi) \
+    schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      lo = std::min(lo, x[i]);
+      hi = std::max(hi, x[i]);
+    }
+    lower[k] = lo;
+    upper[k] = hi;
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::compute_keys(const Positions<Dim, Real>& positions,
+                                                int threads) {
   // Cell of every particle (Eq. 4 order: last axis fastest), in double.
+  const std::size_t n = positions.size();
   key_.resize(n);
+  const auto& g = geometry_;
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t c = 0;
     for (int k = 0; k < Dim; ++k) {
-      const std::int64_t ix = detail::cell_coordinate(geometry_, k, double(positions.coord[k][i]));
-      c = c * static_cast<std::uint64_t>(geometry_.n_axis[k]) + static_cast<std::uint64_t>(ix);
+      const std::int64_t ix = detail::cell_coordinate(g, k, double(positions.coord[k][i]));
+      c = c * static_cast<std::uint64_t>(g.n_axis[k]) + static_cast<std::uint64_t>(ix);
     }
     key_[i] = static_cast<std::uint32_t>(c);
   }
-  // Counting sort, stable: counts at [c + 2], exclusive scan, then placing through [c + 1] as
-  // a cursor leaves cell_start_[c] = first slot of cell c and cell_start_[c + 1] = one past.
-  cell_start_.assign(cells + 2, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    ++cell_start_[key_[i] + 2];
-  for (std::size_t c = 2; c < cells + 2; ++c)
-    cell_start_[c] += cell_start_[c - 1];
+}
+
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::counting_sort(int threads) {
+  // Stable counting sort: cell_start_[c] = first slot of cell c, cell_start_[c + 1] = one past.
+  const std::size_t n = key_.size();
+  const auto cells = static_cast<std::size_t>(geometry_.cells);
+  cell_start_.assign(cells + 1, 0);
   order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    order_[cell_start_[key_[i] + 1]++] = static_cast<Index>(i);
+  if (threads == 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      ++cell_start_[key_[i] + 1];
+    for (std::size_t c = 1; c <= cells; ++c)
+      cell_start_[c] += cell_start_[c - 1];
+    cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      order_[cursor_[key_[i]]++] = static_cast<Index>(i);
+    return;
+  }
+  counting_sort_threaded(threads);
+}
+
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::counting_sort_threaded(int threads) {
+  // Thread t counts and places the particles of its contiguous chunk; its cursor for cell c
+  // starts after the same cell's particles of chunks 0..t-1, so the order is that of one thread.
+  const std::size_t n = key_.size();
+  const auto cells = static_cast<std::size_t>(geometry_.cells);
+  const auto T = static_cast<std::size_t>(threads);
+  cursor_.resize(T * cells);
+  range_total_.assign(T + 1, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_thread());
+    std::uint32_t* mine = cursor_.data() + t * cells;
+    std::fill(mine, mine + cells, 0u);
+    for (std::size_t i = n * t / T; i < n * (t + 1) / T; ++i)
+      ++mine[key_[i]];
+#pragma omp barrier
+    // Cells [c0, c1) of thread t: their total, then (after a scan of the totals) the cursors.
+    const std::size_t c0 = cells * t / T, c1 = cells * (t + 1) / T;
+    std::uint32_t total = 0;
+    for (std::size_t c = c0; c < c1; ++c)
+      for (std::size_t u = 0; u < T; ++u)
+        total += cursor_[u * cells + c];
+    range_total_[t + 1] = total;
+#pragma omp barrier
+#pragma omp single
+    for (std::size_t u = 1; u <= T; ++u)
+      range_total_[u] += range_total_[u - 1];
+    std::uint32_t running = range_total_[t];
+    for (std::size_t c = c0; c < c1; ++c) {
+      cell_start_[c] = running;
+      for (std::size_t u = 0; u < T; ++u) {
+        const std::uint32_t count = cursor_[u * cells + c];
+        cursor_[u * cells + c] = running;
+        running += count;
+      }
+    }
+#pragma omp barrier
+    for (std::size_t i = n * t / T; i < n * (t + 1) / T; ++i)
+      order_[mine[key_[i]]++] = static_cast<Index>(i);
+  }
+  cell_start_[cells] = static_cast<std::uint32_t>(n);
+}
+
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::gather(const Positions<Dim, Real>& positions, int threads) {
+  const std::size_t n = positions.size();
   // Padding: the SIMD filters load whole vectors from any slot below n (masked lanes).
   order_.resize(n + detail::scan_padding, 0);
+  slot_of_.resize(n);
+  std::array<Real*, Dim> y;
   for (int k = 0; k < Dim; ++k) {
     sorted_[k].resize(n + detail::scan_padding, Real(0));
-    const Real* x = positions.coord[k].data();
-    Real* y = sorted_[k].data();
-    for (std::size_t s = 0; s < n; ++s)
-      y[s] = x[order_[s]];
+    y[k] = sorted_[k].data();
   }
-  slot_of_.resize(n);
-  for (std::size_t q = 0; q < n; ++q)
-    slot_of_[order_[q]] = static_cast<Index>(q);
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (std::size_t s = 0; s < n; ++s) {
+    const Index i = order_[s];
+    for (int k = 0; k < Dim; ++k)
+      y[k][s] = positions.coord[k][i];
+    slot_of_[i] = static_cast<Index>(s);
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::append_runs(int threads, NeighbourList& out) const {
+  // The rows of runs 1.. behind run 0's, each run's copy cut into `threads` pieces so that all
+  // threads copy (the copy is memory-bound: one thread alone does not saturate the bandwidth).
+  const auto T = static_cast<std::size_t>(threads);
+  const auto pieces = static_cast<std::ptrdiff_t>((T - 1) * T);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::ptrdiff_t q = 0; q < pieces; ++q) {
+    const detail::ScanBuffer& run = buffers_[1 + static_cast<std::size_t>(q) / T];
+    const std::size_t part = static_cast<std::size_t>(q) % T;
+    const std::size_t b = run.used * part / T, e = run.used * (part + 1) / T;
+    if (e > b) {
+      std::memcpy(out.indices.data() + out.offsets[run.first_query] + b, run.indices.data() + b,
+                  (e - b) * sizeof(Index));
+    }
+  }
 }
 
 template <int Dim, std::floating_point Real>
@@ -111,10 +235,10 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
                                                ListKind kind, NeighbourList& out) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  bin(positions, radius);
+  const int threads = std::max(1, std::min<int>(thread_count(this->params_.threads), 255));
+  bin(positions, radius, threads);
   const auto t1 = clock::now();
   const std::size_t nm = positions.n_moving;
-  const int threads = std::max(1, std::min<int>(thread_count(this->params_.threads), 255));
   if (buffers_.size() < static_cast<std::size_t>(threads))
     buffers_.resize(threads);
   row_count_.resize(nm);
@@ -138,9 +262,9 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
     buffers_[t].end_query =
         nm * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
   }
-  // With one thread, the buffer is the caller's index vector itself: no copy at all.
-  if (threads == 1)
-    std::swap(buffers_[0].indices, out.indices);
+  // The first run's buffer is the caller's index vector itself: its rows are written in place,
+  // and with one thread nothing is copied at all.
+  std::swap(buffers_[0].indices, out.indices);
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
   for (int t = 0; t < threads; ++t) {
     detail::scan_cell_queries(scan, buffers_[t]);
@@ -154,21 +278,11 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   std::uint64_t evaluations = 0;
   for (int t = 0; t < threads; ++t)
     evaluations += buffers_[t].evaluations;
-  if (threads == 1) {
-    std::swap(buffers_[0].indices, out.indices);
-    out.indices.resize(buffers_[0].used);  // shrinks size only; the capacity stays
-    buffers_[0].indices.clear();
-  } else {
-    out.indices.resize(out.offsets[nm]);
-#pragma omp parallel for num_threads(threads) schedule(static, 1)
-    for (int t = 0; t < threads; ++t) {
-      const detail::ScanBuffer& buffer = buffers_[t];
-      if (buffer.used > 0) {
-        std::memcpy(out.indices.data() + out.offsets[buffer.first_query], buffer.indices.data(),
-                    buffer.used * sizeof(Index));
-      }
-    }
-  }
+  std::swap(buffers_[0].indices, out.indices);
+  buffers_[0].indices.clear();
+  out.indices.resize(out.offsets[nm]);  // within the capacity in the steady state
+  if (threads > 1)
+    append_runs(threads, out);
   const auto t3 = clock::now();
   phases_.bin = std::chrono::duration<double>(t1 - t0).count();
   phases_.scan = std::chrono::duration<double>(t2 - t1).count();

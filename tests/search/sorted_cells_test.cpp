@@ -43,6 +43,35 @@ TYPED_TEST(SortedCells, KernelsAndThreadCountsGiveIdenticalLists) {
   }
 }
 
+TYPED_TEST(SortedCells, ThreadedBinningGivesTheListsOfOneThread) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  // Above 50,000 particles the bounding box, keys, counting sort and gather run threaded; the
+  // counting sort must stay stable (every thread places its chunk behind earlier chunks).
+  std::array<std::size_t, Dim> n;
+  n.fill(Dim == 2 ? 260 : 40);
+  auto cloud = make_jittered_lattice<Dim, Real>(n, Real(0.04), Real(0.15), 7);
+  cloud.n_moving = cloud.size() - cloud.size() / 10;  // a fixed block too
+  ASSERT_GE(cloud.size(), 50000u);
+  const Real rc = Real(0.08);
+  SearchParams<Dim, Real> cells;
+  cells.method = Method::cell_list;
+  cells.radius = rc;
+  NeighbourList expected;
+  make_search(cells)->find_neighbours(cloud.positions(), expected);
+  for (ListKind kind : {ListKind::full, ListKind::half}) {
+    const auto one = run(cloud, rc, true, 1, kind);
+    for (int threads : {2, 3})
+      EXPECT_EQ(run(cloud, rc, true, threads, kind), one) << threads << " threads";
+    if (kind == ListKind::full) {
+      NeighbourList a = one, b = expected;
+      a.sort_rows();
+      b.sort_rows();
+      EXPECT_EQ(a, b);
+    }
+  }
+}
+
 TYPED_TEST(SortedCells, ParticlesAlreadyInCellOrder) {
   constexpr int Dim = TypeParam::dim;
   using Real = typename TypeParam::real;

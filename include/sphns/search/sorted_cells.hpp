@@ -3,8 +3,8 @@
 /// Beyond the paper: the fast exact search (issue 5), and Verlet lists on top of it.
 
 #include <array>
-#include <span>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -67,7 +67,16 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   [[nodiscard]] const PhaseSeconds& last_phases() const noexcept { return phases_; }
 
  private:
-  void bin(const Positions<Dim, Real>& positions, Real radius);
+  // Binning, split in its stages; `threads` OpenMP threads each (1: serial).
+  void bin(const Positions<Dim, Real>& positions, Real radius, int threads);
+  void lay_out(const Positions<Dim, Real>& positions, Real radius, int threads);
+  void bounding_box(const Positions<Dim, Real>& positions, int threads,
+                    std::array<double, Dim>& lower, std::array<double, Dim>& upper) const;
+  void compute_keys(const Positions<Dim, Real>& positions, int threads);
+  void counting_sort(int threads);
+  void counting_sort_threaded(int threads);
+  void gather(const Positions<Dim, Real>& positions, int threads);
+  void append_runs(int threads, NeighbourList& out) const;
 
   detail::GridGeometry<Dim> geometry_{};
   std::array<std::vector<Real>, Dim> sorted_{};  // coordinates in cell order
@@ -76,6 +85,8 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   std::vector<std::uint32_t> cell_start_;        // cell -> first slot (cells + 1 entries)
   std::vector<std::uint32_t> row_count_;         // query particle -> neighbours
   std::vector<Index> slot_of_;                   // particle -> slot
+  std::vector<std::uint32_t> cursor_;            // counting sort: placement cursors per thread
+  std::vector<std::uint32_t> range_total_;       // counting sort: particles per cell range
   std::vector<detail::ScanBuffer> buffers_;
   PhaseSeconds phases_;
 };

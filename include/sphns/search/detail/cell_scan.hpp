@@ -31,23 +31,23 @@ struct alignas(64) ScanBuffer {
   std::vector<Index> indices;  ///< Rows of the run, concatenated.
   std::uint64_t evaluations = 0;
   std::size_t first_query = 0, end_query = 0;
-  std::size_t used = 0;  ///< Entries of `indices` written.
+  std::size_t used = 0;                                         ///< Entries of `indices` written.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  ///< Slot ranges of one cell.
 };
 
 /// What a sorted-cells scan reads: the particles binned by SortedCellsSearch.
 template <int Dim, std::floating_point Real>
 struct CellScan {
-  std::array<const Real*, Dim> xs{};        ///< Coordinates in cell order, + scan_padding.
-  const Index* order = nullptr;             ///< Slot -> particle, + scan_padding.
-  const std::uint32_t* key = nullptr;       ///< Particle -> cell.
-  const Index* slot_of = nullptr;           ///< Particle -> slot.
+  std::array<const Real*, Dim> xs{};          ///< Coordinates in cell order, + scan_padding.
+  const Index* order = nullptr;               ///< Slot -> particle, + scan_padding.
+  const std::uint32_t* key = nullptr;         ///< Particle -> cell.
+  const Index* slot_of = nullptr;             ///< Particle -> slot.
   const std::uint32_t* cell_start = nullptr;  ///< Cell c: slots [start[c], start[c + 1]).
   const GridGeometry<Dim>* geometry = nullptr;
   MinimumImage<Dim, Real> image;  ///< Periodic axes (image.any) or none.
   Real radius2 = 0;
-  bool half = false;  ///< Keep only j > i.
-  bool simd = true;   ///< false: the plain branch-free reference filter.
+  bool half = false;                   ///< Keep only j > i.
+  bool simd = true;                    ///< false: the plain branch-free reference filter.
   std::uint32_t* row_count = nullptr;  ///< Out: neighbours of each query particle.
 };
 
@@ -75,8 +75,8 @@ struct VerletFilter {
 template <int Dim, std::floating_point Real>
 std::uint64_t filter_potential_lists(const NeighbourList& potential,
                                      const Positions<Dim, Real>& positions, Real radius2,
-                                     ListKind kind, const MinimumImage<Dim, Real>& image,
-                                     bool simd, NeighbourList& out);
+                                     ListKind kind, const MinimumImage<Dim, Real>& image, bool simd,
+                                     NeighbourList& out);
 
 /// The name of the target HWY_DYNAMIC_DISPATCH picks now (see sphns/search/simd.hpp).
 const char* dispatched_target_name();

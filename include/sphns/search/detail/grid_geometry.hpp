@@ -23,8 +23,8 @@ struct GridGeometry {
   /// at the seam.
   std::array<double, Dim> axis_inv_side{};
   std::array<bool, Dim> periodic{};  ///< Axes whose cell columns wrap around.
-  int reach = 1;                           ///< Stencil half-width m in cells.
-  double cells = 0;                        ///< Product of n_axis (as double: may overflow ints).
+  int reach = 1;                     ///< Stencil half-width m in cells.
+  double cells = 0;                  ///< Product of n_axis (as double: may overflow ints).
 };
 
 /// The cell coordinate of x on axis k, computed in double: INT((x - lower) * inv_side),
