@@ -61,6 +61,10 @@ target_compile_options(sphns_search PUBLIC -ffp-contract=off)
 target_link_libraries(sphns_search PRIVATE hwy::hwy)
 # Highway's foreach_target re-includes src/search/cell_scan.cpp by a path below src/.
 target_include_directories(sphns_search PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# AVX3_DL (AVX-512 with VBMI2/VNNI: Ice Lake, Zen 4 and later) as a dynamic target too. Without
+# it, Highway 1.0.3 refuses a -march=native build on such CPUs ("best baseline should be
+# included in dynamic targets"), because its static target would be AVX3_DL.
+target_compile_definitions(sphns_search PRIVATE HWY_WANT_AVX3_DL)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(sphns_search PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -70,6 +70,36 @@ struct QueryVectors {
   }
 };
 
+/// The lanes' squared distances to the query, axis by axis in the contract's order; `load(k)`
+/// gives the candidates' coordinates on axis k.
+template <int Dim, class Real, bool Periodic, class D, class Load>
+HWY_INLINE hn::Vec<D> squared_distances(D d, const QueryVectors<Dim, Real>& q, Load&& load) {
+  auto d2 = hn::Zero(d);
+  for (int k = 0; k < Dim; ++k) {
+    const auto dk = displacement<Periodic>(d, q.x[k], load(k), q.length[k], q.half[k]);
+    d2 = hn::Add(d2, hn::Mul(dk, dk));
+  }
+  return d2;
+}
+
+/// Compress-stores the indices `idx` of the lanes kept: d2 < rc^2 among the first `valid`
+/// lanes, not lane `skip` (the query itself; >= lanes: none), and for a half list idx > qi.
+/// Returns how many; a whole vector may be written.
+template <bool Half, class D, class DU>
+HWY_INLINE std::size_t store_kept(D d, DU du, hn::Vec<D> d2, hn::Vec<D> radius2, std::size_t valid,
+                                  std::size_t skip, hn::Vec<DU> idx, hn::Vec<DU> vqi,
+                                  Index* HWY_RESTRICT out) {
+  const std::size_t lanes = hn::Lanes(d);
+  std::uint64_t bits = mask_bits(d, hn::Lt(d2, radius2), valid);
+  if (skip < lanes)
+    bits &= ~(std::uint64_t{1} << skip);
+  if constexpr (Half)
+    bits &= mask_bits(du, hn::Gt(idx, vqi), lanes);
+  std::uint8_t bytes[8];
+  std::memcpy(bytes, &bits, sizeof(bytes));
+  return hn::CompressBitsStore(idx, bytes, du, out);
+}
+
 /// SIMD filter of sorted-cells: slots [b, e) of the cell-ordered arrays against the query at
 /// slot `self` (particle qi). Candidates are compressed and stored a whole vector at a time;
 /// the caller reserved room for that.
@@ -83,21 +113,10 @@ HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVec
   const auto vqi = hn::Set(du, qi);
   std::size_t w = 0;
   for (std::size_t j = b; j < e; j += lanes) {
-    auto d2 = hn::Zero(d);
-    for (int k = 0; k < Dim; ++k) {
-      const auto dk =
-          displacement<Periodic>(d, q.x[k], hn::LoadU(d, s.xs[k] + j), q.length[k], q.half[k]);
-      d2 = hn::Add(d2, hn::Mul(dk, dk));
-    }
-    std::uint64_t bits = mask_bits(d, hn::Lt(d2, q.radius2), e - j);
-    if (self - j < lanes)
-      bits &= ~(std::uint64_t{1} << (self - j));
+    const auto d2 = squared_distances<Dim, Real, Periodic>(
+        d, q, [&](int k) { return hn::LoadU(d, s.xs[k] + j); });
     const auto idx = hn::LoadU(du, s.order + j);
-    if constexpr (Half)
-      bits &= mask_bits(du, hn::Gt(idx, vqi), lanes);
-    std::uint8_t bytes[8];
-    std::memcpy(bytes, &bits, sizeof(bytes));
-    w += hn::CompressBitsStore(idx, bytes, du, out + w);
+    w += store_kept<Half>(d, du, d2, q.radius2, e - j, self - j, idx, vqi, out + w);
   }
   return w;
 }
@@ -301,18 +320,9 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
       from = tail;
     }
     const auto idx = hn::LoadU(du, from);
-    auto d2 = hn::Zero(d);
-    for (int k = 0; k < Dim; ++k) {
-      const auto dk =
-          displacement<Periodic>(d, q.x[k], gather(d, x[k], idx), q.length[k], q.half[k]);
-      d2 = hn::Add(d2, hn::Mul(dk, dk));
-    }
-    std::uint64_t bits = mask_bits(d, hn::Lt(d2, q.radius2), len - j);
-    if constexpr (Half)
-      bits &= mask_bits(du, hn::Gt(idx, vqi), lanes);
-    std::uint8_t bytes[8];
-    std::memcpy(bytes, &bits, sizeof(bytes));
-    w += hn::CompressBitsStore(idx, bytes, du, out + w);
+    const auto d2 =
+        squared_distances<Dim, Real, Periodic>(d, q, [&](int k) { return gather(d, x[k], idx); });
+    w += store_kept<Half>(d, du, d2, q.radius2, len - j, lanes, idx, vqi, out + w);
   }
   return w;
 }

@@ -25,34 +25,6 @@ namespace {
 
 // --- the oracle and the inputs --------------------------------------------------------------
 
-/// rows[i] = sorted {j != i : wrapped squared distance < radius^2}, the contract's formula
-/// written out (deliberately not the library's MinimumImage).
-template <int Dim, class Real>
-std::vector<std::vector<Index>> periodic_oracle(const Positions<Dim, Real>& p, Real radius,
-                                                const Domain<Dim, Real>& domain) {
-  const Real r2 = radius * radius;
-  std::array<Real, Dim> length{};
-  for (int k = 0; k < Dim; ++k)
-    length[k] = domain.box->upper[k] - domain.box->lower[k];
-  std::vector<std::vector<Index>> rows(p.n_moving);
-  for (std::size_t i = 0; i < p.n_moving; ++i) {
-    for (std::size_t j = 0; j < p.size(); ++j) {
-      Real d2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        Real d = p.coord[k][j] - p.coord[k][i];
-        if (domain.periodic[k] && d > length[k] / 2)
-          d -= length[k];
-        else if (domain.periodic[k] && d < -length[k] / 2)
-          d += length[k];
-        d2 += d * d;
-      }
-      if (j != i && d2 < r2)
-        rows[i].push_back(static_cast<Index>(j));
-    }
-  }
-  return rows;
-}
-
 /// A value on a dyadic grid of step 1/1024: sums and differences of such values are exact in
 /// float and double, so the constructed seam pairs sit exactly where the test says.
 template <class Real>

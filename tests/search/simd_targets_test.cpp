@@ -21,34 +21,6 @@ class SimdTargets : public ::testing::Test {
 };
 TYPED_TEST_SUITE(SimdTargets, AllConfigs);
 
-/// The periodic oracle, written from the contract: d = x_j - x_i, d -= L if d > L/2, d += L if
-/// d < -L/2, squared distances summed in axis order, strictly below rc^2.
-template <int Dim, class Real>
-std::vector<std::vector<Index>> periodic_oracle(const Positions<Dim, Real>& p, Real radius,
-                                                const Domain<Dim, Real>& domain) {
-  const Real r2 = radius * radius;
-  std::vector<std::vector<Index>> rows(p.n_moving);
-  for (std::size_t i = 0; i < p.n_moving; ++i) {
-    for (std::size_t j = 0; j < p.size(); ++j) {
-      Real d2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        Real d = p.coord[k][j] - p.coord[k][i];
-        if (domain.periodic[k]) {
-          const Real L = domain.box->upper[k] - domain.box->lower[k];
-          if (d > L / 2)
-            d -= L;
-          else if (d < -L / 2)
-            d += L;
-        }
-        d2 += d * d;
-      }
-      if (j != i && d2 < r2)
-        rows[i].push_back(static_cast<Index>(j));
-    }
-  }
-  return rows;
-}
-
 /// Points in [0, 2)^Dim (dyadic box, rc = 1/8): random ones, plus pairs exactly rc apart and
 /// one ulp inside rc, straddling the cell faces (multiples of rc) and the periodic seam x = 0.
 template <int Dim, class Real>

@@ -43,6 +43,35 @@ std::vector<std::vector<Index>> oracle(const Positions<Dim, Real>& p, Real radiu
   return rows;
 }
 
+/// The periodic oracle: rows[i] = sorted {j != i : wrapped squared distance < radius^2}, the
+/// contract's formula written out (d = x_j - x_i, d -= L if d > L/2, d += L if d < -L/2, on
+/// the periodic axes of `domain`), deliberately not the library's MinimumImage.
+template <int Dim, class Real>
+std::vector<std::vector<Index>> periodic_oracle(const Positions<Dim, Real>& p, Real radius,
+                                                const Domain<Dim, Real>& domain) {
+  const Real r2 = radius * radius;
+  std::array<Real, Dim> length{};
+  for (int k = 0; k < Dim; ++k)
+    length[k] = domain.periodic[k] ? domain.box->upper[k] - domain.box->lower[k] : Real(0);
+  std::vector<std::vector<Index>> rows(p.n_moving);
+  for (std::size_t i = 0; i < p.n_moving; ++i) {
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      Real d2 = 0;
+      for (int k = 0; k < Dim; ++k) {
+        Real d = p.coord[k][j] - p.coord[k][i];
+        if (domain.periodic[k] && d > length[k] / 2)
+          d -= length[k];
+        else if (domain.periodic[k] && d < -length[k] / 2)
+          d += length[k];
+        d2 += d * d;
+      }
+      if (j != i && d2 < r2)
+        rows[i].push_back(static_cast<Index>(j));
+    }
+  }
+  return rows;
+}
+
 /// Compares a list with the oracle rows (full: all of them; half: the j > i part). Returns the
 /// number of missing plus extra entries and reports the first few differences.
 inline std::size_t compare_with_oracle(NeighbourList list,
