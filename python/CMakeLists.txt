@@ -9,12 +9,14 @@ set(SPHNS_PYTHON_FILES __init__.py _sphns.pyi py.typed)
 
 # NO_EXTRAS: no link-time optimization or stripping (the library is not LTO-compiled, and the
 # 2-core builds stay short).
-pybind11_add_module(sphns_python MODULE NO_EXTRAS src/module.cpp src/search_object.cpp)
+pybind11_add_module(sphns_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp
+                    src/options.cpp src/search_object.cpp src/point_sets.cpp
+                    src/point_sets_object.cpp)
 set_target_properties(sphns_python PROPERTIES
   OUTPUT_NAME _sphns
   LIBRARY_OUTPUT_DIRECTORY ${SPHNS_PYTHON_PACKAGE_DIR})
-# TODO(integration): link sphns::search once the library is split into components.
-target_link_libraries(sphns_python PRIVATE sphns::sphns sphns_warnings)
+# The extension binds the search only (include/sphns/{core,search}): no solver, no toml++.
+target_link_libraries(sphns_python PRIVATE sphns::search sphns_warnings)
 target_compile_definitions(sphns_python PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
 
 set(_copied "")

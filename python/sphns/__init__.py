@@ -9,7 +9,10 @@
 j != i is a neighbour of i exactly when the squared distance (summed over the axes in the
 working precision) is strictly below radius**2. Keep one NeighbourSearch per particle system
 and call find() every time step: it keeps its Verlet lists, grids and buffers between calls.
-The API and its contracts: docs/python.md in the source repository.
+Several sets that search each other selectively (fluid against fluid and boundary, boundary
+against nothing) are one sphns.PointSets: add() the sets, set_active() the pairs, find(), then
+neighbours(query_set, source_set). The API and its contracts: docs/python.md in the source
+repository.
 """
 
 from __future__ import annotations
@@ -18,11 +21,21 @@ from typing import Any
 
 import numpy as np
 
-from ._sphns import METHODS, NeighbourSearch, __version__
+from ._sphns import METHODS, NeighbourSearch, PointSets, __version__
 
-NeighbourSearch.__module__ = __name__  # help() and repr() show sphns.NeighbourSearch
+# help() and repr() show sphns.NeighbourSearch, sphns.PointSets
+NeighbourSearch.__module__ = __name__
+PointSets.__module__ = __name__
 
-__all__ = ["METHODS", "NeighbourSearch", "__version__", "neighbours", "pairs", "to_scipy_csr"]
+__all__ = [
+    "METHODS",
+    "NeighbourSearch",
+    "PointSets",
+    "__version__",
+    "neighbours",
+    "pairs",
+    "to_scipy_csr",
+]
 
 
 def neighbours(
@@ -75,10 +88,3 @@ def to_scipy_csr(offsets: np.ndarray, indices: np.ndarray, n: int) -> Any:
         )
     data = np.ones(indices.size, dtype=bool)
     return csr_matrix((data, indices, offsets), shape=(offsets.size - 1, n))
-
-
-# ---------------------------------------------------------------------------------------------
-# sphns.PointSets (issue 10): point sets that search each other selectively (fluid / boundary)
-# and their activation table. Waits for the C++ type; it will be bound in
-# python/src/point_sets.cpp and re-exported here. Deliberately not defined until then.
-# ---------------------------------------------------------------------------------------------

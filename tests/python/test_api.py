@@ -116,4 +116,13 @@ def test_documentation_and_stubs_ship():
     assert "moving" in sphns.NeighbourSearch.find.__doc__
     package = pathlib.Path(sphns.__file__).parent
     assert (package / "_sphns.pyi").is_file() and (package / "py.typed").is_file()
-    assert "METHODS" in sphns.__all__ and not hasattr(sphns, "PointSets")
+    assert {"METHODS", "NeighbourSearch", "PointSets"} <= set(sphns.__all__)
+
+
+@pytest.mark.parametrize("name", ["NeighbourSearch", "PointSets"])
+def test_the_stubs_name_every_public_attribute(name):
+    stub = (pathlib.Path(sphns.__file__).parent / "_sphns.pyi").read_text()
+    body = stub.split(f"class {name}:")[1].split("\nclass ")[0]
+    stubbed = set(re.findall(r"def (\w+)\(", body)) - {"__init__"}
+    public = {a for a in dir(getattr(sphns, name)) if not a.startswith("_")}
+    assert public <= stubbed

@@ -1,0 +1,149 @@
+// Conversions between Python objects and the core types (see convert.hpp).
+#include "convert.hpp"
+
+#include <cstdint>
+#include <utility>
+
+namespace sphns::python {
+
+// The offsets (std::size_t) are handed to NumPy as int64 without a conversion pass.
+static_assert(sizeof(std::size_t) == sizeof(std::int64_t), "sphns needs a 64-bit size_t");
+
+py::tuple to_numpy(NeighbourList&& list) {
+  auto owner = std::make_unique<NeighbourList>(std::move(list));
+  const NeighbourList& l = *owner;
+  const py::capsule base(owner.get(), [](void* p) { delete static_cast<NeighbourList*>(p); });
+  owner.release();
+  const auto rows = static_cast<py::ssize_t>(l.offsets.size());
+  const auto entries = static_cast<py::ssize_t>(l.indices.size());
+  py::array_t<std::int64_t> offsets({rows}, {py::ssize_t{sizeof(std::int64_t)}},
+                                    reinterpret_cast<const std::int64_t*>(l.offsets.data()), base);
+  py::array_t<Index> indices({entries}, {py::ssize_t{sizeof(Index)}}, l.indices.data(), base);
+  return py::make_tuple(offsets, indices);
+}
+
+py::array points_array(const py::object& points) {
+  py::array a = py::array::ensure(points);
+  if (!a)
+    throw py::type_error("points must be an (n, 2) or (n, 3) array of float32 or float64");
+  const py::dtype dt = a.dtype();
+  if (dt.kind() != 'f' || (dt.itemsize() != 4 && dt.itemsize() != 8)) {
+    throw py::type_error("points must be float32 or float64; got dtype " +
+                         dt.attr("name").cast<std::string>());
+  }
+  if (a.ndim() != 2 || (a.shape(1) != 2 && a.shape(1) != 3)) {
+    throw py::type_error("points must have shape (n, 2) or (n, 3); got shape " +
+                         py::str(a.attr("shape")).cast<std::string>());
+  }
+  if (!dt.attr("isnative").cast<bool>())
+    a = a.attr("astype")(dt.attr("newbyteorder")("="));
+  return a;
+}
+
+PointsView view_of(const py::array& a, std::size_t n_moving) {
+  PointsView v;
+  v.data = static_cast<const char*>(a.data());
+  v.n = static_cast<std::size_t>(a.shape(0));
+  v.dim = static_cast<int>(a.shape(1));
+  v.precision = a.itemsize() == 4 ? Precision::single : Precision::double_;
+  v.row_stride = a.strides(0);
+  v.axis_stride = a.strides(1);
+  v.aligned = (a.flags() & py::detail::npy_api::NPY_ARRAY_ALIGNED_) != 0;
+  v.n_moving = n_moving;
+  return v;
+}
+
+py::dict stats_dict(const SearchStats& s) {
+  py::dict d;
+  d["searches"] = s.searches;
+  d["distance_evaluations"] = s.distance_evaluations;
+  d["axis_tests"] = s.axis_tests;
+  d["full_rebuilds"] = s.full_rebuilds;
+  d["refreshed_particles"] = s.refreshed_particles;
+  d["cell_migrations"] = s.cell_migrations;
+  d["grid_rebuilds"] = s.grid_rebuilds;
+  d["filled_cells"] = s.filled_cells;
+  d["grid_cells"] = s.grid_cells;
+  d["bytes"] = s.bytes;
+  return d;
+}
+
+py::object precision_object(const std::optional<Precision>& p) {
+  return p ? py::object(py::str(to_string(*p))) : py::object(py::none());
+}
+
+namespace {
+
+/// `box`: None, or (lower, upper) / a (2, d) array.
+void parse_box(const py::object& box, SearchOptions& o) {
+  if (box.is_none())
+    return;
+  constexpr const char* expected = "box must be (lower, upper): two sequences of 2 or 3 numbers";
+  py::array_t<double, py::array::c_style | py::array::forcecast> b;
+  try {
+    b = py::array_t<double, py::array::c_style | py::array::forcecast>(box);
+  } catch (const py::error_already_set&) {
+    throw py::value_error(expected);
+  }
+  if (b.ndim() != 2 || b.shape(0) != 2)
+    throw py::value_error(expected);
+  o.lower.emplace(b.data(0, 0), b.data(0, 0) + b.shape(1));
+  o.upper.emplace(b.data(1, 0), b.data(1, 0) + b.shape(1));
+}
+
+/// `periodic`: None, one flag for every axis, or one flag per axis.
+void parse_periodic(const py::object& periodic, SearchOptions& o) {
+  if (periodic.is_none())
+    return;
+  if (py::isinstance<py::str>(periodic))
+    throw py::type_error("periodic must be a bool or a sequence of bools, not a string");
+  if (!py::isinstance<py::iterable>(periodic)) {
+    o.all_periodic = py::bool_(periodic);
+    return;
+  }
+  for (const py::handle flag : periodic)
+    o.periodic.push_back(py::bool_(py::reinterpret_borrow<py::object>(flag)));
+}
+
+std::optional<Precision> parse_precision(const py::object& precision) {
+  if (precision.is_none())
+    return std::nullopt;
+  const py::dtype dt = py::dtype::from_args(precision);
+  if (dt.kind() == 'f' && dt.itemsize() == 4)
+    return Precision::single;
+  if (dt.kind() == 'f' && dt.itemsize() == 8)
+    return Precision::double_;
+  throw py::value_error("precision must be None, 'float32' or 'float64'; got " +
+                        py::str(precision).cast<std::string>());
+}
+
+}  // namespace
+
+SearchOptions make_options(double radius, const std::string& method, double cell_size,
+                           std::optional<double> skin, std::optional<double> alpha,
+                           const std::string& refresh, const py::object& box,
+                           const py::object& periodic, int threads, bool half,
+                           const py::object& precision, std::optional<std::size_t> memory_limit) {
+  SearchOptions o;
+  o.radius = radius;
+  o.method = parse_method(method);
+  o.cell_size = cell_size;
+  o.skin = skin;
+  o.alpha = alpha;
+  o.refresh = parse_refresh_policy(refresh);
+  parse_box(box, o);
+  parse_periodic(periodic, o);
+  o.threads = threads;
+  o.half = half;
+  o.precision = parse_precision(precision);
+  o.memory_limit = memory_limit;
+  return o;
+}
+
+std::string repr_start(const char* name, const SearchOptions& o) {
+  return std::string("sphns.") + name +
+         "(radius=" + py::repr(py::float_(o.radius)).cast<std::string>() + ", method='" +
+         std::string(sphns::to_string(o.method)) + "'";
+}
+
+}  // namespace sphns::python
