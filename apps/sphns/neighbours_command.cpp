@@ -27,6 +27,7 @@
 #include "sphns/core/error.hpp"
 #include "sphns/io/csv_points.hpp"
 #include "sphns/search/neighbour_search.hpp"
+#include "sphns/search/simd.hpp"
 
 namespace sphns::cli {
 
@@ -507,6 +508,7 @@ int run(const Request& r, std::string_view text) {
     j["cell_size"] = grid ? nlohmann::ordered_json(r.cell_size > 0 ? r.cell_size : default_cell)
                           : nlohmann::ordered_json(nullptr);
     j["threads"] = r.threads;
+    j["simd"] = simd_target();  // which kernels measured build_seconds (--simd, docs/cli.md)
     j["cell_side"] = grid ? nlohmann::ordered_json(effective_cell_side(*search))
                           : nlohmann::ordered_json(nullptr);
     j["skin"] = verlet ? nlohmann::ordered_json(r.skin) : nlohmann::ordered_json(nullptr);

@@ -17,6 +17,7 @@
 #include "sphns/cases/dam_break.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/vtk.hpp"
+#include "sphns/search/simd.hpp"
 #include "sphns/sph/diagnostics.hpp"
 #include "sphns/sph/solver.hpp"
 
@@ -207,6 +208,7 @@ void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, d
     << ",  \"time_step_is_mean\": " << (c.time.variable ? "true" : "false") << ",\n"
     << "  \"variable_step\": " << (c.time.variable ? "true" : "false") << ",\n"
     << "  \"threads\": " << c.threads << ",\n"
+    << "  \"simd\": " << json_string(simd_target()) << ",\n"
     << "  \"tau_s\": " << json_number(tm.search) << ",\n"
     << "  \"tau_int\": " << json_number(tm.integration()) << ",\n"
     << "  \"tau_tot\": " << json_number(tm.total) << ",\n"

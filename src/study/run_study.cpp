@@ -20,6 +20,7 @@
 #include "sphns/core/error.hpp"
 #include "sphns/core/utc_time.hpp"
 #include "sphns/search/neighbour_search.hpp"
+#include "sphns/search/simd.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/study/study.hpp"
 
@@ -545,8 +546,8 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const std::strin
      << "- Command: `" << command << "`" << (opt.quick ? " (quick mode: a coarse case for CI)" : "")
      << "\n"
      << "- Machine: " << first_line_of("/proc/cpuinfo", "model name") << ", "
-     << std::thread::hardware_concurrency() << " logical cores; load average before " << load_before
-     << ", after " << load_average() << "\n"
+     << std::thread::hardware_concurrency() << " logical cores, SIMD target " << simd_target()
+     << "; load average before " << load_before << ", after " << load_average() << "\n"
      << "- Case: " << Dim << "D dam break, " << fluid0 << " fluid + " << boundary
      << " boundary particles, d0 = " << base.geometry.spacing << " m, rc = " << fmt(rc, 6)
      << " m, dt = " << dt << " s; " << base.threads << " thread(s) for the measured runs\n"

@@ -16,14 +16,18 @@ set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 # sphns_cli_test(<name> MODE pairs|summary|text|error ARGS <arg>...
 #                [EXPECTED_FILE <file>] [ERROR_REGEX <regex>] [STDOUT_REGEX <regex>]
 #                [SUMMARY_EXPECT <key>=<value>...] [NO_OUTPUT] [NO_SENTINEL]
-#                [OUTPUT_PATH <path>] [MAKE_DIRECTORIES <dir>...])
-# adds the CTest test cli.neighbours.<name>, run in its own folder under this build folder.
-# ARGS follow `sphns`; `--output <work>/pairs.csv` is appended unless NO_OUTPUT.
+#                [OUTPUT_PATH <path>] [MAKE_DIRECTORIES <dir>...] [GROUP <group>])
+# adds the CTest test cli.<group>.<name> (group `neighbours` unless given), run in its own folder
+# under this build folder. ARGS follow `sphns`; `--output <work>/pairs.csv` is appended unless
+# NO_OUTPUT.
 function(sphns_cli_test name)
   cmake_parse_arguments(PARSE_ARGV 1 T "NO_OUTPUT;NO_SENTINEL"
-                        "MODE;EXPECTED_FILE;ERROR_REGEX;STDOUT_REGEX;OUTPUT_PATH"
+                        "MODE;EXPECTED_FILE;ERROR_REGEX;STDOUT_REGEX;OUTPUT_PATH;GROUP"
                         "ARGS;SUMMARY_EXPECT;MAKE_DIRECTORIES")
-  set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+  if(NOT T_GROUP)
+    set(T_GROUP neighbours)
+  endif()
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${T_GROUP}.${name})
   set(flags "")
   if(T_NO_OUTPUT)
     list(APPEND flags -DWITH_OUTPUT=OFF)
@@ -32,14 +36,14 @@ function(sphns_cli_test name)
     list(APPEND flags -DNO_SENTINEL=ON)
   endif()
   # Passed one by one, quoted: list values (ARGS, ...) must reach the driver whole.
-  add_test(NAME cli.neighbours.${name}
+  add_test(NAME cli.${T_GROUP}.${name}
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sphns_cli> "-DWORK_DIR=${work}"
                    "-DMODE=${T_MODE}" "-DARGS=${T_ARGS}" "-DEXPECTED_FILE=${T_EXPECTED_FILE}"
                    "-DERROR_REGEX=${T_ERROR_REGEX}" "-DSTDOUT_REGEX=${T_STDOUT_REGEX}"
                    "-DOUTPUT_PATH=${T_OUTPUT_PATH}" "-DSUMMARY_EXPECT=${T_SUMMARY_EXPECT}"
                    "-DMAKE_DIRECTORIES=${T_MAKE_DIRECTORIES}" ${flags}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
-  set_tests_properties(cli.neighbours.${name} PROPERTIES TIMEOUT 60 LABELS cli)
+  set_tests_properties(cli.${T_GROUP}.${name} PROPERTIES TIMEOUT 60 LABELS cli)
 endfunction()
 
 set(all_methods brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet auto)
@@ -275,10 +279,72 @@ bad(radius_not_below_half_period [[must be below half the periodic length 4 on a
 # Output paths that cannot be written.
 sphns_cli_test(error.output_directory_missing MODE error NO_SENTINEL
                ERROR_REGEX [[--output '.*no/such/dir/pairs\.csv': cannot create]]
-               OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/error.output_directory_missing/no/such/dir/pairs.csv
+               OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/neighbours.error.output_directory_missing/no/such/dir/pairs.csv
                ARGS ${ok2d} --radius 1)
 sphns_cli_test(error.output_is_directory MODE error NO_SENTINEL
                ERROR_REGEX [[--output '.*outdir' is a directory]]
                MAKE_DIRECTORIES outdir
-               OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/error.output_is_directory/outdir
+               OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/neighbours.error.output_is_directory/outdir
                ARGS ${ok2d} --radius 1)
+
+# --- the version and the SIMD target: --version, --simd, the "simd" summary key -------------------
+# sphns_simd_test(<name> MODE version|compare|run ARGS <arg>... [EXPECT_TARGET <target>]
+#                 [CLOUD <dim> <count> <side>])
+# adds the CTest test cli.simd.<name>, driven by simd_cli.cmake (see its header).
+function(sphns_simd_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "MODE;EXPECT_TARGET" "ARGS;CLOUD")
+  add_test(NAME cli.simd.${name}
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sphns_cli>
+                   "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/simd.${name}" "-DMODE=${T_MODE}"
+                   "-DARGS=${T_ARGS}" "-DEXPECT_TARGET=${T_EXPECT_TARGET}" "-DCLOUD=${T_CLOUD}"
+                   "-DVERSION=${PROJECT_VERSION}" -P ${CMAKE_CURRENT_SOURCE_DIR}/simd_cli.cmake)
+  set_tests_properties(cli.simd.${name} PROPERTIES TIMEOUT 60 LABELS cli)
+endfunction()
+
+# A tiny dam break of `sphns run` (200 fluid particles, 50 steps) on the SIMD kernels, one thread
+# (OpenMP threads spinning on 2 shared cores slow a run down a hundredfold).
+set(tiny_run run --set threads=1 --set case.column_width=0.4 --set case.column_height=0.8
+             --set case.channel_length=1.6 --set case.wall_height=1.0 --set case.spacing=0.04
+             --set time.end=0.005 --set output.interval=0.005 --set output.vtk=false
+             --set output.progress=lines --set search.method=sorted-cells)
+
+sphns_simd_test(version MODE version)
+sphns_simd_test(version_forced MODE version ARGS --simd FALLBACK EXPECT_TARGET FALLBACK)
+sphns_simd_test(run_summary MODE run ARGS ${tiny_run})
+sphns_simd_test(run_summary_forced MODE run ARGS --simd FALLBACK ${tiny_run}
+                EXPECT_TARGET FALLBACK)
+# The library's message lists the targets, the portable one last.
+sphns_cli_test(unknown_target MODE error GROUP simd
+               ERROR_REGEX [[SIMD target 'NOPE' is not available; this build and CPU offer: ([A-Z0-9_]+, )*(EMU128|SCALAR)]]
+               ARGS --simd NOPE ${ok2d} --radius 1)
+sphns_cli_test(unknown_target_version MODE error GROUP simd NO_OUTPUT
+               ERROR_REGEX [[SIMD target 'NOPE' is not available]] ARGS --simd NOPE --version)
+sphns_cli_test(help_names_simd MODE text NO_OUTPUT GROUP simd ARGS --help
+               STDOUT_REGEX "--simd TARGET +Run the search kernels on this SIMD target.*--version")
+
+# The same pairs, byte for byte, from the portable target and the default one (the summaries
+# naming each): the methods on the SIMD kernels (sorted-cells scans cells, the Verlet methods
+# filter their lists), both precisions, full and half lists, on the test inputs and on clouds
+# of ~16 neighbours per point.
+foreach(method sorted-cells sorted-verlet verlet-list cell-verlet)
+  method_arguments(${method} method_args)
+  set(common neighbours --radius 1 ${method_args})
+  sphns_simd_test(${method}.small2d MODE compare EXPECT_TARGET FALLBACK
+                  ARGS ${common} --input ${data}/small2d.csv)
+  sphns_simd_test(${method}.periodic2d MODE compare EXPECT_TARGET FALLBACK
+                  ARGS ${common} --input ${data}/periodic2d.csv ${box2d} --periodic x,y)
+  foreach(precision double float)
+    foreach(list full half)
+      set(args ${common} --precision ${precision})
+      if(list STREQUAL "half")
+        list(APPEND args --half)
+      endif()
+      sphns_simd_test(${method}.${precision}.cloud2d_${list} MODE compare
+                      EXPECT_TARGET FALLBACK CLOUD 2 600 10 ARGS ${args})
+      sphns_simd_test(${method}.${precision}.cloud3d_${list} MODE compare
+                      EXPECT_TARGET FALLBACK CLOUD 3 600 5 ARGS ${args})
+    endforeach()
+  endforeach()
+  sphns_simd_test(${method}.cloud3d_periodic MODE compare EXPECT_TARGET FALLBACK
+                  CLOUD 3 600 5 ARGS ${common} --box 0,5,0,5,0,5 --periodic x,y,z)
+endforeach()

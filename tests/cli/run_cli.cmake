@@ -4,9 +4,10 @@
 # MODE pairs:   exit 0; the --output file equals EXPECTED_FILE byte for byte. The output path is
 #               filled with a sentinel first, so the run must replace an existing file.
 # MODE summary: exit 0; stdout is exactly one line holding one JSON object with every required
-#               key, and each KEY=VALUE of SUMMARY_EXPECT holds (numbers compared numerically;
-#               KEY may be a path, box.0.1 = element 1 of element 0 of member box; arrays and
-#               objects compare as JSON without spaces).
+#               key, "simd" naming a target that `sphns --version` lists, and each KEY=VALUE of
+#               SUMMARY_EXPECT holds (numbers compared numerically; KEY may be a path, box.0.1 =
+#               element 1 of element 0 of member box; arrays and objects compare as JSON without
+#               spaces).
 # MODE text:    exit 0; stdout matches STDOUT_REGEX.
 # MODE error:   run twice, with no file at the output path and with a sentinel there: each time
 #               exit status 2, empty stdout, stderr "sphns: error: ..." matching ERROR_REGEX, the
@@ -19,12 +20,9 @@
 # MAKE_DIRECTORIES: directories (relative to WORK_DIR) created before the run.
 
 cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/cli_driver.cmake)
 
-foreach(var PROGRAM WORK_DIR MODE)
-  if(NOT DEFINED ${var})
-    message(FATAL_ERROR "run_cli.cmake: ${var} is not set")
-  endif()
-endforeach()
+sphns_require_variables(run_cli.cmake PROGRAM WORK_DIR MODE)
 if(NOT DEFINED WITH_OUTPUT)
   set(WITH_OUTPUT ON)
 endif()
@@ -162,6 +160,14 @@ else()
           fail("key '${key}' missing from the summary")
         endif()
       endforeach()
+      # simd: the target that ran the kernels, one of those `sphns --version` lists.
+      string(JSON simd ERROR_VARIABLE key_error GET "${line}" simd)
+      sphns_version("${PROGRAM}" version target available)
+      if(key_error)
+        fail("key 'simd' missing from the summary")
+      elseif(NOT simd IN_LIST available)
+        fail("simd = '${simd}' is not one of the available targets [${available}]")
+      endif()
       foreach(key build_seconds query_seconds)
         string(JSON value GET "${line}" ${key})
         if(NOT value MATCHES "^[0-9.eE+-]+$" OR value LESS 0)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sphns/search/simd.hpp"
 #include "sphns/sph/run.hpp"
 
 namespace {
@@ -80,6 +81,8 @@ TEST(Run, WritesSeriesSnapshotsCollectionAndSummary) {
         "\"distance_evaluations\"", "\"cells\"", "\"memory\"", "\"status\": \"completed\""}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key;
   }
+  // The SIMD target that ran the search kernels, so that a figure names the path it measured.
+  EXPECT_NE(summary.find("\"simd\": \"" + sphns::simd_target() + "\""), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
   EXPECT_TRUE(fs::exists(dir / "config.toml"));
   EXPECT_NE(log.str().find("steps/s"), std::string::npos) << log.str();

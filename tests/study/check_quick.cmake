@@ -24,6 +24,10 @@ if(NOT header MATCHES "^window,window_start,steps,method,paper_method,cell_size,
   message(FATAL_ERROR "study.csv: unexpected header '${header}'")
 endif()
 file(READ ${OUT}/study.md md)
+# The machine line names the SIMD target that measured the figures.
+if(NOT md MATCHES "\n- Machine: [^\n]*, SIMD target [A-Za-z0-9_]+;")
+  message(FATAL_ERROR "study.md: the machine line names no SIMD target")
+endif()
 foreach(section "The optimum against the paper's" "two local minima" "The audit")
   if(NOT md MATCHES "${section}")
     message(FATAL_ERROR "study.md: no section '${section}'")
