@@ -761,7 +761,7 @@ int main(int argc, char** argv) {
   // The brute-force time of W3L is not measured; the table estimates it from W3's, O(N^2).
   benchmark::AddCustomContext("W3L.brute_force_estimate_from", "W3");
 
-  // SPHNS_BENCH_SIMD=TARGET forces the SIMD target (e.g. EMU128, the portable fallback).
+  // SPHNS_BENCH_SIMD=TARGET forces the SIMD target (e.g. SCALAR, the portable fallback).
   if (const char* target = std::getenv("SPHNS_BENCH_SIMD"))
     sphns::force_simd_target(target);
   benchmark::AddCustomContext("simd", sphns::simd_target());

@@ -1,7 +1,7 @@
 // The distance filters of sorted-cells and of the Verlet methods, once per SIMD target.
 //
 // Google Highway's foreach_target re-includes this file for every compiled target (SSSE3,
-// SSE4, AVX2, AVX-512 and the EMU128 fallback on x86-64); HWY_EXPORT / HWY_DYNAMIC_DISPATCH
+// SSE4, AVX2, AVX-512 and the portable scalar fallback on x86-64); HWY_EXPORT / HWY_DYNAMIC_DISPATCH
 // pick the best target the CPU supports at run time. Contracts: detail/cell_scan.hpp.
 
 #undef HWY_TARGET_INCLUDE

@@ -11,11 +11,18 @@
 namespace sphns {
 
 namespace {
-/// The compiled targets this CPU supports, as Highway bits, best (lowest bit) first.
+/// The target force_simd_target set (a Highway bit), 0 when none.
+std::int64_t forced_target = 0;
+
+/// The compiled targets this CPU supports, as Highway bits, best (lowest bit) first. A forced
+/// target mocks SupportedTargets(), so the mock is lifted while the CPU is asked.
 std::vector<std::int64_t> runnable_targets() {
-  std::vector<std::int64_t> out;
-  // Under a SetSupportedTargetsForTest mock SupportedTargets() reports the mock: undo it first.
+  if (forced_target != 0)
+    hwy::SetSupportedTargetsForTest(0);
   const std::int64_t supported = hwy::SupportedTargets();
+  if (forced_target != 0)
+    hwy::SetSupportedTargetsForTest(forced_target);
+  std::vector<std::int64_t> out;
   for (std::int64_t bits = supported & HWY_TARGETS; bits != 0; bits &= bits - 1)
     out.push_back(bits & -bits);
   return out;
@@ -34,10 +41,10 @@ std::vector<std::string> available_simd_targets() {
 }
 
 void force_simd_target(std::string_view name) {
-  hwy::SetSupportedTargetsForTest(0);
   std::string accepted;
   for (const std::int64_t t : runnable_targets()) {
     if (name == hwy::TargetName(t)) {
+      forced_target = t;
       hwy::SetSupportedTargetsForTest(t);
       return;
     }
@@ -48,6 +55,7 @@ void force_simd_target(std::string_view name) {
 }
 
 void reset_simd_target() {
+  forced_target = 0;
   hwy::SetSupportedTargetsForTest(0);
 }
 

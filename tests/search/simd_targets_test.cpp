@@ -157,6 +157,11 @@ TEST(SimdTargetControl, NamesTheTargetsAndRejectsUnknownOnes) {
     EXPECT_NE(std::string(e.what()).find(targets.front()), std::string::npos) << e.what();
   }
   EXPECT_EQ(simd_target(), targets.front());
+  force_simd_target(targets.back());
+  EXPECT_EQ(simd_target(), targets.back());
+  EXPECT_EQ(available_simd_targets(), targets);  // still every target, not just the forced one
+  reset_simd_target();
+  EXPECT_EQ(simd_target(), targets.front());
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// Which SIMD instruction set the search kernels run on. The kernels are compiled for several
-/// targets (Google Highway: SSSE3, SSE4, AVX2, AVX-512, and the portable EMU128 fallback on
-/// x86-64) and the best one the CPU supports is chosen at run time, so a plain build is as fast
-/// as a -march=native one. Every target returns bit-identical lists.
+/// targets (Google Highway, on x86-64: SSSE3, SSE4, AVX2, AVX3 and AVX3_DL (AVX-512), and the
+/// portable fallback, named SCALAR or EMU128 by the Highway build) and the best one the CPU
+/// supports is chosen at run time, so a plain build runs the CPU's best kernels without
+/// -march=native. Every target returns bit-identical lists.
 
 #include <string>
 #include <string_view>
@@ -11,7 +12,7 @@
 
 namespace sphns {
 
-/// The target the dispatcher uses now, e.g. "AVX3" (AVX-512), "AVX2", "SSE4", "EMU128".
+/// The target the dispatcher uses now, e.g. "AVX3" (AVX-512), "AVX2", "SSE4", "SCALAR".
 [[nodiscard]] std::string simd_target();
 
 /// Every target compiled into the library that this CPU can run, best first.
