@@ -1,8 +1,9 @@
 // The distance filters of sorted-cells and of the Verlet methods, once per SIMD target.
 //
 // Google Highway's foreach_target re-includes this file for every compiled target (SSSE3,
-// SSE4, AVX2, AVX-512 and the portable scalar fallback on x86-64); HWY_EXPORT / HWY_DYNAMIC_DISPATCH
-// pick the best target the CPU supports at run time. Contracts: detail/cell_scan.hpp.
+// SSE4, AVX2, AVX-512 and the portable scalar fallback on x86-64); HWY_EXPORT /
+// HWY_DYNAMIC_DISPATCH pick the best target the CPU supports at run time. Contracts:
+// detail/cell_scan.hpp.
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "search/cell_scan.cpp"
@@ -26,15 +27,26 @@ constexpr std::size_t max_lanes() {
   return HWY_MAX_BYTES / sizeof(Real);
 }
 
-/// The contract's displacement on axis k, wrapped by the minimum image when Periodic: both
-/// candidates are computed from the unwrapped d, exactly as MinimumImage::wrap does.
-template <bool Periodic, class D, class V>
-HWY_INLINE V displacement(D d, V xi, V xj, V length, V half) {
+/// How a filter applies the minimum image to d = x_i - x_j on each axis:
+/// - none: no wrap (an open box, or a range whose candidates are in the query's own image);
+/// - shift: d + shift_k, shift_k in {-L, 0, +L} known for the whole range (SlotRange::image):
+///   exactly MinimumImage::wrap, since fl(d + 0) = d and the range's geometry decides the wrap's
+///   branch (see cell_ranges);
+/// - wrap: the per-lane minimum image, both candidates computed from the unwrapped d and
+///   selected, exactly as MinimumImage::wrap does.
+enum class Wrap { none, shift, wrap };
+
+template <Wrap Mode, class V>
+HWY_INLINE V displacement(V xi, V xj, V length, V half, V shift) {
   const V dk = hn::Sub(xi, xj);
-  if constexpr (!Periodic) {
-    (void)d, (void)length, (void)half;
+  if constexpr (Mode == Wrap::none) {
+    (void)length, (void)half, (void)shift;
     return dk;
+  } else if constexpr (Mode == Wrap::shift) {
+    (void)length, (void)half;
+    return hn::Add(dk, shift);
   } else {
+    (void)shift;
     const V wrapped_down = hn::IfThenElse(hn::Gt(dk, half), hn::Sub(dk, length), dk);
     return hn::IfThenElse(hn::Lt(dk, hn::Neg(half)), hn::Add(dk, length), wrapped_down);
   }
@@ -58,6 +70,7 @@ struct QueryVectors {
   using D = hn::ScalableTag<Real>;
   using V = hn::Vec<D>;
   V x[Dim], length[Dim], half[Dim];
+  V shift[Dim];  ///< The current range's image shifts (Wrap::shift).
   V radius2;
   HWY_INLINE QueryVectors(D d, const std::array<Real, Dim>& xi, const MinimumImage<Dim, Real>& im,
                           Real r2)
@@ -66,17 +79,27 @@ struct QueryVectors {
       x[k] = hn::Set(d, xi[k]);
       length[k] = hn::Set(d, im.length[k]);
       half[k] = hn::Set(d, im.half[k]);
+      shift[k] = hn::Zero(d);
+    }
+  }
+  /// Sets shift[] from a range's image code (2 bits per axis, SlotRange).
+  HWY_INLINE void set_shifts(D d, std::uint32_t image, const MinimumImage<Dim, Real>& im) {
+    for (int k = 0; k < Dim; ++k) {
+      const std::uint32_t code = (image >> (2 * k)) & 3u;
+      shift[k] = code == SlotRange::minus  ? hn::Set(d, -im.length[k])
+                 : code == SlotRange::plus ? hn::Set(d, im.length[k])
+                                           : hn::Zero(d);
     }
   }
 };
 
 /// The lanes' squared distances to the query, axis by axis in the contract's order; `load(k)`
 /// gives the candidates' coordinates on axis k.
-template <int Dim, class Real, bool Periodic, class D, class Load>
+template <int Dim, class Real, Wrap Mode, class D, class Load>
 HWY_INLINE hn::Vec<D> squared_distances(D d, const QueryVectors<Dim, Real>& q, Load&& load) {
   auto d2 = hn::Zero(d);
   for (int k = 0; k < Dim; ++k) {
-    const auto dk = displacement<Periodic>(d, q.x[k], load(k), q.length[k], q.half[k]);
+    const auto dk = displacement<Mode>(q.x[k], load(k), q.length[k], q.half[k], q.shift[k]);
     d2 = hn::Add(d2, hn::Mul(dk, dk));
   }
   return d2;
@@ -103,7 +126,7 @@ HWY_INLINE std::size_t store_kept(D d, DU du, hn::Vec<D> d2, hn::Vec<D> radius2,
 /// SIMD filter of sorted-cells: slots [b, e) of the cell-ordered arrays against the query at
 /// slot `self` (particle qi). Candidates are compressed and stored a whole vector at a time;
 /// the caller reserved room for that.
-template <int Dim, class Real, bool Half, bool Periodic>
+template <int Dim, class Real, bool Half, Wrap Mode>
 HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVectors<Dim, Real>& q,
                                     std::size_t b, std::size_t e, std::size_t self, Index qi,
                                     Index* HWY_RESTRICT out) {
@@ -113,8 +136,8 @@ HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVec
   const auto vqi = hn::Set(du, qi);
   std::size_t w = 0;
   for (std::size_t j = b; j < e; j += lanes) {
-    const auto d2 = squared_distances<Dim, Real, Periodic>(
-        d, q, [&](int k) { return hn::LoadU(d, s.xs[k] + j); });
+    const auto d2 =
+        squared_distances<Dim, Real, Mode>(d, q, [&](int k) { return hn::LoadU(d, s.xs[k] + j); });
     const auto idx = hn::LoadU(du, s.order + j);
     w += store_kept<Half>(d, du, d2, q.radius2, e - j, self - j, idx, vqi, out + w);
   }
@@ -146,41 +169,77 @@ HWY_INLINE std::size_t filter_slots_plain(const CellScan<Dim, Real>& s,
   return w;
 }
 
-/// Appends the slot ranges of column `column` (cells z0..z1 of the last axis; on a periodic
-/// last axis the wrapped part is a second range).
+/// Appends the slot ranges of one column of cells along the last axis, with their image code.
 struct ColumnRanges {
   const std::uint32_t* start;
   std::int64_t last;  // cells on the last axis
-  std::vector<std::pair<std::uint32_t, std::uint32_t>>* ranges;
+  std::vector<SlotRange>* ranges;
   std::size_t candidates = 0;
-  HWY_INLINE void add(std::int64_t column, std::int64_t z0, std::int64_t z1) {
+  HWY_INLINE void add(std::int64_t column, std::int64_t z0, std::int64_t z1, std::uint32_t image) {
     const std::uint32_t rb = start[column * last + z0];
     const std::uint32_t re = start[column * last + z1 + 1];
     if (rb != re) {
-      ranges->emplace_back(rb, re);
+      ranges->push_back({rb, re, image});
       candidates += re - rb;
     }
   }
 };
 
-/// The cells visited on axis k around cell coordinate c: [lo, hi] in wrapped-around order
-/// (hi may exceed n - 1 on a periodic axis, meaning lo..n-1 then 0..hi-n).
+/// The cells visited on axis k around cell coordinate c: [lo, hi] unwrapped (on a periodic
+/// axis lo < 0 or hi >= n stand for cells across the seam), and whether the image of a cell is
+/// known from its unwrapped coordinate. It is when the axis has n >= 2m + 3 cells: a candidate
+/// in an unwrapped cell is then less than (m + 1) L / n <= L/2 - L / (2 (2m + 3)) away on that
+/// axis, one across the seam more than L/2 + L / (2 (2m + 3)); the margins dwarf any rounding,
+/// so the contract's wrap takes the branch the cell says. Particles are binned by
+/// cell_coordinate, which clamps, so a cell holds only particles inside it (up to rounding).
 template <int Dim>
-HWY_INLINE std::pair<std::int64_t, std::int64_t> axis_window(const GridGeometry<Dim>& g, int k,
-                                                             std::int64_t c) {
+struct AxisWindow {
+  std::int64_t lo, hi;
+  bool known_image;
+};
+template <int Dim>
+HWY_INLINE AxisWindow<Dim> axis_window(const GridGeometry<Dim>& g, int k, std::int64_t c) {
   const std::int64_t m = g.reach, n = g.n_axis[k];
   if (!g.periodic[k])
-    return {std::max<std::int64_t>(c - m, 0), std::min<std::int64_t>(c + m, n - 1)};
+    return {std::max<std::int64_t>(c - m, 0), std::min<std::int64_t>(c + m, n - 1), true};
   if (2 * m + 1 >= n)
-    return {0, n - 1};  // the whole axis, each cell once
-  return {c - m < 0 ? c - m + n : c - m, (c - m < 0 ? c - m + n : c - m) + 2 * m};
+    return {0, n - 1, false};  // the whole axis, each cell once
+  return {c - m, c + m, n >= 2 * m + 3};
 }
 
-/// The (2m+1)^(Dim-1) column ranges of the cells around `cell`.
+/// The image code (SlotRange) of unwrapped cell coordinate a on axis k of window w.
+template <int Dim>
+HWY_INLINE std::uint32_t image_code(const GridGeometry<Dim>& g, int k, const AxisWindow<Dim>& w,
+                                    std::int64_t a) {
+  if (!g.periodic[k])
+    return SlotRange::same;
+  if (!w.known_image)
+    return SlotRange::wrap << (2 * k);
+  // d = x_i - x_j: a candidate beyond the top seam (a >= n) sits near the bottom, d ~ +L.
+  const std::uint32_t code =
+      a >= g.n_axis[k] ? SlotRange::minus : (a < 0 ? SlotRange::plus : SlotRange::same);
+  return code << (2 * k);
+}
+
+/// The column ranges of the cells around `cell` along the last axis, split at the seam.
+template <int Dim>
+HWY_INLINE void add_column(const GridGeometry<Dim>& g, ColumnRanges& cols, std::int64_t column,
+                           const AxisWindow<Dim>& w, std::uint32_t image) {
+  constexpr int k = Dim - 1;
+  const std::int64_t n = g.n_axis[k];
+  if (w.lo < 0)
+    cols.add(column, w.lo + n, n - 1, image | image_code(g, k, w, -1));
+  cols.add(column, std::max<std::int64_t>(w.lo, 0), std::min(w.hi, n - 1),
+           image | image_code(g, k, w, 0));
+  if (w.hi >= n)
+    cols.add(column, 0, w.hi - n, image | image_code(g, k, w, n));
+}
+
+/// The (2m+1)^(Dim-1) column ranges of the cells around `cell` (more where a column crosses
+/// the seam of a periodic last axis), each with the image code of its candidates.
 template <int Dim>
 HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32_t* start,
-                                   std::uint32_t cell,
-                                   std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges) {
+                                   std::uint32_t cell, std::vector<SlotRange>& ranges) {
   std::array<std::int64_t, Dim> c;
   std::uint64_t rem = cell;
   for (int k = Dim - 1; k >= 0; --k) {
@@ -189,22 +248,20 @@ HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32
   }
   ranges.clear();
   ColumnRanges cols{start, g.n_axis[Dim - 1], &ranges};
-  const auto [z0, z1] = axis_window(g, Dim - 1, c[Dim - 1]);
-  const std::int64_t nz = g.n_axis[Dim - 1];
-  auto column = [&](std::int64_t col) {
-    cols.add(col, z0, std::min(z1, nz - 1));
-    if (z1 >= nz)
-      cols.add(col, 0, z1 - nz);
-  };
-  const auto [a0, a1] = axis_window(g, 0, c[0]);
-  for (std::int64_t a = a0; a <= a1; ++a) {
-    const std::int64_t ax = a % g.n_axis[0];
+  const auto wz = axis_window(g, Dim - 1, c[Dim - 1]);
+  const auto wx = axis_window(g, 0, c[0]);
+  const auto wrapped = [](std::int64_t a, std::int64_t n) { return (a % n + n) % n; };
+  for (std::int64_t a = wx.lo; a <= wx.hi; ++a) {
+    const std::int64_t ax = wrapped(a, g.n_axis[0]);
+    const std::uint32_t image_x = image_code(g, 0, wx, a);
     if constexpr (Dim == 2) {
-      column(ax);
+      add_column(g, cols, ax, wz, image_x);
     } else {
-      const auto [y0, y1] = axis_window(g, 1, c[1]);
-      for (std::int64_t y = y0; y <= y1; ++y)
-        column(ax * g.n_axis[1] + y % g.n_axis[1]);
+      const auto wy = axis_window(g, 1, c[1]);
+      for (std::int64_t y = wy.lo; y <= wy.hi; ++y) {
+        add_column(g, cols, ax * g.n_axis[1] + wrapped(y, g.n_axis[1]), wz,
+                   image_x | image_code(g, 1, wy, y));
+      }
     }
   }
   return cols.candidates;
@@ -215,6 +272,18 @@ HWY_INLINE void reserve_room(std::vector<Index>& v, std::size_t w, std::size_t l
   const std::size_t need = w + len + scan_padding;
   if (v.size() < need)
     v.resize(std::max(need, 2 * v.size()));
+}
+
+/// The SIMD filter of one range, in the mode its image code asks for.
+template <int Dim, class Real, bool Half>
+HWY_INLINE std::size_t filter_range(const CellScan<Dim, Real>& s, QueryVectors<Dim, Real>& q,
+                                    const SlotRange& r, std::size_t slot, Index qi, Index* out) {
+  if (r.image == SlotRange::same)
+    return filter_slots<Dim, Real, Half, Wrap::none>(s, q, r.begin, r.end, slot, qi, out);
+  if (SlotRange::has_wrap(r.image))
+    return filter_slots<Dim, Real, Half, Wrap::wrap>(s, q, r.begin, r.end, slot, qi, out);
+  q.set_shifts(hn::ScalableTag<Real>(), r.image, s.image);
+  return filter_slots<Dim, Real, Half, Wrap::shift>(s, q, r.begin, r.end, slot, qi, out);
 }
 
 template <int Dim, class Real, bool Simd, bool Half, bool Periodic>
@@ -241,12 +310,14 @@ void scan_queries(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
     Index* out = buffer.indices.data();
     const auto qi = static_cast<Index>(i);
     if constexpr (Simd) {
-      const QueryVectors<Dim, Real> q(d, xi, s.image, s.radius2);
-      for (const auto& [rb, re] : buffer.ranges)
-        w += filter_slots<Dim, Real, Half, Periodic>(s, q, rb, re, slot, qi, out + w);
+      QueryVectors<Dim, Real> q(d, xi, s.image, s.radius2);
+      for (const SlotRange& r : buffer.ranges)
+        w += filter_range<Dim, Real, Half>(s, q, r, slot, qi, out + w);
     } else {
-      for (const auto& [rb, re] : buffer.ranges)
-        w += filter_slots_plain<Dim, Real, Half, Periodic>(s, xi, rb, re, slot, qi, out + w);
+      // The reference applies the per-lane minimum image to every candidate of every range.
+      for (const SlotRange& r : buffer.ranges)
+        w +=
+            filter_slots_plain<Dim, Real, Half, Periodic>(s, xi, r.begin, r.end, slot, qi, out + w);
     }
     s.row_count[i] = static_cast<std::uint32_t>(w - row_begin);
   }
@@ -320,8 +391,9 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
       from = tail;
     }
     const auto idx = hn::LoadU(du, from);
-    const auto d2 =
-        squared_distances<Dim, Real, Periodic>(d, q, [&](int k) { return gather(d, x[k], idx); });
+    const auto d2 = squared_distances < Dim, Real,
+               Periodic ? Wrap::wrap
+                        : Wrap::none > (d, q, [&](int k) { return gather(d, x[k], idx); });
     w += store_kept<Half>(d, du, d2, q.radius2, len - j, lanes, idx, vqi, out + w);
   }
   return w;

@@ -176,7 +176,7 @@ std::uint32_t SparseCellGrid<Dim, Real>::locate(const std::array<Real, Dim>& x) 
     if (!inside)
       return empty;  // NaN lands here too
     // Eq. 4: INT((x - x_lo) / D_cell), computed in double, clamped on an open axis (a point on
-    // the upper face, or rounding, can give n_axis), modulo n_axis on a periodic one.
+    // the upper face, or rounding, can give n_axis), on a periodic one too (cell_coordinate).
     const std::int64_t i = detail::cell_coordinate(geometry_, k, v);
     c = c * static_cast<std::uint64_t>(geometry_.n_axis[k]) + static_cast<std::uint64_t>(i);
   }

@@ -26,13 +26,25 @@ namespace sphns::detail {
 /// widest Highway vector is 2048 bits = 64 floats). The padding is never part of a result.
 inline constexpr std::size_t scan_padding = 64;
 
+/// A run of slots of one column of cells and the image its candidates are in: 2 bits per axis
+/// k at bits 2k, 2k+1 (same: no wrap; minus / plus: d = x_i - x_j becomes d - L / d + L;
+/// wrap: decide per candidate).
+struct SlotRange {
+  std::uint32_t begin, end, image;
+  static constexpr std::uint32_t same = 0, minus = 1, plus = 2, wrap = 3;
+  /// Whether some axis of `image` is `wrap` (both of its bits set).
+  static constexpr bool has_wrap(std::uint32_t image) noexcept {
+    return (image & (image >> 1) & 0b010101u) != 0;
+  }
+};
+
 /// Output of one thread's run of queries [first_query, end_query).
 struct alignas(64) ScanBuffer {
   std::vector<Index> indices;  ///< Rows of the run, concatenated.
   std::uint64_t evaluations = 0;
   std::size_t first_query = 0, end_query = 0;
-  std::size_t used = 0;                                         ///< Entries of `indices` written.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  ///< Slot ranges of one cell.
+  std::size_t used = 0;           ///< Entries of `indices` written.
+  std::vector<SlotRange> ranges;  ///< Slot ranges of one cell.
 };
 
 /// What a sorted-cells scan reads: the particles binned by SortedCellsSearch.

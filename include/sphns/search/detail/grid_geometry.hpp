@@ -28,14 +28,15 @@ struct GridGeometry {
 };
 
 /// The cell coordinate of x on axis k, computed in double: INT((x - lower) * inv_side),
-/// clamped into the grid on an open axis and taken modulo n_axis on a periodic one (a point in
-/// [lower + L, upper) after rounding belongs to the first cell, the seam's other side).
+/// clamped into the grid, on periodic axes too: a point in [lower + L, upper) (float rounding
+/// of L, or of x - lower) stays in the last cell, at most eps L beyond its face. That keeps
+/// every cell's particles inside it up to rounding (sorted-cells' per-range images rely on it,
+/// cell_ranges in src/search/cell_scan.cpp), and the stencil stays exact: the point's periodic
+/// image lies within eps L below the first cell, a shift the grid's margins (lay_grid) cover.
 template <int Dim>
 [[nodiscard]] inline std::int64_t cell_coordinate(const GridGeometry<Dim>& g, int k,
                                                   double x) noexcept {
-  auto ix = static_cast<std::int64_t>((x - g.lower[k]) * g.axis_inv_side[k]);
-  if (g.periodic[k] && ix >= g.n_axis[k])
-    ix -= g.n_axis[k];
+  const auto ix = static_cast<std::int64_t>((x - g.lower[k]) * g.axis_inv_side[k]);
   return std::clamp<std::int64_t>(ix, 0, g.n_axis[k] - 1);
 }
 
