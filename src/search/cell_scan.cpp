@@ -52,23 +52,16 @@ HWY_INLINE V displacement(V xi, V xj, V length, V half, V shift) {
   }
 }
 
-/// Indices widened to the lane size of Real (u32 for float, u64 for double), so that the
-/// distance comparison's mask applies to them directly: no round trip of mask bits through
-/// memory (a store-to-load stall on every vector).
-template <class D>
-using IndexLanes = hn::RebindToUnsigned<D>;
-
-/// Loads the 32-bit indices p[0, Lanes(d)) into IndexLanes<D>.
-template <class D>
-HWY_INLINE hn::Vec<IndexLanes<D>> load_indices(D d, const Index* HWY_RESTRICT p) {
-  const IndexLanes<D> du;
-  if constexpr (sizeof(hn::TFromD<D>) == 8) {
-    const hn::Rebind<Index, D> d32;
-    return hn::PromoteTo(du, hn::LoadU(d32, p));
-  } else {
-    (void)d;
-    return hn::LoadU(du, p);
-  }
+/// Mask bits (lane l at bit l) of `keep`, limited to the first `valid` lanes.
+template <class D, class M>
+HWY_INLINE std::uint64_t mask_bits(D d, M keep, std::size_t valid) {
+  std::uint8_t bytes[8] = {};
+  hn::StoreMaskBits(d, keep, bytes);
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, bytes, sizeof(bits));
+  if (valid < 64)
+    bits &= (std::uint64_t{1} << valid) - 1;
+  return bits;
 }
 
 /// Broadcast query coordinates and periodic lengths, shared by both filters.
@@ -114,26 +107,20 @@ HWY_INLINE hn::Vec<D> squared_distances(D d, const QueryVectors<Dim, Real>& q, L
 
 /// Compress-stores the indices `idx` of the lanes kept: d2 < rc^2 among the first `valid`
 /// lanes, not lane `skip` (the query itself; >= lanes: none), and for a half list idx > qi.
-/// Returns how many; a whole vector is written (compress in a register, then a full store).
-template <bool Half, class D>
-HWY_INLINE std::size_t store_kept(D d, hn::Vec<D> d2, hn::Vec<D> radius2, std::size_t valid,
-                                  std::size_t skip, hn::Vec<IndexLanes<D>> idx, Index qi,
+/// Returns how many; a whole vector may be written.
+template <bool Half, class D, class DU>
+HWY_INLINE std::size_t store_kept(D d, DU du, hn::Vec<D> d2, hn::Vec<D> radius2, std::size_t valid,
+                                  std::size_t skip, hn::Vec<DU> idx, hn::Vec<DU> vqi,
                                   Index* HWY_RESTRICT out) {
-  const IndexLanes<D> du;
-  using TU = hn::TFromD<IndexLanes<D>>;
-  auto keep = hn::And(hn::RebindMask(du, hn::Lt(d2, radius2)), hn::FirstN(du, valid));
-  if (skip < hn::Lanes(d))
-    keep = hn::AndNot(hn::Eq(hn::Iota(du, 0), hn::Set(du, static_cast<TU>(skip))), keep);
+  const std::size_t lanes = hn::Lanes(d);
+  std::uint64_t bits = mask_bits(d, hn::Lt(d2, radius2), valid);
+  if (skip < lanes)
+    bits &= ~(std::uint64_t{1} << skip);
   if constexpr (Half)
-    keep = hn::And(keep, hn::Gt(idx, hn::Set(du, static_cast<TU>(qi))));
-  const auto packed = hn::Compress(idx, keep);
-  if constexpr (sizeof(TU) == 8) {
-    const hn::Rebind<Index, IndexLanes<D>> d32;
-    hn::StoreU(hn::TruncateTo(d32, packed), d32, out);
-  } else {
-    hn::StoreU(packed, du, out);
-  }
-  return hn::CountTrue(du, keep);
+    bits &= mask_bits(du, hn::Gt(idx, vqi), lanes);
+  std::uint8_t bytes[8];
+  std::memcpy(bytes, &bits, sizeof(bytes));
+  return hn::CompressBitsStore(idx, bytes, du, out);
 }
 
 /// SIMD filter of sorted-cells: slots [b, e) of the cell-ordered arrays against the query at
@@ -144,13 +131,15 @@ HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVec
                                     std::size_t b, std::size_t e, std::size_t self, Index qi,
                                     Index* HWY_RESTRICT out) {
   const hn::ScalableTag<Real> d;
+  const hn::Rebind<Index, decltype(d)> du;  // the same lane count, 32-bit indices
   const std::size_t lanes = hn::Lanes(d);
+  const auto vqi = hn::Set(du, qi);
   std::size_t w = 0;
   for (std::size_t j = b; j < e; j += lanes) {
     const auto d2 =
         squared_distances<Dim, Real, Mode>(d, q, [&](int k) { return hn::LoadU(d, s.xs[k] + j); });
-    const auto idx = load_indices(d, s.order + j);
-    w += store_kept<Half>(d, d2, q.radius2, e - j, self - j, idx, qi, out + w);
+    const auto idx = hn::LoadU(du, s.order + j);
+    w += store_kept<Half>(d, du, d2, q.radius2, e - j, self - j, idx, vqi, out + w);
   }
   return w;
 }
@@ -370,10 +359,16 @@ void ScanCells3d(const CellScan<3, double>& s, ScanBuffer& b) {
   scan_any(s, b);
 }
 
-/// Coordinates k of the particles in `idx` (IndexLanes of the same lane size), gathered.
+/// Coordinates k of the particles in `idx` (gathered; an index vector of the same lane count).
 template <class D, class VU>
 HWY_INLINE hn::Vec<D> gather(D d, const hn::TFromD<D>* HWY_RESTRICT base, VU idx) {
-  return hn::GatherIndex(d, base, hn::BitCast(hn::RebindToSigned<D>(), idx));
+  const hn::RebindToSigned<D> di;
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    const hn::Rebind<std::uint64_t, D> du64;
+    return hn::GatherIndex(d, base, hn::BitCast(di, hn::PromoteTo(du64, idx)));
+  } else {
+    return hn::GatherIndex(d, base, hn::BitCast(di, idx));
+  }
 }
 
 /// SIMD filter of one potential-list row: the entries src[0, len) against particle qi.
@@ -383,7 +378,9 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
                                   const QueryVectors<Dim, Real>& q, const Index* HWY_RESTRICT src,
                                   std::size_t len, Index qi, Index* HWY_RESTRICT out) {
   const hn::ScalableTag<Real> d;
+  const hn::Rebind<Index, decltype(d)> du;
   const std::size_t lanes = hn::Lanes(d);
+  const auto vqi = hn::Set(du, qi);
   HWY_ALIGN Index tail[max_lanes<Real>()];
   std::size_t w = 0;
   for (std::size_t j = 0; j < len; j += lanes) {
@@ -393,11 +390,11 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
       std::copy(src + j, src + len, tail);
       from = tail;
     }
-    const auto idx = load_indices(d, from);
+    const auto idx = hn::LoadU(du, from);
     const auto d2 = squared_distances < Dim, Real,
                Periodic ? Wrap::wrap
                         : Wrap::none > (d, q, [&](int k) { return gather(d, x[k], idx); });
-    w += store_kept<Half>(d, d2, q.radius2, len - j, lanes, idx, qi, out + w);
+    w += store_kept<Half>(d, du, d2, q.radius2, len - j, lanes, idx, vqi, out + w);
   }
   return w;
 }
