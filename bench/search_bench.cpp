@@ -512,6 +512,11 @@ struct Registrar {
       const std::string variant = "skin=0.3rc,t=" + std::to_string(t);
       add("sorted-verlet", variant, Phase::build, sorted_verlet, Cost::medium);
       add("sorted-verlet", variant, Phase::step, sorted_verlet, Cost::medium);
+      if (t == 1) {  // the exact filter's SIMD gather kernel beside the default plain loop
+        auto gather = sorted_verlet;
+        gather.simd_verlet_filter = true;
+        add("sorted-verlet", variant + ",gather", Phase::step, gather, Cost::medium);
+      }
       if (w.plan.auto_tune) {
         add("auto-tune", "default,t=" + std::to_string(t), Phase::step,
             params(Method::auto_tune, t), Cost::fast);

@@ -178,6 +178,11 @@ struct SearchParams {
   /// is chosen at run time, search/simd.hpp) or, false, the plain branch-free reference loops
   /// kept beside them and tested against them. Both give identical lists.
   bool simd = true;
+  /// The Verlet methods' exact filter with the SIMD gather kernel (when `simd` is true too).
+  /// Off by default: on the development machine (AVX-512) the plain branch-free loop is faster,
+  /// W2 double sorted-verlet step 2.31 ms plain against 3.58 ms with gathers
+  /// (docs/performance.md). Both give identical lists.
+  bool simd_verlet_filter = false;
 
   [[nodiscard]] bool uses_verlet() const noexcept {
     return method == Method::verlet_list || method == Method::cell_verlet ||

@@ -25,7 +25,7 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
     const auto& p = this->params_;
     this->stats_.distance_evaluations +=
         filter_potential_lists(state_.potential(), positions, p.radius * p.radius, p.list_kind,
-                               state_.image(), p.simd, out);
+                               state_.image(), p.simd && p.simd_verlet_filter, out);
     ++this->stats_.searches;
   }
   bool update_potential_lists(const Positions<Dim, Real>& positions) final {
