@@ -281,10 +281,20 @@ struct CaseName {
 using PeriodicCases = ::testing::Types<SPHNS_CASES(2, float), SPHNS_CASES(2, double),
                                        SPHNS_CASES(3, float), SPHNS_CASES(3, double)>;
 #undef SPHNS_CASES
+// The methods that keep Verlet lists.
+#define SPHNS_CASES(D, R)                                           \
+  Case<D, R, Method::verlet_list>, Case<D, R, Method::cell_verlet>, \
+      Case<D, R, Method::sorted_verlet>
+using PeriodicVerletCases = ::testing::Types<SPHNS_CASES(2, float), SPHNS_CASES(2, double),
+                                             SPHNS_CASES(3, float), SPHNS_CASES(3, double)>;
+#undef SPHNS_CASES
 
 template <class C>
 class Periodic : public ::testing::Test {};
 TYPED_TEST_SUITE(Periodic, PeriodicCases, CaseName);
+template <class C>
+class PeriodicVerlet : public ::testing::Test {};
+TYPED_TEST_SUITE(PeriodicVerlet, PeriodicVerletCases, CaseName);
 
 static_assert(std::size(all_methods) == 7, "PeriodicCases must name every method");
 
@@ -393,12 +403,10 @@ TYPED_TEST(Periodic, MovingStepsWrappedAcrossTheSeamByTheCaller) {
   }
 }
 
-TYPED_TEST(Periodic, VerletDisplacementAcrossTheSeamIsTheWrappedOne) {
+TYPED_TEST(PeriodicVerlet, DisplacementAcrossTheSeamIsTheWrappedOne) {
   constexpr int Dim = TypeParam::dim;
   using Real = typename TypeParam::real;
   const Method m = TypeParam::method;
-  if (m != Method::verlet_list && m != Method::cell_verlet && m != Method::sorted_verlet)
-    GTEST_SKIP() << "no Verlet lists";
   auto input = periodic_inputs<Dim, Real>()[2];  // four_cells
   const auto& box = *input.domain.box;
   const Real rc = input.radius;
