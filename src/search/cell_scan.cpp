@@ -329,12 +329,10 @@ template <int Dim, class Real>
 void scan_any(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
   const bool periodic = s.image.any;
   if (s.simd) {
-    if (s.half)
-      periodic ? scan_queries<Dim, Real, true, true, true>(s, buffer)
-               : scan_queries<Dim, Real, true, true, false>(s, buffer);
-    else
-      periodic ? scan_queries<Dim, Real, true, false, true>(s, buffer)
-               : scan_queries<Dim, Real, true, false, false>(s, buffer);
+    // The SIMD path takes each range's image from its SlotRange: Periodic only selects the
+    // plain reference's per-candidate wrap, so one SIMD instantiation serves both boxes.
+    s.half ? scan_queries<Dim, Real, true, true, false>(s, buffer)
+           : scan_queries<Dim, Real, true, false, false>(s, buffer);
   } else {
     if (s.half)
       periodic ? scan_queries<Dim, Real, false, true, true>(s, buffer)
@@ -541,22 +539,16 @@ SPHNS_FILTER(3, float, FilterLists3f)
 SPHNS_FILTER(3, double, FilterLists3d)
 #undef SPHNS_FILTER
 
-template <>
-void scan_cell_queries<2, float>(const CellScan<2, float>& s, ScanBuffer& b) {
-  HWY_DYNAMIC_DISPATCH(ScanCells2f)(s, b);
-}
-template <>
-void scan_cell_queries<2, double>(const CellScan<2, double>& s, ScanBuffer& b) {
-  HWY_DYNAMIC_DISPATCH(ScanCells2d)(s, b);
-}
-template <>
-void scan_cell_queries<3, float>(const CellScan<3, float>& s, ScanBuffer& b) {
-  HWY_DYNAMIC_DISPATCH(ScanCells3f)(s, b);
-}
-template <>
-void scan_cell_queries<3, double>(const CellScan<3, double>& s, ScanBuffer& b) {
-  HWY_DYNAMIC_DISPATCH(ScanCells3d)(s, b);
-}
+#define SPHNS_SCAN(D, R, NAME)                                           \
+  template <>                                                            \
+  void scan_cell_queries<D, R>(const CellScan<D, R>& s, ScanBuffer& b) { \
+    HWY_DYNAMIC_DISPATCH(NAME)(s, b);                                    \
+  }
+SPHNS_SCAN(2, float, ScanCells2f)
+SPHNS_SCAN(2, double, ScanCells2d)
+SPHNS_SCAN(3, float, ScanCells3f)
+SPHNS_SCAN(3, double, ScanCells3d)
+#undef SPHNS_SCAN
 
 /// The name of the target the dispatcher picks now.
 const char* dispatched_target_name() {
