@@ -41,6 +41,10 @@ find_package(OpenMP COMPONENTS CXX)
 find_package(hwy CONFIG REQUIRED)
 # Run configurations (src/sph/run_config.cpp) are TOML files.
 find_package(tomlplusplus REQUIRED)
+# Numbers as text (src/io/text.cpp) and JSON summaries: header-only use, linked as build-only
+# interfaces, so that neither is a dependency of the installed package.
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 # The library comes in two components, each one library (see docs/design.md, "Packaging"):
 #   sphns::search  the neighbour search: include/sphns/{core,search}, src/search; OpenMP, Highway
@@ -70,7 +74,9 @@ if(OpenMP_CXX_FOUND)
 endif()
 
 sphns_add_library(sphns_sph sph ${SPHNS_SPH_PARTS})
-target_link_libraries(sphns_sph PUBLIC sphns_search PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(sphns_sph PUBLIC sphns_search PRIVATE tomlplusplus::tomlplusplus
+                      $<BUILD_INTERFACE:fmt::fmt-header-only>
+                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Everything: what the program, the tests and the benchmarks link.
 add_library(sphns INTERFACE)

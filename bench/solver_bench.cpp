@@ -33,6 +33,7 @@
 #include <omp.h>
 #endif
 
+#include "sphns/core/statistics.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
@@ -54,12 +55,6 @@ std::vector<std::string> split_words(const std::string& s) {
   for (std::string w; in >> w;)
     words.push_back(w);
   return words;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 [[noreturn]] void usage(const std::string& why) {
@@ -165,7 +160,7 @@ int main(int argc, char** argv) try {
       e.share.push_back(total > 0 ? search / total : 0);
     }
   }
-  const double reference = median(entries.front().ms_per_step);
+  const double reference = sphns::median(entries.front().ms_per_step);
   std::printf("%d threads, %d rounds x %d steps from t = %g s; medians over rounds\n", threads,
               rounds, steps, start);
   std::printf("%-18s %10s %10s %8s %9s %10s %10s %s\n", "label", "ms/step", "tau_s ms", "tau_s %",
@@ -176,8 +171,8 @@ int main(int argc, char** argv) try {
     for (const auto& o : e.overrides)
       sets += o + " ";
     std::printf("%-18s %10.3f %10.3f %8.1f %9.3f %10llu %10zu %s\n", e.label.c_str(),
-                median(e.ms_per_step), median(e.search_ms_per_step), 100 * median(e.share),
-                reference / median(e.ms_per_step),
+                sphns::median(e.ms_per_step), sphns::median(e.search_ms_per_step),
+                100 * sphns::median(e.share), reference / sphns::median(e.ms_per_step),
                 static_cast<unsigned long long>(st.full_rebuilds), e.solver->last_pair_count(),
                 sets.c_str());
   }

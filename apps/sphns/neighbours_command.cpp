@@ -25,6 +25,8 @@
 
 #include "commands.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/statistics.hpp"
+#include "sphns/core/stopwatch.hpp"
 #include "sphns/io/csv_points.hpp"
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/search/simd.hpp"
@@ -408,12 +410,6 @@ void write_pairs(const NeighbourList& list, AtomicOutput& out) {
   out.write(buffer);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 template <int Dim, std::floating_point Real>
 double effective_cell_side(const NeighbourSearch<Dim, Real>& search) {
   return search.cell_side();
@@ -453,26 +449,22 @@ int run(const Request& r, std::string_view text) {
   NeighbourList list;
   std::vector<double> build_times(r.repeat), query_times(r.repeat);
   SearchStats build_stats, query_stats;
-  using Clock = std::chrono::steady_clock;
-  const auto seconds = [](Clock::time_point a, Clock::time_point b) {
-    return std::chrono::duration<double>(b - a).count();
-  };
   try {
     // Full builds: every structure laid again, the buffers of the previous build kept.
     for (std::size_t k = 0; k < r.repeat; ++k) {
       search->invalidate();
-      const auto t0 = Clock::now();
+      const Stopwatch build_time;
       search->find_neighbours(positions, list);
-      build_times[k] = seconds(t0, Clock::now());
+      build_times[k] = build_time.seconds();
       if (k == 0)
         build_stats = search->stats();
     }
     // Steady state: the positions have not moved, as in a step with no refresh due.
     search->reset_counters();
     for (std::size_t k = 0; k < r.repeat; ++k) {
-      const auto t0 = Clock::now();
+      const Stopwatch query_time;
       search->find_neighbours(positions, list);
-      query_times[k] = seconds(t0, Clock::now());
+      query_times[k] = query_time.seconds();
       if (k == 0)
         query_stats = search->stats();
     }

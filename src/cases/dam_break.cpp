@@ -50,20 +50,16 @@ PointCloud<Dim, Real> make_dam_break(const DamBreakGeometry& g) {
   PointCloud<Dim, Real> cloud;
   const long nx = std::lround(g.column_width / d);
   const long nv = std::lround(g.column_height / d);
-  constexpr int up = Dim - 1;  // vertical axis: y in 2D, z in 3D
-  auto put = [&](double x, double y_or_span, double z) {
+  // A particle at (x, y) in 2D, (x, y, z) in 3D: the vertical axis is the last one (y in 2D,
+  // z in 3D, where y is the span).
+  auto put = [&](double x, double y, [[maybe_unused]] double z) {
     std::array<Real, Dim> p{};
     p[0] = static_cast<Real>(x);
-    if constexpr (Dim == 2) {
-      p[1] = static_cast<Real>(y_or_span);
-      (void)z;
-    } else {
-      p[1] = static_cast<Real>(y_or_span);
+    p[1] = static_cast<Real>(y);
+    if constexpr (Dim == 3)
       p[2] = static_cast<Real>(z);
-    }
     cloud.push_back(p);
   };
-  (void)up;
   if constexpr (Dim == 2) {
     for (long i = 0; i < nx; ++i)
       for (long j = 0; j < nv; ++j)

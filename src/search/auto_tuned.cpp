@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "instantiate.hpp"
+#include "sphns/core/stopwatch.hpp"
 
 namespace sphns {
 
@@ -74,9 +75,9 @@ void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& pos
   }
   auto& candidate = candidates_[current_];
   const auto before = candidate.search->stats();
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch search_time;
   candidate.search->find_neighbours(positions, out);
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double dt = search_time.seconds();
   const auto& after = candidate.search->stats();
   auto& stats = this->stats_;
   ++stats.searches;

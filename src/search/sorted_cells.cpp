@@ -10,6 +10,7 @@
 
 #include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/stopwatch.hpp"
 #include "sphns/search/detail/cell_scan.hpp"
 
 #if defined(_OPENMP)
@@ -28,11 +29,10 @@ int omp_thread() {
 #endif
 }
 
-int thread_count(int requested) {
+int thread_count([[maybe_unused]] int requested) {
 #if defined(_OPENMP)
   return requested > 0 ? requested : omp_get_max_threads();
 #else
-  (void)requested;
   return 1;
 #endif
 }
@@ -233,11 +233,11 @@ void SortedCellsSearch<Dim, Real>::append_runs(int threads, NeighbourList& out) 
 template <int Dim, std::floating_point Real>
 void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& positions, Real radius,
                                                ListKind kind, NeighbourList& out) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
+  Stopwatch phase;
   const int threads = std::max(1, std::min<int>(thread_count(this->params_.threads), 255));
   bin(positions, radius, threads);
-  const auto t1 = clock::now();
+  phases_.bin = phase.seconds();
+  phase.restart();
   const std::size_t nm = positions.n_moving;
   if (buffers_.size() < static_cast<std::size_t>(threads))
     buffers_.resize(threads);
@@ -269,7 +269,8 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   for (int t = 0; t < threads; ++t) {
     detail::scan_cell_queries(scan, buffers_[t]);
   }
-  const auto t2 = clock::now();
+  phases_.scan = phase.seconds();
+  phase.restart();
   out.kind = kind;
   out.offsets.resize(nm + 1);
   out.offsets[0] = 0;
@@ -283,10 +284,7 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   out.indices.resize(out.offsets[nm]);  // within the capacity in the steady state
   if (threads > 1)
     append_runs(threads, out);
-  const auto t3 = clock::now();
-  phases_.bin = std::chrono::duration<double>(t1 - t0).count();
-  phases_.scan = std::chrono::duration<double>(t2 - t1).count();
-  phases_.copy = std::chrono::duration<double>(t3 - t2).count();
+  phases_.copy = phase.seconds();
   this->stats_.distance_evaluations += evaluations;
   this->stats_.filled_cells = 0;
   this->stats_.grid_cells = static_cast<std::size_t>(geometry_.cells);

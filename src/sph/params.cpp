@@ -39,6 +39,8 @@ void SphParams::validate(const std::string& prefix) const {
     bad(prefix, "shepard_every", "must be >= 0", shepard_every);
   if (reorder_every < 0)
     bad(prefix, "reorder_every", "must be >= 0", reorder_every);
+  if (threads < 0)
+    bad(prefix, "threads", "must be >= 0", threads);
   non_negative(prefix, "repulsion_strength", repulsion_strength);
   positive(prefix, "repulsion_radius", repulsion_radius);
   if (repulsion_p1 <= repulsion_p2 || repulsion_p2 < 1 || repulsion_p1 > 32) {

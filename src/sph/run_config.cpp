@@ -383,6 +383,7 @@ SphParams RunConfig::sph_params() const {
   p.reorder_every = sph.reorder_every;
   p.reorder_curve = sph.reorder_curve;
   p.buffered_lists = search.buffered_lists;
+  p.threads = threads;
   return p;
 }
 
@@ -436,7 +437,7 @@ void RunConfig::validate() const {
     fail(where("sph.repulsion_radius"), "sph.repulsion_radius",
          "must not exceed the kernel support 2h = " + format_number(2 * h) + " m");
   }
-  if (search_params<2>().uses_verlet() && search.alpha <= 1.0) {
+  if (keeps_verlet_lists(search.method) && search.alpha <= 1.0) {
     fail(where("search.alpha"), "search.alpha",
          "must be > 1 for " + std::string(to_string(search.method)) + " (rv = alpha rc)");
   }

@@ -11,17 +11,25 @@
 #include <string>
 #include <type_traits>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "../search/instantiate.hpp"
+#include "sphns/core/stopwatch.hpp"
 #include "sphns/search/spatial_order.hpp"
 
 namespace sphns {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+// The team size of a num_threads clause for a requested count (0: OpenMP's default).
+int team_size(int requested) {
+#ifdef _OPENMP
+  return requested > 0 ? requested : omp_get_max_threads();
+#else
+  return requested > 0 ? requested : 1;
+#endif
 }
 
 template <std::floating_point Real>
@@ -48,7 +56,7 @@ void sort_row(Index* first, Index* last) {
 // Copies `from` into `to` (nothing to copy when they are the same list) and sorts each row
 // when `sort`, row by row in one threaded pass (a serial copy of the buffered lists was a large
 // part of tau_s with 2 threads).
-void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort) {
+void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort, int threads) {
   if (&from != &to) {
     to.kind = from.kind;
     to.offsets.assign(from.offsets.begin(), from.offsets.end());
@@ -60,7 +68,7 @@ void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort) {
   const std::size_t* off = from.offsets.data();
   const Index* src = from.indices.data();
   Index* dst = to.indices.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::ptrdiff_t i = 0; i < rows; ++i) {
     if (src != dst)
       std::copy(src + off[i], src + off[i + 1], dst + off[i]);
@@ -210,7 +218,6 @@ Solver<Dim, Real>::~Solver() = default;
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::resize_work() {
-  const std::size_t n = particles_.size();
   const std::size_t nf = particles_.n_fluid;
   for (int k = 0; k < Dim; ++k) {
     accel_[k].resize(nf);
@@ -227,7 +234,6 @@ void Solver<Dim, Real>::resize_work() {
   sound_half_.resize(nf);
   p_rho2_.resize(nf);
   p_rho2_half_.resize(nf);
-  (void)n;
 }
 
 template <int Dim, std::floating_point Real>
@@ -245,7 +251,7 @@ std::size_t Solver<Dim, Real>::bytes() const noexcept {
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>& pos) {
-  const auto t0 = Clock::now();
+  const Stopwatch search_time;
   lend_positions(pos);
   try {
     if (buffered()) {
@@ -254,22 +260,22 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
       const bool rebuilt = sets_->update_potential_lists();
       const NeighbourList& potential = *sets_->search().potential_list();
       if (rebuilt || list_.size() != potential.size())
-        copy_rows(potential, list_, sph_.sort_neighbours);
+        copy_rows(potential, list_, sph_.sort_neighbours, team_size(sph_.threads));
     } else {
       sets_->find_combined(list_);
       if (sph_.sort_neighbours)
-        copy_rows(list_, list_, true);
+        copy_rows(list_, list_, true, team_size(sph_.threads));
     }
   } catch (const InvalidInput& e) {
-    timers_.search += seconds_since(t0);
+    timers_.search += search_time.seconds();
     throw SimulationDiverged("the run blew up at " + where(steps_ + 1, time_) +
                              ": the neighbour search rejected the positions: " + e.what());
   }
-  timers_.search += seconds_since(t0);
+  timers_.search += search_time.seconds();
   if (observer_) {
-    const auto t1 = Clock::now();
+    const Stopwatch observer_time;
     observer_(sets_->combined_positions(), list_);
-    observer_seconds_ += seconds_since(t1);
+    observer_seconds_ += observer_time.seconds();
   }
 }
 
@@ -297,7 +303,8 @@ void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vecto
   const Real c0 = static_cast<Real>(sph_.sound_speed);
   const Real b = c0 * c0 * rho0 / Real(7);
   const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(particles_.n_fluid);
-#pragma omp parallel for schedule(static)
+  const int team = team_size(sph_.threads);
+#pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t i = 0; i < nf; ++i) {
     const Real ratio = rho[i] * inv_rho0;
     const Real r3 = ratio * ratio * ratio;
@@ -312,7 +319,7 @@ template <class Kernel>
 void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
                                   const std::array<std::vector<Real>, Dim>& pos,
                                   const std::array<std::vector<Real>, Dim>& vel,
-                                  const std::vector<Real>& rho, const std::vector<Real>& prs,
+                                  const std::vector<Real>& rho,
                                   const std::vector<Real>& sound_speed,
                                   const std::vector<Real>& p_over_rho2) {
   const std::size_t nf = particles_.n_fluid;
@@ -338,10 +345,10 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
   const Real* sound = sound_speed.data();
   const Real* p_rho2 = p_over_rho2.data();
-  (void)prs;  // the pressures enter through p / rho^2
   const bool sorted = sph_.sort_neighbours;
+  const int team = team_size(sph_.threads);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     std::array<Real, Dim> xi, vi, acc{}, xs{};
@@ -441,7 +448,8 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
   const Real w0 = kernel.value(Real(0));
   // Buffered lists hold pairs beyond the support: skipped by the search's own test.
   const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
-#pragma omp parallel for schedule(static)
+  const int team = team_size(sph_.threads);
+#pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     Real num = w0;           // m W_ii / m
@@ -471,21 +479,21 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   const auto& pos = at_predictor ? pos_half_ : particles_.position;
   const auto& vel = at_predictor ? vel_half_ : particles_.velocity;
   const auto& rho = at_predictor ? rho_half_ : particles_.density;
-  const auto& prs = at_predictor ? prs_half_ : particles_.pressure;
   const auto& snd = at_predictor ? sound_half_ : sound_;
   const auto& pr2 = at_predictor ? p_rho2_half_ : p_rho2_;
   const Real h = static_cast<Real>(sph_.smoothing_length);
   if (sph_.kernel == KernelKind::cubic_spline) {
-    pair_loop(CubicSplineKernel<Dim, Real>(h), pos, vel, rho, prs, snd, pr2);
+    pair_loop(CubicSplineKernel<Dim, Real>(h), pos, vel, rho, snd, pr2);
   } else {
-    pair_loop(WendlandC2Kernel<Dim, Real>(h), pos, vel, rho, prs, snd, pr2);
+    pair_loop(WendlandC2Kernel<Dim, Real>(h), pos, vel, rho, snd, pr2);
   }
 }
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::step(double max_dt) {
-  const auto t0 = Clock::now();
+  const Stopwatch step_time;
   observer_seconds_ = 0;
+  const int team = team_size(sph_.threads);
   const std::size_t nf = particles_.n_fluid;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
   auto& part = particles_;
@@ -494,9 +502,9 @@ void Solver<Dim, Real>::step(double max_dt) {
   if (sph_.reorder_every > 0 && steps_ % static_cast<std::uint64_t>(sph_.reorder_every) == 0) {
     // Counted as search time: it serves the search and the pair loops, like the paper's cell
     // maintenance.
-    const auto t_reorder = Clock::now();
+    const Stopwatch reorder_time;
     reorder_particles(0, nf);
-    timers_.search += seconds_since(t_reorder);
+    timers_.search += reorder_time.seconds();
   }
   // Stage 1: rates at y^n.
   find_neighbours(part.position);
@@ -517,7 +525,7 @@ void Solver<Dim, Real>::step(double max_dt) {
     // Monaghan & Kos (1999): dt = cfl min(dt_f, dt_cv).
     const double hd = sph_.smoothing_length;
     double dt_min = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) reduction(min : dt_min)
+#pragma omp parallel for schedule(static) num_threads(team) reduction(min : dt_min)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       double a2 = 0;
       for (int k = 0; k < Dim; ++k)
@@ -539,7 +547,7 @@ void Solver<Dim, Real>::step(double max_dt) {
   const Real full = static_cast<Real>(dt);
 
   // Predictor: y* = y^n + dt/2 F(y^n).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     for (int k = 0; k < Dim; ++k) {
       pos_half_[k][i] = part.position[k][i] + half * drift_[k][i];
@@ -552,7 +560,7 @@ void Solver<Dim, Real>::step(double max_dt) {
   // Stage 2: rates at y*; corrector y^{n+1} = y^n + dt F(y*).
   find_neighbours(pos_half_);
   evaluate_rates(true);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     for (int k = 0; k < Dim; ++k) {
       part.position[k][i] += full * drift_[k][i];
@@ -565,11 +573,11 @@ void Solver<Dim, Real>::step(double max_dt) {
   ++steps_;
   // A fixed step's time is steps * dt (no drift from summing rounded steps).
   time_ = time_params_.variable ? time_ + dt : double(steps_) * time_params_.step;
-  timers_.total += seconds_since(t0) - observer_seconds_;
+  timers_.total += step_time.seconds() - observer_seconds_;
   observer_seconds_ = 0;
-  const auto t1 = Clock::now();
+  const Stopwatch check_time;
   remove_lost_and_check();
-  timers_.total += seconds_since(t1);
+  timers_.total += check_time.seconds();
 }
 
 template <int Dim, std::floating_point Real>
@@ -612,9 +620,9 @@ void Solver<Dim, Real>::remove_lost_and_check() {
   });
   part.n_fluid = kept;
   lost_ += removed;
-  const auto t0 = Clock::now();
+  const Stopwatch invalidate_time;
   sets_->invalidate();
-  timers_.search += seconds_since(t0);
+  timers_.search += invalidate_time.seconds();
   resize_work();
   if (double(lost_) > domain_.max_lost_fraction * double(initial_fluid_)) {
     throw SimulationDiverged("the run stopped at " + where(steps_, time_) + ": " +

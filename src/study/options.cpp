@@ -370,14 +370,6 @@ void write_csv(std::ostream& out, std::span<const StudyRow> rows) {
     out << csv_line(r) << "\n";
 }
 
-double median(std::vector<double> v) {
-  if (v.empty())
-    return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::vector<LocalMinimum> local_minima(const std::vector<std::vector<double>>& v) {
   std::vector<LocalMinimum> out;
   for (std::size_t i = 0; i < v.size(); ++i) {

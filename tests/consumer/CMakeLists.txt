@@ -53,9 +53,11 @@ function(sphns_consumer_test name folder)
 endfunction()
 
 sphns_consumer_test(find_package project)
-# "A machine without toml++ and nlohmann-json": the search component alone must not look for them.
+# "A machine without toml++, nlohmann-json and fmt": the search component alone must not look for
+# them.
 set(_hide_sph_dependencies -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
-                           -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON)
+                           -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON
+                           -DCMAKE_DISABLE_FIND_PACKAGE_fmt=ON)
 sphns_consumer_test(search_only search_only CONFIGURE_ARGS ${_hide_sph_dependencies})
 sphns_consumer_test(search_only_install search_only
   INSTALL_COMPONENT search

@@ -10,13 +10,14 @@ namespace sphns {
 
 /// Geometry of the dam break: a water column against the upstream wall of a channel with walls
 /// at both ends. Lengths in metres. Defaults are the paper's: a 10 m x 7 m column at
-/// d0 = 0.04 m (250 x 175 = 43,750 fluid particles) in a 25 m channel with 10 m walls.
+/// d0 = 0.04 m (250 x 175 = 43,750 fluid particles) in a 25 m channel with 10 m walls. The
+/// vertical axis is the last one: y in 2D, z in 3D (where y is the span).
 struct DamBreakGeometry {
   double column_width = 10.0;    ///< Along x, from the inner face of the upstream wall.
-  double column_height = 7.0;    ///< Along y (2D) / z is the span in 3D, y stays vertical.
+  double column_height = 7.0;    ///< Vertical: along y in 2D, along z in 3D.
   double channel_length = 25.0;  ///< Distance between the inner faces of the two end walls.
   double wall_height = 10.0;     ///< Height of both end walls.
-  double channel_width = 1.0;    ///< 3D only: span of the channel (and of the column) along z.
+  double channel_width = 1.0;    ///< 3D only: span of the channel (and of the column) along y.
   double spacing = 0.04;         ///< d0, the initial particle spacing.
   int boundary_layers = 2;       ///< Layers of fixed particles, each staggered by d0 / 2.
   /// Throws InvalidParameter naming the first bad field (non-positive or non-finite lengths, a
@@ -33,7 +34,8 @@ struct DamBreakGeometry {
 /// y = 0 from x = 0 to channel_length; end walls x = 0 and x = channel_length up to
 /// wall_height) with spacing d0; layer l lies l d0 / 2 behind the face and is shifted by l d0 / 2
 /// along it: the staggered grid of the paper's Fig. 11 (Monaghan 1994). In 3D the floor and the
-/// end walls extend over the span and side walls close the channel at z = 0 and channel_width.
+/// end walls extend over the span and side walls close the channel at y = 0 and channel_width,
+/// with the vertical coordinate in z.
 template <int Dim, std::floating_point Real>
 PointCloud<Dim, Real> make_dam_break(const DamBreakGeometry& geometry);
 

@@ -34,4 +34,11 @@ class ResourceLimit : public Error {
   using Error::Error;
 };
 
+/// An output file could not be written or replaced: a full disk, a file size limit, a missing or
+/// read-only directory. The message names the file and the operating system's reason.
+class OutputError : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace sphns

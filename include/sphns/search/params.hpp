@@ -26,8 +26,9 @@ enum class Method : std::uint8_t {
   /// copied in cell order, contiguous runs of cells scanned as ranges by a branch-free
   /// SIMD distance filter (run-time dispatch), OpenMP threads. The fastest exact method.
   sorted_cells,
-  /// Beyond the paper: Verlet lists built by sorted_cells at rv, with the safe (or paper)
-  /// refresh policy, filtered to rc each search.
+  /// Beyond the paper: Verlet lists built by sorted_cells at rv, with the safe refresh policy
+  /// only (the factory rejects the paper's Eq. 3, which can miss pairs), filtered to rc each
+  /// search.
   sorted_verlet,
   /// Beyond the paper: the online auto-tuner. Runs candidate configurations (sorted-cells at
   /// several cell sides, sorted-verlet at several skins, the paper's cell list) for a few
@@ -55,6 +56,20 @@ enum class CellUpdate : std::uint8_t {
   incremental,  ///< The paper's Fig. 10: only particles that change cell are moved.
   rebuild,      ///< Re-bin every particle from scratch each search (counting sort).
 };
+
+/// Whether `method` keeps Verlet lists between searches (verlet-list, cell-verlet,
+/// sorted-verlet): the methods with a skin, a refresh policy and lists a restart rebuilds.
+[[nodiscard]] constexpr bool keeps_verlet_lists(Method method) noexcept {
+  return method == Method::verlet_list || method == Method::cell_verlet ||
+         method == Method::sorted_verlet;
+}
+
+/// Whether `method` bins particles into cells (cell-list, cell-verlet, sorted-cells,
+/// sorted-verlet): the methods that read GridParams.
+[[nodiscard]] constexpr bool uses_cells(Method method) noexcept {
+  return method == Method::cell_list || method == Method::cell_verlet ||
+         method == Method::sorted_cells || method == Method::sorted_verlet;
+}
 
 /// Every method, in the order above.
 inline constexpr Method all_methods[] = {
@@ -184,14 +199,8 @@ struct SearchParams {
   /// (docs/performance.md). Both give identical lists.
   bool simd_verlet_filter = false;
 
-  [[nodiscard]] bool uses_verlet() const noexcept {
-    return method == Method::verlet_list || method == Method::cell_verlet ||
-           method == Method::sorted_verlet;
-  }
-  [[nodiscard]] bool uses_grid() const noexcept {
-    return method == Method::cell_list || method == Method::cell_verlet ||
-           method == Method::sorted_cells || method == Method::sorted_verlet;
-  }
+  [[nodiscard]] bool uses_verlet() const noexcept { return keeps_verlet_lists(method); }
+  [[nodiscard]] bool uses_grid() const noexcept { return uses_cells(method); }
   /// Throws InvalidParameter naming the first invalid field (radius not finite or <= 0, skin
   /// <= 0 for a Verlet method, a negative cell size, an invalid domain, ...).
   void validate() const;

@@ -34,13 +34,6 @@ struct Positions {
   [[nodiscard]] Real operator()(int k, std::size_t i) const noexcept { return coord[k][i]; }
 };
 
-/// Build a `Positions` view from per-axis spans; `n_moving` defaults to all particles.
-template <int Dim, std::floating_point Real>
-Positions<Dim, Real> make_positions(std::array<std::span<const Real>, Dim> coord,
-                                    std::size_t n_moving) {
-  return Positions<Dim, Real>{coord, n_moving};
-}
-
 /// Throws InvalidInput if the view is inconsistent (axes of different length, n_moving > size,
 /// more than 2^32 - 1 particles) or any coordinate is NaN or infinite; the message names the
 /// particle index and the axis.

@@ -7,8 +7,8 @@
 
 namespace sphns {
 
-/// Counters accumulated since construction (or `reset()`), except the gauges `filled_cells` and
-/// `bytes`, which describe the current state.
+/// Counters accumulated since construction (or NeighbourSearch::reset_counters()), except the
+/// gauges `filled_cells` and `bytes`, which describe the current state.
 struct SearchStats {
   std::uint64_t searches = 0;              ///< Calls to find_neighbours().
   std::uint64_t distance_evaluations = 0;  ///< Squared distances computed.

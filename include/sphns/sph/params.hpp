@@ -64,6 +64,11 @@ struct SphParams {
   /// The pairs summed and their order are exactly those of the filtered lists, so results are
   /// bit-identical. Ignored for methods without Verlet lists.
   bool buffered_lists = true;
+  /// OpenMP threads of the solver's loops, passed to each loop's num_threads clause (0: OpenMP's
+  /// default, omp_get_max_threads()); the search has its own SearchParams::threads. The solver
+  /// never changes the process-wide thread count. Results do not depend on it: every loop writes
+  /// per-particle values, and the one reduction (the variable step's minimum) is exact.
+  int threads = 0;
   /// Throws InvalidParameter naming the field (prefixed by `prefix`, e.g. "sph.") that is wrong.
   void validate(const std::string& prefix = "sph.") const;
 };

@@ -204,8 +204,8 @@ class Solver {
   template <class Kernel>
   void pair_loop(const Kernel& kernel, const std::array<std::vector<Real>, Dim>& pos,
                  const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
-                 const std::vector<Real>& prs, const std::vector<Real>& sound_speed,
-                 const std::vector<Real>& p_over_rho2);
+                 const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2);
+  // The pressures enter the momentum equation through p / rho^2 (p_over_rho2), per particle.
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
   void find_neighbours(const std::array<std::vector<Real>, Dim>& pos);
@@ -249,8 +249,6 @@ class Solver {
   SearchObserver observer_;
   double observer_seconds_ = 0;  // observer time within the current step
   std::vector<Index> order_;     // scratch of reorder_particles
-  std::vector<Real> reorder_scratch_;
-  std::vector<std::uint32_t> id_scratch_;
 };
 
 }  // namespace sphns

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "sphns/core/statistics.hpp"
 #include "sphns/search/params.hpp"
 #include "sphns/sph/run_config.hpp"
 
@@ -136,9 +137,6 @@ struct StudyRow {
 [[nodiscard]] std::string csv_line(const StudyRow& row);
 /// Header and rows.
 void write_csv(std::ostream& out, std::span<const StudyRow> rows);
-
-/// The median (mean of the two middle values for an even count); NaN for none.
-[[nodiscard]] double median(std::vector<double> values);
 
 /// A local minimum of a grid of values v[i][j] (NaN: missing): strictly below its 4 neighbours
 /// (those present), with the smallest relative margin over them.

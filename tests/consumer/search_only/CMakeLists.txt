@@ -1,5 +1,5 @@
 # A search-only user: find_package(sphns COMPONENTS search) and sphns::search alone, on "a
-# machine without toml++ and nlohmann-json" (the driver hides both with
+# machine without toml++, nlohmann-json and fmt" (the driver hides them with
 # CMAKE_DISABLE_FIND_PACKAGE_<name>). With SPHNS_EXPECT_SEARCH_ONLY_PREFIX the prefix must hold
 # the search component alone (cmake --install --component search).
 cmake_minimum_required(VERSION 3.25)
@@ -7,7 +7,7 @@ project(sphns_search_consumer LANGUAGES CXX)
 include(${CMAKE_CURRENT_LIST_DIR}/../consumer_common.cmake)
 
 # The test means nothing unless the driver hid the sph component's dependencies.
-foreach(package IN ITEMS tomlplusplus nlohmann_json)
+foreach(package IN ITEMS tomlplusplus nlohmann_json fmt)
   if(NOT CMAKE_DISABLE_FIND_PACKAGE_${package})
     message(FATAL_ERROR "configure with -DCMAKE_DISABLE_FIND_PACKAGE_${package}=ON")
   endif()

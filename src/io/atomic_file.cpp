@@ -1,0 +1,127 @@
+#include "sphns/io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+#include "sphns/core/error.hpp"
+
+namespace sphns {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void fail(const fs::path& path, const std::string& what, int error) {
+  throw OutputError(path.string() + ": " + what + ": " + std::strerror(error));
+}
+
+// Writes all of `bytes` to `fd`, retrying short writes and EINTR; returns 0 or the errno.
+int write_all(int fd, std::string_view bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR)
+        continue;
+      return errno;
+    }
+    if (n == 0)
+      return EIO;
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
+// fsync of the directory holding `path`, so that a rename survives a crash. File systems that
+// cannot sync a directory (EINVAL) are left as they are.
+int sync_directory(const fs::path& path) {
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0)
+    return errno;
+  const int rc = ::fsync(fd) == 0 || errno == EINVAL ? 0 : errno;
+  ::close(fd);
+  return rc;
+}
+
+}  // namespace
+
+void write_file_atomically(const fs::path& path, std::string_view content) {
+  // Hidden, in the same directory (a rename does not cross file systems), per process.
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  const fs::path tmp = path.parent_path() / name;
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    fail(path, "cannot create a temporary file in its directory", errno);
+  int error = write_all(fd, content);
+  if (error == 0 && ::fsync(fd) != 0)
+    error = errno;
+  if (::close(fd) != 0 && error == 0)
+    error = errno;
+  if (error == 0 && ::rename(tmp.c_str(), path.c_str()) != 0)
+    error = errno;
+  if (error != 0) {
+    ::unlink(tmp.c_str());
+    fail(path, "cannot write", error);
+  }
+  if (const int e = sync_directory(path); e != 0)
+    fail(path, "written, but its directory cannot be flushed", e);
+}
+
+LineAppender::LineAppender(const fs::path& path, std::optional<std::uint64_t> keep_bytes)
+    : path_(path) {
+  const int flags = O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (keep_bytes ? 0 : O_TRUNC);
+  fd_ = ::open(path.c_str(), flags, 0644);
+  if (fd_ < 0)
+    fail(path, "cannot open for writing", errno);
+  if (keep_bytes) {
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      fail(path, "cannot read its size", e);
+    }
+    if (static_cast<std::uint64_t>(st.st_size) < *keep_bytes) {
+      ::close(fd_);
+      throw InvalidInput(path.string() + ": has " + std::to_string(st.st_size) +
+                         " bytes but the checkpoint recorded " + std::to_string(*keep_bytes) +
+                         " (the file was truncated or replaced)");
+    }
+    if (::ftruncate(fd_, static_cast<off_t>(*keep_bytes)) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      fail(path, "cannot drop the lines written after the checkpoint", e);
+    }
+    bytes_ = *keep_bytes;
+  }
+}
+
+LineAppender::~LineAppender() {
+  if (fd_ >= 0)
+    ::close(fd_);
+}
+
+void LineAppender::append(std::string_view text) {
+  if (const int e = write_all(fd_, text); e != 0) {
+    // A partial line would make the next append start mid-row: cut the file back.
+    // Best effort: the write error is what the user needs to see.
+    [[maybe_unused]] const int cut = ::ftruncate(fd_, static_cast<off_t>(bytes_));
+    fail(path_, "cannot append", e);
+  }
+  bytes_ += text.size();
+}
+
+void LineAppender::sync() {
+  if (::fsync(fd_) != 0)
+    fail(path_, "cannot flush to the disk", errno);
+}
+
+}  // namespace sphns
