@@ -278,6 +278,9 @@ const std::vector<KeyDef>& key_table() {
       {"output.checkpoint", [](RunConfig& c, const Value& v, const std::string& k) {
          c.output.checkpoint = as_bool(v, k);
        }},
+      {"output.checkpoint_interval", [](RunConfig& c, const Value& v, const std::string& k) {
+         c.output.checkpoint_interval = non_negative(v, k);
+       }},
   };
   return table;
 }
@@ -523,7 +526,9 @@ std::string RunConfig::to_toml() const {
     << "interval = " << num(output.interval) << "\n"
     << "vtk = " << boolean(output.vtk) << "\n"
     << "progress = " << str(output.progress) << "\n"
-    << "checkpoint = " << boolean(output.checkpoint) << "\n";
+    << "checkpoint = " << boolean(output.checkpoint) << "\n"
+    << "checkpoint_interval = " << num(output.checkpoint_interval)
+    << "  # simulated seconds, 0: only when interrupted and at the end\n";
   return o.str();
 }
 

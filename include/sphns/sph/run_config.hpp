@@ -19,7 +19,8 @@
 ///             (0: the reach radius), alpha (rv / rc), refresh ("paper"|"safe"),
 ///             cell_update ("incremental"|"rebuild"), buffered_lists (pair loops read the
 ///             Verlet lists and cut at 2h themselves)
-///   [output]  directory, interval, vtk, progress ("auto"|"bar"|"lines"|"off"), checkpoint
+///   [output]  directory, interval, vtk, progress ("auto"|"bar"|"lines"|"off"), checkpoint,
+///             checkpoint_interval
 /// H in the defaults is the column height.
 
 #include <filesystem>
@@ -77,7 +78,13 @@ struct OutputConfig {
   double interval = 0.05;         ///< Simulated seconds between snapshots / series rows.
   bool vtk = true;                ///< Write .vtp snapshots and the .pvd collection.
   std::string progress = "auto";  ///< auto: a bar on a terminal, plain lines otherwise.
-  bool checkpoint = false;        ///< Write checkpoint.bin (Solver::save_state) at the end.
+  /// Write checkpoint.bin (the run's state, resumable with `sphns run --resume DIR`) every
+  /// checkpoint_interval, when interrupted and at the end.
+  bool checkpoint = true;
+  /// Simulated seconds between periodic checkpoints (0: only on interruption and at the end).
+  /// 0.25 s is 2,500 steps of the paper's run: 25-45 s of work at risk at the 10-18 ms per
+  /// step measured on 2 threads (docs/performance.md).
+  double checkpoint_interval = 0.25;
 };
 
 /// The whole configuration of a run.
