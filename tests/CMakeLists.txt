@@ -4,12 +4,13 @@ include(GoogleTest)
 # One folder per part of the project; each adds its own test executables:
 #   search   neighbour-search conformance (issues 2, 5)
 #   cli      the sphns program (issues 2, 3)
+#   io       output files: atomic replacement, line appending, number formatting (issue 11)
 #   consumer find_package(sphns) against an install
 #   sph      kernels, solver, validation (issue 3)
 #   study    the sensitivity study `sphns study` (issue 4)
 #   python   the Python package (pytest; issue 10), when it is built
 # A developer working on one part may configure with -DSPHNS_TEST_FOLDERS=search.
-set(SPHNS_TEST_FOLDERS search cli consumer sph study python CACHE STRING "Test folders to build")
+set(SPHNS_TEST_FOLDERS search cli io consumer sph study python CACHE STRING "Test folders to build")
 foreach(folder IN LISTS SPHNS_TEST_FOLDERS)
   add_subdirectory(${folder})
 endforeach()

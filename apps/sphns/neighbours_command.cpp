@@ -27,6 +27,7 @@
 #include "sphns/core/error.hpp"
 #include "sphns/core/statistics.hpp"
 #include "sphns/core/stopwatch.hpp"
+#include "sphns/io/atomic_file.hpp"
 #include "sphns/io/csv_points.hpp"
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/search/simd.hpp"
@@ -323,72 +324,18 @@ void add_domain(const Domain<Dim, Real>& domain, nlohmann::ordered_json& j) {
   }
 }
 
-// The pairs file, written to a temporary file beside the target and renamed over it only when
-// complete, so that a failed run leaves the output path as it was.
-class AtomicOutput {
- public:
-  explicit AtomicOutput(std::string path) : path_(std::move(path)) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path_, ec)) {
-      throw Error("--output " + quote(path_) + " is a directory");
-    }
-    for (int attempt = 0;; ++attempt) {
-      temp_ = path_ + ".tmp" + std::to_string(::getpid()) +
-              (attempt > 0 ? "-" + std::to_string(attempt) : "");
-      const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      if (fd >= 0) {
-        file_ = ::fdopen(fd, "wb");
-        if (file_ == nullptr) {
-          const int err = errno;
-          ::close(fd);
-          ::unlink(temp_.c_str());
-          throw Error("--output " + quote(path_) + ": " + std::strerror(err));
-        }
-        return;
-      }
-      if (errno != EEXIST || attempt >= 100) {
-        throw Error("--output " + quote(path_) +
-                    ": cannot create a file in its directory: " + std::strerror(errno));
-      }
-    }
+// Runs `f` on the --output file (an AtomicFile: a failed run leaves the output path as it was),
+// with the option's name in front of any error.
+template <class F>
+void on_output_file(F&& f) {
+  try {
+    f();
+  } catch (const OutputError& e) {
+    throw OutputError(std::string("--output: ") + e.what());
   }
-  AtomicOutput(const AtomicOutput&) = delete;
-  AtomicOutput& operator=(const AtomicOutput&) = delete;
-  ~AtomicOutput() {
-    if (file_ != nullptr)
-      std::fclose(file_);
-    if (!committed_)
-      ::unlink(temp_.c_str());
-  }
+}
 
-  void write(std::string_view bytes) {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
-      fail("write");
-  }
-  // Closes the file and renames it to the output path.
-  void commit() {
-    std::FILE* f = file_;
-    file_ = nullptr;
-    if (std::fclose(f) != 0)
-      fail("write");
-    if (std::rename(temp_.c_str(), path_.c_str()) != 0)
-      fail("rename the temporary file for");
-    committed_ = true;
-  }
-
- private:
-  [[noreturn]] void fail(std::string_view what) const {
-    throw Error("--output: cannot " + std::string(what) + " " + quote(path_) + ": " +
-                std::strerror(errno));
-  }
-
-  std::string path_;
-  std::string temp_;
-  std::FILE* file_ = nullptr;
-  bool committed_ = false;
-};
-
-void write_pairs(const NeighbourList& list, AtomicOutput& out) {
+void write_pairs(const NeighbourList& list, AtomicFile& out) {
   std::string buffer = "i,j\n";
   constexpr std::size_t flush_at = std::size_t{1} << 20;
   buffer.reserve(flush_at + 64);
@@ -440,9 +387,9 @@ int run(const Request& r, std::string_view text) {
   params.domain = domain_of<Dim, Real>(r);
 
   // Created before the search so that an unwritable output fails at once; removed on any error.
-  std::optional<AtomicOutput> output;
+  std::optional<AtomicFile> output;
   if (!r.output.empty())
-    output.emplace(r.output);
+    on_output_file([&] { output.emplace(r.output); });
 
   const auto search = make_search(params);
   const Positions<Dim, Real> positions = cloud.positions();
@@ -473,8 +420,10 @@ int run(const Request& r, std::string_view text) {
   }
   list.sort_rows();
   if (output) {
-    write_pairs(list, *output);
-    output->commit();
+    on_output_file([&] {
+      write_pairs(list, *output);
+      output->commit();
+    });
   }
 
   const SearchStats& final_stats = search->stats();

@@ -4,9 +4,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "sphns/core/error.hpp"
 
@@ -51,29 +54,53 @@ int sync_directory(const fs::path& path) {
 
 }  // namespace
 
-void write_file_atomically(const fs::path& path, std::string_view content) {
-  // Hidden, in the same directory (a rename does not cross file systems), per process.
-  std::string name = ".";
-  name += path.filename().string();
-  name += ".tmp.";
-  name += std::to_string(::getpid());
-  const fs::path tmp = path.parent_path() / name;
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    fail(path, "cannot create a temporary file in its directory", errno);
-  int error = write_all(fd, content);
-  if (error == 0 && ::fsync(fd) != 0)
-    error = errno;
-  if (::close(fd) != 0 && error == 0)
-    error = errno;
-  if (error == 0 && ::rename(tmp.c_str(), path.c_str()) != 0)
-    error = errno;
-  if (error != 0) {
-    ::unlink(tmp.c_str());
-    fail(path, "cannot write", error);
+AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
+  std::error_code ec;
+  if (fs::is_directory(path_, ec))
+    throw OutputError(path_.string() + ": is a directory");
+  // Hidden, in the same directory (a rename does not cross file systems), per process; O_EXCL
+  // with a counter so that two writers of one name never share a temporary file.
+  for (int attempt = 0;; ++attempt) {
+    temp_ = path_.parent_path() /
+            fmt::format(".{}.tmp.{}-{}", path_.filename().string(), ::getpid(), attempt);
+    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd_ >= 0)
+      return;
+    if (errno != EEXIST || attempt >= 100)
+      fail(path_, "cannot create a file in its directory", errno);
   }
-  if (const int e = sync_directory(path); e != 0)
-    fail(path, "written, but its directory cannot be flushed", e);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0)
+    ::close(fd_);
+  if (!committed_)
+    ::unlink(temp_.c_str());
+}
+
+void AtomicFile::write(std::string_view bytes) {
+  if (const int e = write_all(fd_, bytes); e != 0)
+    fail(path_, "cannot write", e);
+}
+
+void AtomicFile::commit() {
+  int error = ::fsync(fd_) == 0 ? 0 : errno;
+  if (::close(fd_) != 0 && error == 0)
+    error = errno;
+  fd_ = -1;
+  if (error == 0 && ::rename(temp_.c_str(), path_.c_str()) != 0)
+    error = errno;
+  if (error != 0)
+    fail(path_, "cannot write", error);
+  committed_ = true;
+  if (const int e = sync_directory(path_); e != 0)
+    fail(path_, "written, but its directory cannot be flushed", e);
+}
+
+void write_file_atomically(const fs::path& path, std::string_view content) {
+  AtomicFile file(path);
+  file.write(content);
+  file.commit();
 }
 
 LineAppender::LineAppender(const fs::path& path, std::optional<std::uint64_t> keep_bytes)

@@ -278,11 +278,11 @@ bad(radius_not_below_half_period [[must be below half the periodic length 4 on a
     neighbours --input ${data}/periodic2d.csv --radius 2 ${box2d} --periodic y)
 # Output paths that cannot be written.
 sphns_cli_test(error.output_directory_missing MODE error NO_SENTINEL
-               ERROR_REGEX [[--output '.*no/such/dir/pairs\.csv': cannot create]]
+               ERROR_REGEX [[--output: .*no/such/dir/pairs\.csv: cannot create a file in its directory: No such file]]
                OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/neighbours.error.output_directory_missing/no/such/dir/pairs.csv
                ARGS ${ok2d} --radius 1)
 sphns_cli_test(error.output_is_directory MODE error NO_SENTINEL
-               ERROR_REGEX [[--output '.*outdir' is a directory]]
+               ERROR_REGEX [[--output: .*outdir: is a directory]]
                MAKE_DIRECTORIES outdir
                OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/work/neighbours.error.output_is_directory/outdir
                ARGS ${ok2d} --radius 1)

@@ -3,10 +3,10 @@
 /// Output files that are never seen half written, and line files that keep every finished line.
 ///
 /// Every file sphns writes (summaries, configurations, checkpoints, snapshots, collections,
-/// reports) goes through write_file_atomically; the one file that grows while a run goes on
-/// (series.csv) goes through LineAppender. Both throw OutputError naming the file and the
-/// operating system's reason (for example "No space left on device"), and leave the previous
-/// content of the file in place when they fail.
+/// reports, pair lists) goes through AtomicFile (write_file_atomically for one string); the one
+/// file that grows while a run goes on (series.csv) goes through LineAppender. Both throw
+/// OutputError naming the file and the operating system's reason (for example "No space left on
+/// device"), and leave the previous content of the file in place when they fail.
 
 #include <cstdint>
 #include <filesystem>
@@ -15,11 +15,36 @@
 
 namespace sphns {
 
-/// Replaces `path` by `content` atomically and durably: the bytes go to a temporary file in the
-/// same directory (".NAME.tmp.PID"), which is flushed to the disk (fsync), renamed over `path`
-/// (atomic on POSIX file systems) and the directory entry is flushed too. A reader sees the old
-/// file or the whole new one, never a part; after a crash the file is one of the two. On any
-/// failure the temporary file is removed and OutputError is thrown, naming `path`.
+/// A file written in pieces that replaces `path` only when complete: the bytes go to a
+/// temporary file in the same directory (".NAME.tmp.PID-N"), which commit() flushes to the disk
+/// (fsync), renames over `path` (atomic on POSIX file systems) and whose directory entry it
+/// flushes too. A reader sees the old file or the whole new one, never a part; after a crash
+/// the file is one of the two. Destroyed without commit() (an exception, a failed write), the
+/// temporary file is removed and `path` is untouched. Every failure throws OutputError naming
+/// `path` and the operating system's reason.
+class AtomicFile {
+ public:
+  /// Creates the temporary file. Throws OutputError when `path` is a directory or its
+  /// directory cannot hold a new file (missing, read-only, full).
+  explicit AtomicFile(std::filesystem::path path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  /// Appends `bytes` (no user-space buffer: pass large pieces).
+  void write(std::string_view bytes);
+  /// Flushes, closes and renames the temporary file over `path`.
+  void commit();
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path temp_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
+/// Replaces `path` by `content` through an AtomicFile. Throws OutputError naming `path`.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 /// A text file that grows by whole lines: each append() is handed to the operating system at
