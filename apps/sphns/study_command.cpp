@@ -44,7 +44,7 @@ Action add_study_command(CLI::App& app) {
       file = opts->config;
     const study::StudySetup setup = study::load_study_setup(file, opts->overrides, opts->quick);
     if (opts->print_config) {
-      std::cout << setup.run.to_toml();
+      std::cout << setup.to_toml();
       return 0;
     }
     std::string command = "sphns study";

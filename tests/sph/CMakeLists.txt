@@ -8,6 +8,8 @@ add_executable(sph_tests
   run_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+# The key-table test reads docs/cli.md.
+target_compile_definitions(sph_tests PRIVATE SPHNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One OpenMP thread that sleeps when idle: CTest runs tests side by side on 2 cores, and
 # spinning OpenMP barriers of oversubscribed threads slow a test down 20x. The determinism test
 # sets its own thread counts.

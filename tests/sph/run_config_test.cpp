@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -193,5 +195,173 @@ TEST(RunConfig, InvalidTomlAndMissingFile) {
   expect_error<sphns::InvalidParameter>([&] { (void)load_run_config(nested, {}); },
                                         {"nested.toml", "case.inner"});
 }
+
+// ---------------------------------------------------------------------------------------------
+// The key table: every key round-trips (the tests enumerate the table, so a key added later is
+// covered), to_toml() is generated from it, differing_keys() and the docs follow it.
+
+namespace round_trip {
+
+using sphns::config_value;
+using sphns::ConfigKey;
+using sphns::RunConfig;
+
+// `key = value` as a TOML file: under [section], or at the top level.
+std::string toml_line(const std::string& key, const std::string& value) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos)
+    return key + " = " + value + "\n";
+  return "[" + key.substr(0, dot) + "]\n" + key.substr(dot + 1) + " = " + value + "\n";
+}
+
+// Writes `c.to_toml()`, reads it back and checks that every key reads back to the same text
+// and that the text written again is the same, byte for byte.
+void expect_round_trip(const RunConfig& c, const std::string& name) {
+  const std::string text = c.to_toml();
+  const RunConfig d = load_run_config(write_file(name, text), {});
+  for (const ConfigKey& k : sphns::run_config_keys())
+    EXPECT_EQ(config_value(d, k.key), config_value(c, k.key)) << k.key;
+  EXPECT_EQ(d.to_toml(), text);
+}
+
+TEST(RunConfigKeys, EveryKeyHasAnExampleOtherThanItsDefault) {
+  const auto keys = sphns::run_config_keys();
+  ASSERT_GE(keys.size(), 40u);
+  for (const ConfigKey& k : keys) {
+    SCOPED_TRACE(k.key);
+    EXPECT_FALSE(k.description.empty());
+    EXPECT_FALSE(k.accepted.empty());
+    EXPECT_EQ(k.default_value, config_value(RunConfig{}, k.key));
+    if (k.example.empty()) {
+      // Only its default is accepted (case.name): any other value is refused.
+      const std::vector<std::string> sets = {k.key + "=\"other\""};
+      expect_error<sphns::InvalidParameter>([&] { (void)load_run_config(std::nullopt, sets); },
+                                            {k.key, "must be one of"});
+      continue;
+    }
+    EXPECT_NE(std::optional<std::string>(k.example), k.default_value);
+  }
+}
+
+TEST(RunConfigKeys, EveryKeySetAloneRoundTripsThroughTheWrittenConfig) {
+  for (const ConfigKey& k : sphns::run_config_keys()) {
+    if (k.example.empty())
+      continue;
+    SCOPED_TRACE(k.key + " = " + k.example);
+    const std::vector<std::string> sets = {k.key + "=" + k.example};
+    const RunConfig by_set = load_run_config(std::nullopt, sets);
+    EXPECT_EQ(config_value(by_set, k.key), k.example);
+    EXPECT_EQ(sphns::differing_keys(RunConfig{}, by_set), std::vector<std::string>{k.key});
+    const RunConfig by_file =
+        load_run_config(write_file("key.toml", toml_line(k.key, k.example)), {});
+    EXPECT_EQ(by_file.to_toml(), by_set.to_toml());
+    expect_round_trip(by_set, "key_written.toml");
+  }
+}
+
+TEST(RunConfigKeys, AllExamplesTogetherRoundTrip) {
+  std::vector<std::string> sets;
+  std::vector<std::string> changed;
+  for (const ConfigKey& k : sphns::run_config_keys()) {
+    if (k.example.empty())
+      continue;
+    sets.push_back(k.key + "=" + k.example);
+    changed.push_back(k.key);
+  }
+  const RunConfig c = load_run_config(std::nullopt, sets);
+  EXPECT_EQ(sphns::differing_keys(RunConfig{}, c), changed);
+  expect_round_trip(c, "all_written.toml");
+}
+
+TEST(RunConfigKeys, DefaultsRoundTripWithTheOptionalKeysUnset) {
+  const RunConfig c = load_run_config(std::nullopt, {});
+  const std::string text = c.to_toml();
+  // Unset optional keys are written commented out, with the value they stand for.
+  EXPECT_NE(text.find("# repulsion_strength = 343.35"), std::string::npos) << text;
+  EXPECT_NE(text.find("# repulsion_radius = 0.04"), std::string::npos) << text;
+  const RunConfig d = load_run_config(write_file("defaults.toml", text), {});
+  EXPECT_FALSE(d.sph.repulsion_strength.has_value());
+  EXPECT_FALSE(d.sph.repulsion_radius.has_value());
+  EXPECT_FALSE(config_value(d, "sph.repulsion_strength").has_value());
+  expect_round_trip(c, "defaults_written.toml");
+}
+
+TEST(RunConfigKeys, AZOrderRunReplaysAsAZOrderRun) {
+  // The bug of issue 11: config.toml forgot sph.reorder_curve.
+  const std::vector<std::string> sets = {"sph.reorder_every=10", "sph.reorder_curve=z-order"};
+  const RunConfig c = load_run_config(std::nullopt, sets);
+  const RunConfig d = load_run_config(write_file("zorder.toml", c.to_toml()), {});
+  EXPECT_EQ(d.sph.reorder_curve, sphns::SpatialCurve::z_order);
+  EXPECT_EQ(d.sph.reorder_every, 10);
+}
+
+TEST(RunConfigKeys, DifferingKeysNamesExactlyTheChangedKeysInTableOrder) {
+  const RunConfig a;
+  EXPECT_TRUE(sphns::differing_keys(a, a).empty());
+  RunConfig b = a;
+  b.output.directory = "elsewhere";
+  b.geometry.spacing = 0.05;
+  b.sph.repulsion_radius = 0.04;  // equal to the derived default, but set
+  EXPECT_EQ(sphns::differing_keys(a, b),
+            (std::vector<std::string>{"case.spacing", "sph.repulsion_radius", "output.directory"}));
+  // The origin of a key is not part of the configuration.
+  RunConfig c = a;
+  c.origin["case.spacing"] = "somewhere.toml:3";
+  EXPECT_TRUE(sphns::differing_keys(a, c).empty());
+}
+
+TEST(RunConfigKeys, ConfigValueRefusesUnknownKeys) {
+  expect_error<sphns::InvalidParameter>([] { (void)config_value(RunConfig{}, "case.nope"); },
+                                        {"case.nope", "unknown key"});
+}
+
+TEST(RunConfigKeys, ValidateChecksTheRangesOfProgrammaticConfigs) {
+  RunConfig c;
+  c.sph.xsph = 2;  // the same check as --set sph.xsph=2
+  expect_error<sphns::InvalidParameter>([&] { c.validate(); }, {"sph.xsph", "[0, 1]"});
+  RunConfig d;
+  d.geometry.boundary_layers = 0;
+  expect_error<sphns::InvalidParameter>([&] { d.validate(); }, {"case.boundary_layers", "[1, 8]"});
+}
+
+TEST(RunConfigKeys, ListValuesInOverridesAndBareWords) {
+  // A [study] key: sphns run checks it and ignores it.
+  const std::vector<std::string> ok = {"study.cell_sizes=[none, rc/2, 0.1]",
+                                       "study.refresh=[paper,safe]", "study.alphas=[1.0,1.3]"};
+  EXPECT_EQ(load_run_config(std::nullopt, ok).to_toml(), RunConfig{}.to_toml());
+  const std::vector<std::string> bad = {"study.alphas=[1.0,0.5]"};
+  expect_error<sphns::InvalidParameter>(
+      [&] { (void)load_run_config(std::nullopt, bad); },
+      {"--set study.alphas=[1.0,0.5]", "study.alphas", "alpha = rv / rc must be in [1, 10]",
+       "got 0.5", "item 2"});
+}
+
+TEST(RunConfigKeys, RunReadsAStudyFileAndChecksItsStudyKeys) {
+  const auto f = write_file("with_study.toml",
+                            "[case]\nspacing = 0.1\n[study]\nalphas = [1.0, 1.3]\nrepeats = 2\n");
+  const RunConfig c = load_run_config(f, {});
+  EXPECT_DOUBLE_EQ(c.geometry.spacing, 0.1);
+  const auto typo = write_file("study_typo.toml", "[study]\nrepeats = 2\nalphaz = [1.0]\n");
+  expect_error<sphns::InvalidParameter>(
+      [&] { (void)load_run_config(typo, {}); },
+      {"study_typo.toml:3", "study.alphaz", "unknown key", "alphas"});
+  const auto range = write_file("study_range.toml", "[study]\nrepeats = 0\n");
+  expect_error<sphns::InvalidParameter>([&] { (void)load_run_config(range, {}); },
+                                        {"study_range.toml:2", "study.repeats", "[1, 1000]"});
+}
+
+TEST(RunConfigKeys, DocsHoldTheGeneratedKeyTable) {
+  std::ifstream in(std::string(SPHNS_SOURCE_DIR) + "/docs/cli.md");
+  ASSERT_TRUE(in) << "docs/cli.md";
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto keys = sphns::run_config_keys();
+  for (const ConfigKey& k : keys)
+    EXPECT_NE(docs.find("| `" + k.key + "` |"), std::string::npos) << k.key;
+  const std::string table = sphns::config_keys_markdown(keys);
+  EXPECT_NE(docs.find(table), std::string::npos)
+      << "docs/cli.md must hold the table of sphns run's keys as generated:\n"
+      << table;
+}
+}  // namespace round_trip
 
 }  // namespace

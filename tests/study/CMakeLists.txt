@@ -4,8 +4,11 @@ add_executable(study_tests
   grid_test.cpp
   observer_test.cpp
   quick_study_test.cpp
+  study_config_test.cpp
 )
 target_link_libraries(study_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+# The key-table test reads docs/cli.md.
+target_compile_definitions(study_tests PRIVATE SPHNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(TARGET sphns_cli)

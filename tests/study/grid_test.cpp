@@ -114,7 +114,7 @@ TEST(StudyOptions, CellSizeSpecs) {
   EXPECT_FALSE(CellSizeSpec::parse("none", "k").resolve(rc).has_value());
   EXPECT_DOUBLE_EQ(*CellSizeSpec::parse("rc", "k").resolve(rc), rc);
   EXPECT_DOUBLE_EQ(*CellSizeSpec::parse("rc/2", "k").resolve(rc), rc / 2);
-  EXPECT_DOUBLE_EQ(*CellSizeSpec::parse(" 0.25 ", "k").resolve(rc), 0.25);
+  EXPECT_DOUBLE_EQ(*CellSizeSpec::parse("0.25", "k").resolve(rc), 0.25);
   EXPECT_EQ(CellSizeSpec::parse("rc/2", "k").label(), "rc/2");
   EXPECT_THROW((void)CellSizeSpec::parse("-1", "k"), InvalidParameter);
   EXPECT_THROW((void)CellSizeSpec::parse("0", "k"), InvalidParameter);

@@ -1,33 +1,20 @@
 #pragma once
 /// \file
-/// The configuration of `sphns run`: a TOML file plus `--set section.key=value` overrides, every
-/// key checked before anything runs.
-///
-/// Keys (lengths in metres, times in seconds; defaults are the paper's dam break):
-///   threads                  OpenMP threads for the pair loops (0: OpenMP's default)
-///   [case]    name, dimension (2|3), column_width, column_height, channel_length, wall_height,
-///             channel_width (3D span), spacing (d0), boundary_layers
-///   [time]    step, end, variable, cfl, max_step
-///   [sph]     kernel ("cubic-spline"|"wendland-c2"), h_factor (h / d0), density (rho0),
-///             gravity, viscosity (alpha), eta2_factor, sound_speed_factor (c0 / sqrt(g H)),
-///             xsph (epsilon), shepard_every, repulsion_strength (D [m^2/s^2], default 5 g H),
-///             repulsion_radius (r0 [m], default d0), repulsion_p1, repulsion_p2,
-///             max_lost_fraction, sort_neighbours, reorder_every (0: never), reorder_curve
-///             ("cells"|"z-order")
-///   [search]  method ("brute-force"|"verlet-list"|"cell-list"|"cell-verlet"|"sorted-cells"|
-///             "sorted-verlet"|"auto-tune": every name parse_method accepts), cell_size
-///             (0: the reach radius), alpha (rv / rc), refresh ("paper"|"safe"),
-///             cell_update ("incremental"|"rebuild"), buffered_lists (pair loops read the
-///             Verlet lists and cut at 2h themselves)
-///   [output]  directory, interval, vtk, progress ("auto"|"bar"|"lines"|"off"), checkpoint,
-///             checkpoint_interval
-/// H in the defaults is the column height.
+/// The configuration of `sphns run` (and the run part of `sphns study`'s): a TOML file plus
+/// `--set section.key=value` overrides, every key checked before anything runs. Sections
+/// [case], [time], [sph], [search], [output] and the top-level `threads`; a [study] section is
+/// the study's (sphns/study/study.hpp): `sphns run` checks its keys and ignores them, so one file
+/// serves both commands. Every key, its default, accepted values and units: docs/cli.md,
+/// "Configuration keys" (generated from the same table as the parser, run_config_keys(), and
+/// tested to match).
 
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "sphns/cases/dam_break.hpp"
 #include "sphns/search/params.hpp"
@@ -103,7 +90,10 @@ struct RunConfig {
   /// Cross-field checks (and every field's range) with messages naming the key and where it
   /// was set. Throws InvalidParameter.
   void validate() const;
-  /// The effective configuration as TOML, derived values (h, c0, D, r0, rv) as comments.
+  /// The effective configuration as TOML, generated from the key table: every key, an unset
+  /// optional key (sph.repulsion_*) as a commented-out line with its derived value, derived
+  /// values (h, rc, c0, rv) as comments. load_run_config of the text gives a configuration with
+  /// the same to_toml() and config_value() of every key.
   [[nodiscard]] std::string to_toml() const;
 
   /// The fluid depth H used by the defaults (the column height).
@@ -117,10 +107,34 @@ struct RunConfig {
   [[nodiscard]] SearchParams<Dim, double> search_params() const;
 };
 
+/// One key of a configuration table (`sphns run`'s, or the [study] keys of `sphns study`), as the
+/// docs and the tests see it.
+struct ConfigKey {
+  std::string key;                           ///< "section.name" ("threads" at the top level).
+  std::optional<std::string> default_value;  ///< As TOML text; nullopt: unset (derived).
+  std::string accepted;                      ///< "number > 0", "integer in [2, 3]", "paper, safe".
+  std::string description;                   ///< One line: meaning and units.
+  /// A valid value other than the default, as TOML text (validate() passes with it alone);
+  /// empty when the key accepts only its default (case.name).
+  std::string example;
+};
+/// Every key of RunConfig, in the order to_toml() writes them.
+[[nodiscard]] std::vector<ConfigKey> run_config_keys();
+/// The value of `key` in `config` as to_toml() writes it ("0.04", "\"cells\"", "true");
+/// nullopt for an optional key left unset. Throws InvalidParameter for an unknown key.
+[[nodiscard]] std::optional<std::string> config_value(const RunConfig& config,
+                                                      std::string_view key);
+/// The keys whose values differ (set versus unset included), in table order: what a resumed
+/// run's configuration changes from its checkpoint's.
+[[nodiscard]] std::vector<std::string> differing_keys(const RunConfig& a, const RunConfig& b);
+/// The keys as a Markdown table (key, default, accepted, meaning), as docs/cli.md holds them.
+[[nodiscard]] std::string config_keys_markdown(std::span<const ConfigKey> keys);
+
 /// Reads `file` (if given) and then applies `overrides` ("section.key=value", the value in TOML
-/// syntax or a bare string), then validates. Throws InvalidParameter naming the key and the file
-/// line (or "--set") for unknown sections or keys, wrong types, bad values; InvalidInput when
-/// the file cannot be read or is not valid TOML (with its line and column).
+/// syntax, or a bare string: `--set search.method=cell-list`, `--set study.refresh=[paper,safe]`),
+/// then validates. [study] keys are checked and ignored. Throws InvalidParameter naming the key and
+/// the file line (or "--set") for unknown sections or keys, wrong types, bad values; InvalidInput
+/// when the file cannot be read or is not valid TOML (with its line and column).
 [[nodiscard]] RunConfig load_run_config(const std::optional<std::filesystem::path>& file,
                                         std::span<const std::string> overrides);
 

@@ -23,9 +23,11 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sphns/core/statistics.hpp"
@@ -48,7 +50,9 @@ struct CellSizeSpec {
   static CellSizeSpec parse(const std::string& text, const std::string& key);
 };
 
-/// The [study] keys (set with `--set study.key=value`; lists as `[a,b,c]`).
+/// The [study] keys: a [study] section of the configuration file or `--set study.key=value`
+/// (lists as TOML arrays: `--set study.alphas=[1.0,1.3]`). Every key, its default and accepted
+/// values: docs/cli.md, "Configuration keys" (study_config_keys()).
 struct StudyOptions {
   /// Simulated times [s] where the measuring windows start (sorted, distinct).
   std::vector<double> windows{0.0, 0.5, 1.0};
@@ -66,12 +70,20 @@ struct StudyOptions {
   std::uint64_t seed = 20080101;                 ///< Shuffle seed of the interleaving.
   Method advance_method = Method::sorted_cells;  ///< Exact method that reaches the windows.
   int advance_threads = 0;  ///< OpenMP threads while advancing and auditing (0: default).
-  bool quick = false;       ///< Set by --quick (recorded in study.md).
+  /// The --quick defaults were applied (study.quick; recorded in study.md). A written
+  /// config.toml keeps it, so that reloading it without --quick gives the same setup.
+  bool quick = false;
+  /// Where each key was last set ("run.toml:12", "--set ..."), for error messages.
+  std::map<std::string, std::string> origin;
 
   StudyOptions();
-  /// Throws InvalidParameter naming the key.
+  /// Every key's range (the checks of the key table, the same as when a key is set) and the
+  /// windows' order. Throws InvalidParameter naming the key and where it was set.
   void validate() const;
 };
+
+/// Every [study] key, in the order StudySetup::to_toml() writes them (defaults: StudyOptions()).
+[[nodiscard]] std::vector<ConfigKey> study_config_keys();
 
 /// The defaults of `sphns study --quick`: a coarse dam break (d0 = 0.2 m), two short windows,
 /// three cell sizes, two alphas, two repeats. Seconds, not minutes; for CI.
@@ -156,17 +168,37 @@ struct StudyReport {
   std::size_t measurements = 0;
 };
 
-/// Splits `overrides` into study keys (study.*) and run keys, loads the run configuration (file
-/// plus run keys, as `sphns run` does) and the study options; with `quick`, the --quick
-/// defaults come first so that the user's keys win. Defaults that differ from `sphns run`:
-/// threads = 1 (the paper's code was serial and the machine is shared), output.directory =
-/// "sphns-study", output.vtk = false. Throws InvalidParameter / InvalidInput naming the key.
+/// The whole configuration of `sphns study`: the run configuration and the [study] keys.
 struct StudySetup {
   RunConfig run;
   StudyOptions options;
+  /// run.validate(), options.validate(), a fixed time step (every configuration must take the
+  /// same steps) and windows that do not overlap (each takes (warmup_steps + window_steps)
+  /// time.step). Throws InvalidParameter naming the key.
+  void validate() const;
+  /// The run configuration (RunConfig::to_toml()) and a [study] section with every study key:
+  /// what `sphns study --print-config` prints and the study writes as config.toml. Loading it
+  /// with load_study_setup (quick = false) gives the same setup (the same to_toml() and
+  /// config_value() of every key); `sphns run` reads it too and ignores [study].
+  [[nodiscard]] std::string to_toml() const;
 };
+
+/// Loads the study's configuration: `file` (if given; [study] and the run's sections), then
+/// `overrides` (study.* and run keys alike), through the same key tables, parser and messages
+/// as load_run_config. With `quick`, the --quick defaults (quick_options(),
+/// quick_run_overrides()) come first so that the file's and the user's keys win. Defaults that
+/// differ from `sphns run`, unless set: threads = 1 (the paper's code was serial and the
+/// machine is shared), output.directory = "sphns-study", output.vtk = false. Validates
+/// (StudySetup::validate). Throws InvalidParameter / InvalidInput naming the key and where.
 [[nodiscard]] StudySetup load_study_setup(const std::optional<std::string>& file,
                                           std::span<const std::string> overrides, bool quick);
+
+/// The value of `key` (a run key or a study.* key) as to_toml() writes it; nullopt for an unset
+/// optional key. Throws InvalidParameter for an unknown key.
+[[nodiscard]] std::optional<std::string> config_value(const StudySetup& setup,
+                                                      std::string_view key);
+/// The keys (run keys, then study keys) whose values differ between `a` and `b`.
+[[nodiscard]] std::vector<std::string> differing_keys(const StudySetup& a, const StudySetup& b);
 
 /// Runs the study and writes into run.output.directory: study.csv, study.md, config.toml (the
 /// run configuration) and study-options.txt. Progress lines go to `log`. `command` is recorded
