@@ -15,6 +15,7 @@
 #include <array>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <list>
 #include <map>
@@ -258,6 +259,15 @@ KeyDef<Config> make_key(std::string_view key, Kind kind, Access access, std::str
 template <class Config>
 using KeyTable = std::vector<KeyDef<Config>>;
 
+/// A table from the functions that add its parts, in order.
+template <class Config>
+KeyTable<Config> build_table(std::initializer_list<void (*)(KeyTable<Config>&)> parts) {
+  KeyTable<Config> t;
+  for (const auto add : parts)
+    add(t);
+  return t;
+}
+
 /// The section of "section.name" ("" at the top level) and the name in it.
 [[nodiscard]] std::string_view section_of(std::string_view key);
 [[nodiscard]] std::string_view name_of(std::string_view key);
@@ -322,13 +332,24 @@ void apply_entry(const KeyTable<Config>& table, Config& config,
   origin[entry.key] = entry.origin;
 }
 
+/// Where `key` was last set according to `origin` ("" when it was not).
+[[nodiscard]] inline std::string origin_of(const std::map<std::string, std::string>& origin,
+                                           std::string_view key) {
+  const auto it = origin.find(std::string(key));
+  return it == origin.end() ? std::string() : it->second;
+}
+/// Fails naming `key` and where `origin` says it was set.
+[[noreturn]] inline void fail_key(const std::map<std::string, std::string>& origin,
+                                  std::string_view key, const std::string& what) {
+  config_fail(Where{origin_of(origin, key), key}, what);
+}
+
 /// Runs every key's range check on the current values (validate()), naming where each was set.
 template <class Config>
 void check_all(const KeyTable<Config>& table, const Config& config,
                const std::map<std::string, std::string>& origin) {
   for (const auto& d : table) {
-    const auto it = origin.find(std::string(d.key));
-    d.check(config, Where{it == origin.end() ? std::string() : it->second, d.key});
+    d.check(config, Where{origin_of(origin, d.key), d.key});
   }
 }
 

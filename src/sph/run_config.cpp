@@ -209,16 +209,9 @@ void add_output_keys(KeyTable<RunConfig>& t) {
 }  // namespace
 
 const KeyTable<RunConfig>& run_key_table() {
-  static const KeyTable<RunConfig> table = [] {
-    KeyTable<RunConfig> t;
-    add_case_keys(t);
-    add_time_keys(t);
-    add_sph_physics_keys(t);
-    add_sph_boundary_keys(t);
-    add_search_keys(t);
-    add_output_keys(t);
-    return t;
-  }();
+  static const KeyTable<RunConfig> table =
+      build_table<RunConfig>({add_case_keys, add_time_keys, add_sph_physics_keys,
+                              add_sph_boundary_keys, add_search_keys, add_output_keys});
   return table;
 }
 
@@ -233,14 +226,6 @@ void apply_entries(const ConfigInput& input, RunConfig& run, study::StudyOptions
 }
 
 }  // namespace detail
-
-namespace {
-
-[[noreturn]] void fail(const std::string& origin, std::string_view key, const std::string& what) {
-  detail::config_fail(detail::Where{origin, key}, what);
-}
-
-}  // namespace
 
 double RunConfig::sound_speed() const noexcept {
   return sph.sound_speed_factor * std::sqrt(sph.gravity * depth());
@@ -289,59 +274,57 @@ template SearchParams<3, double> RunConfig::search_params<3>() const;
 
 namespace {
 
-std::string where(const RunConfig& c, const std::string& key) {
-  const auto it = c.origin.find(key);
-  return it == c.origin.end() ? std::string() : it->second;
-}
-
 // The case's cross-field checks.
 void check_case(const RunConfig& c) {
   const auto& g = c.geometry;
   if (g.column_width + g.spacing > g.channel_length * (1 + 1e-12)) {
-    fail(where(c, "case.column_width"), "case.column_width",
-         "the column (" + shortest(g.column_width) +
-             " m) must leave at least one spacing to the downstream wall (case.channel_length = " +
-             shortest(g.channel_length) + " m)");
+    detail::fail_key(
+        c.origin, "case.column_width",
+        "the column (" + shortest(g.column_width) +
+            " m) must leave at least one spacing to the downstream wall (case.channel_length = " +
+            shortest(g.channel_length) + " m)");
   }
   if (g.column_height > g.wall_height) {
-    fail(where(c, "case.column_height"), "case.column_height",
-         "exceeds case.wall_height (" + shortest(g.wall_height) + " m)");
+    detail::fail_key(c.origin, "case.column_height",
+                     "exceeds case.wall_height (" + shortest(g.wall_height) + " m)");
   }
   if (c.dimension == 3 && g.channel_width < 2 * g.spacing) {
-    fail(where(c, "case.channel_width"), "case.channel_width",
-         "must hold at least one particle across (>= 2 case.spacing)");
+    detail::fail_key(c.origin, "case.channel_width",
+                     "must hold at least one particle across (>= 2 case.spacing)");
   }
   const double cells = (g.channel_length / g.spacing) * (g.wall_height / g.spacing) *
                        (c.dimension == 3 ? g.channel_width / g.spacing : 1.0);
   if (cells > 2e8) {
-    fail(where(c, "case.spacing"), "case.spacing",
-         "too small for the channel (more than 2e8 lattice sites)");
+    detail::fail_key(c.origin, "case.spacing",
+                     "too small for the channel (more than 2e8 lattice sites)");
   }
   // The library's own checks, with the key names of this file.
   try {
     g.validate();
   } catch (const InvalidParameter& e) {
-    fail(where(c, "case.spacing"), "case", e.what());
+    detail::config_fail(detail::Where{detail::origin_of(c.origin, "case.spacing"), "case"},
+                        e.what());
   }
 }
 
 // The cross-field checks of [sph], [search] and [output].
 void check_solver_and_output(const RunConfig& c) {
   if (c.sph.repulsion_p2 >= c.sph.repulsion_p1) {
-    fail(where(c, "sph.repulsion_p2"), "sph.repulsion_p2", "must be smaller than sph.repulsion_p1");
+    detail::fail_key(c.origin, "sph.repulsion_p2", "must be smaller than sph.repulsion_p1");
   }
   const double h = c.smoothing_length();
   if (c.sph.repulsion_radius && *c.sph.repulsion_radius > 2 * h) {
-    fail(where(c, "sph.repulsion_radius"), "sph.repulsion_radius",
-         "must not exceed the kernel support 2h = " + shortest(2 * h) + " m");
+    detail::fail_key(c.origin, "sph.repulsion_radius",
+                     "must not exceed the kernel support 2h = " + shortest(2 * h) + " m");
   }
   if (keeps_verlet_lists(c.search.method) && c.search.alpha <= 1.0) {
-    fail(where(c, "search.alpha"), "search.alpha",
-         "must be > 1 for " + std::string(to_string(c.search.method)) + " (rv = alpha rc)");
+    detail::fail_key(
+        c.origin, "search.alpha",
+        "must be > 1 for " + std::string(to_string(c.search.method)) + " (rv = alpha rc)");
   }
   if (c.output.interval < c.time.step && !c.time.variable) {
-    fail(where(c, "output.interval"), "output.interval",
-         "is shorter than time.step (" + shortest(c.time.step) + " s)");
+    detail::fail_key(c.origin, "output.interval",
+                     "is shorter than time.step (" + shortest(c.time.step) + " s)");
   }
 }
 

@@ -123,13 +123,8 @@ void add_run_keys(KeyTable<StudyOptions>& t) {
 }  // namespace
 
 const KeyTable<StudyOptions>& study_key_table() {
-  static const KeyTable<StudyOptions> table = [] {
-    KeyTable<StudyOptions> t;
-    add_window_keys(t);
-    add_grid_keys(t);
-    add_run_keys(t);
-    return t;
-  }();
+  static const KeyTable<StudyOptions> table =
+      build_table<StudyOptions>({add_window_keys, add_grid_keys, add_run_keys});
   return table;
 }
 
@@ -137,25 +132,13 @@ const KeyTable<StudyOptions>& study_key_table() {
 
 namespace study {
 
-namespace {
-
-std::string origin_of(const std::map<std::string, std::string>& origin, const std::string& key) {
-  const auto it = origin.find(key);
-  return it == origin.end() ? std::string() : it->second;
-}
-
-[[noreturn]] void fail(const std::map<std::string, std::string>& origin, const std::string& key,
-                       const std::string& what) {
-  detail::config_fail(detail::Where{origin_of(origin, key), key}, what);
-}
-
-}  // namespace
+using detail::fail_key;
 
 void StudyOptions::validate() const {
   detail::check_all(detail::study_key_table(), *this, origin);
   for (std::size_t i = 1; i < windows.size(); ++i) {
     if (!(windows[i] > windows[i - 1]))
-      fail(origin, "study.windows", "start times must be increasing");
+      fail_key(origin, "study.windows", "start times must be increasing");
   }
 }
 
@@ -167,19 +150,19 @@ void StudySetup::validate() const {
   run.validate();
   options.validate();
   if (run.time.variable) {
-    fail(run.origin, "time.variable",
-         "the study needs a fixed step (the paper's 1e-4 s) so that every configuration takes "
-         "the same steps");
+    fail_key(run.origin, "time.variable",
+             "the study needs a fixed step (the paper's 1e-4 s) so that every configuration takes "
+             "the same steps");
   }
   // Windows must not overlap: each one takes warm-up + measured steps from its start.
   const auto& w = options.windows;
   const double span = double(options.warmup_steps + options.window_steps) * run.time.step;
   for (std::size_t i = 1; i < w.size(); ++i) {
     if (w[i] - w[i - 1] < span - 1e-12) {
-      fail(options.origin, "study.windows",
-           "windows " + shortest(w[i - 1]) + " and " + shortest(w[i]) +
-               " s overlap (each takes (warmup_steps + window_steps) time.step = " +
-               shortest(span) + " s)");
+      fail_key(options.origin, "study.windows",
+               "windows " + shortest(w[i - 1]) + " and " + shortest(w[i]) +
+                   " s overlap (each takes (warmup_steps + window_steps) time.step = " +
+                   shortest(span) + " s)");
     }
   }
 }

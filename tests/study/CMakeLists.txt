@@ -24,6 +24,17 @@ if(TARGET sphns_cli)
              ${CMAKE_CURRENT_BINARY_DIR}/quick)
     set_tests_properties(study.plots PROPERTIES FIXTURES_REQUIRED study_quick SKIP_RETURN_CODE 77)
   endif()
+  # One configuration file for both commands: the study prints its [study] keys as read, and
+  # sphns run reads the same file (checking [study] and ignoring it).
+  set(_both ${CMAKE_CURRENT_SOURCE_DIR}/data/study_and_run.toml)
+  add_test(NAME study.cli.print_config COMMAND ${_study} ${_both} --print-config
+           --set study.repeats=4)
+  set_tests_properties(study.cli.print_config PROPERTIES PASS_REGULAR_EXPRESSION
+    "spacing = 0.2\n.*\\[study\\]\nwindows = \\[0.0, 0.25\\]\n.*repeats = 4\n.*cell_sizes = \\[\"none\", \"rc\", 0.8\\]")
+  add_test(NAME study.cli.run_reads_study_file COMMAND $<TARGET_FILE:sphns_cli> run ${_both}
+           --print-config)
+  set_tests_properties(study.cli.run_reads_study_file PROPERTIES PASS_REGULAR_EXPRESSION
+    "spacing = 0.2\n" FAIL_REGULAR_EXPRESSION "\\[study\\]")
   # Bad input: exit status 2 and a message naming the key.
   add_test(NAME study.cli.exit_status COMMAND ${CMAKE_COMMAND} -DSPHNS=$<TARGET_FILE:sphns_cli>
            -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_status.cmake)
