@@ -81,8 +81,8 @@ inline constexpr Method all_methods[] = {
 [[nodiscard]] std::string_view to_string(CellUpdate u) noexcept;
 [[nodiscard]] std::string_view to_string(ListKind k) noexcept;
 /// Parse the names printed by to_string ("brute-force", "verlet-list", "cell-list",
-/// "cell-verlet", "sorted-cells", "sorted-verlet", "auto"; "paper", "safe"; "incremental", "rebuild";
-/// "full", "half"). Throw InvalidParameter naming the accepted values.
+/// "cell-verlet", "sorted-cells", "sorted-verlet", "auto"; "paper", "safe"; "incremental",
+/// "rebuild"; "full", "half"). Throw InvalidParameter naming the accepted values.
 Method parse_method(std::string_view name);
 RefreshPolicy parse_refresh_policy(std::string_view name);
 CellUpdate parse_cell_update(std::string_view name);
