@@ -1,16 +1,93 @@
-// `sphns study [CONFIG.toml] [--quick] [--set section.key=value ...]`: the paper's sensitivity
-// study (Section 4, Figs. 13 and 14; issue 4). Run keys as for `sphns run`; study keys
-// (study.windows, study.alphas, ...) are listed in sphns/study/study.hpp.
+// `sphns study [CONFIG.toml] [--quick] [--set section.key=value ...]` and `sphns study --resume
+// DIR`: the paper's sensitivity study (Section 4, Figs. 13 and 14; issue 4). Run keys as for
+// `sphns run`; study keys (study.windows, study.alphas, ...) are listed in sphns/study/study.hpp.
+// The program's share: the machine description (/proc), the signals, the figures.
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
+#include "plots.hpp"
+#include "sphns/core/error.hpp"
+#include "sphns/io/text.hpp"
+#include "sphns/study/journal.hpp"
 #include "sphns/study/study.hpp"
 
 namespace sphns::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The value of the first "KEY : value" line of a /proc file, or "unknown".
+std::string proc_value(const char* path, const std::string& key) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    if (line.rfind(key, 0) == 0 && colon != std::string::npos) {
+      const auto value = line.find_first_not_of(' ', colon + 1);
+      return value == std::string::npos ? std::string("unknown") : line.substr(value);
+    }
+  }
+  return "unknown";
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  if (!(in >> a >> b >> c))
+    return "unknown";
+  return significant(a, 3) + ", " + significant(b, 3) + ", " + significant(c, 3);
+}
+
+study::MachineDescription this_machine() {
+  return {proc_value("/proc/cpuinfo", "model name"), std::thread::hardware_concurrency(),
+          load_average};
+}
+
+// fig13.png and fig14.png by scripts/plot_study.py; the outcome's line on stderr.
+study::FigureOutcome make_figures(const fs::path& dir) {
+  const PlotOutcome plot = run_plot_script("plot_study.py", {dir.string()});
+  std::cerr << "sphns study: " << plot.message << "\n";
+  return {plot.made, plot.message};
+}
+
+// The setup of the interrupted study in `dir`: its config.toml, the study keys recorded in its
+// journal, then the user's overrides (a changed key makes the fingerprints differ: refused).
+study::StudySetup resumed_setup(const fs::path& dir, const std::vector<std::string>& overrides,
+                                study::JournalHeader& header) {
+  const fs::path journal = dir / study::journal_file_name;
+  header = study::parse_journal_header(
+      study::read_study_file(journal, ": no interrupted study to resume in this directory"),
+      journal.string());
+  std::vector<std::string> keys = header.study_keys;
+  keys.insert(keys.end(), overrides.begin(), overrides.end());
+  keys.push_back("output.directory=" + dir.string());
+  study::StudySetup setup = study::load_study_setup((dir / "config.toml").string(), keys, false);
+  setup.options.quick = header.quick;
+  return setup;
+}
+
+std::string command_line(const std::string& config, bool quick,
+                         const std::vector<std::string>& overrides) {
+  std::string command = "sphns study";
+  if (!config.empty())
+    command += " " + config;
+  if (quick)
+    command += " --quick";
+  for (const auto& o : overrides)
+    command += " --set " + o;
+  return command;
+}
+
+}  // namespace
 
 Action add_study_command(CLI::App& app) {
   struct Options {
@@ -18,14 +95,16 @@ Action add_study_command(CLI::App& app) {
     std::vector<std::string> overrides;
     bool quick = false;
     bool print_config = false;
+    std::string resume;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
       "study",
       "The paper's sensitivity study: tau_s and tau_tot against cell size and alpha = rv/rc, "
-      "normalised by brute force (writes study.csv and study.md)");
-  cmd->add_option("config", opts->config, "TOML run configuration (optional; as for sphns run)")
-      ->check(CLI::ExistingFile);
+      "normalised by brute force (writes study.csv, study.md, fig13.png and fig14.png)");
+  auto* config =
+      cmd->add_option("config", opts->config, "TOML run configuration (optional; as for sphns run)")
+          ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->overrides,
                   "Override one key: section.key=value (repeatable); run keys as for sphns run, "
                   "study keys study.windows, study.window_steps, study.warmup_steps, "
@@ -33,28 +112,46 @@ Action add_study_command(CLI::App& app) {
                   "study.audit_steps, "
                   "study.fast, study.seed, study.advance_method, study.advance_threads")
       ->take_all();
-  cmd->add_flag("--quick", opts->quick,
-                "A coarse case, few configurations and steps (seconds): checks the outputs, for "
-                "CI");
+  auto* quick = cmd->add_flag("--quick", opts->quick,
+                              "A coarse case, few configurations and steps (seconds): checks the "
+                              "outputs, for CI");
   cmd->add_flag("--print-config", opts->print_config,
                 "Print the effective run configuration (TOML) and exit");
+  cmd->add_option("--resume", opts->resume,
+                  "Continue the study interrupted in DIR (SIGINT / SIGTERM): its configuration, "
+                  "the measurements in its journal kept, the rest measured")
+      ->check(CLI::ExistingDirectory)
+      ->excludes(config)
+      ->excludes(quick);
   return [opts] {
-    std::optional<std::string> file;
-    if (!opts->config.empty())
-      file = opts->config;
-    const study::StudySetup setup = study::load_study_setup(file, opts->overrides, opts->quick);
+    study::StudyContext context;
+    study::JournalHeader header;
+    study::StudySetup setup;
+    if (!opts->resume.empty()) {
+      setup = resumed_setup(opts->resume, opts->overrides, header);
+      context.command = header.command;
+      context.resume = true;
+    } else {
+      std::optional<std::string> file;
+      if (!opts->config.empty())
+        file = opts->config;
+      setup = study::load_study_setup(file, opts->overrides, opts->quick);
+      context.command = command_line(opts->config, opts->quick, opts->overrides);
+    }
     if (opts->print_config) {
       std::cout << setup.run.to_toml();
       return 0;
     }
-    std::string command = "sphns study";
-    if (!opts->config.empty())
-      command += " " + opts->config;
-    if (opts->quick)
-      command += " --quick";
-    for (const auto& o : opts->overrides)
-      command += " --set " + o;
-    study::run_study(setup, std::cerr, command);
+    context.machine = this_machine();
+    context.figures = make_figures;
+    const InterruptGuard guard;
+    context.stop = &guard.stop();
+    const study::StudyReport report = study::run_study(setup, std::cerr, context);
+    if (report.interrupted) {
+      std::cerr << "sphns study: continue with: sphns study --resume " << setup.run.output.directory
+                << "\n";
+      return interrupted_exit_status(guard.stop());
+    }
     return 0;
   };
 }

@@ -25,7 +25,9 @@ TEST(QuickStudy, WritesCompleteAndConsistentOutputs) {
   const std::vector<std::string> overrides = {"output.directory=" + dir.string()};
   StudySetup setup = load_study_setup(std::nullopt, overrides, true);
   std::ostringstream log;
-  const StudyReport report = run_study(setup, log, "test");
+  StudyContext context;
+  context.command = "test";
+  const StudyReport report = run_study(setup, log, context);
   const double rc = 2 * setup.run.smoothing_length();
   const auto grid = make_grid(setup.options, rc);
   const std::size_t windows = setup.options.windows.size();
@@ -90,7 +92,8 @@ TEST(QuickStudy, WritesCompleteAndConsistentOutputs) {
   }
   setup.options.repeats = 1;
   setup.options.windows = {0.0};
-  (void)run_study(setup, log, "test again");
+  context.command = "test again";
+  (void)run_study(setup, log, context);
   std::ifstream md2(dir / "study.md");
   std::stringstream text2;
   text2 << md2.rdbuf();

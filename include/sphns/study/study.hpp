@@ -22,6 +22,8 @@
 ///    solver's timers (Solver::set_search_observer).
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <span>
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "sphns/core/statistics.hpp"
+#include "sphns/core/stop_request.hpp"
 #include "sphns/search/params.hpp"
 #include "sphns/sph/run_config.hpp"
 
@@ -148,12 +151,53 @@ struct LocalMinimum {
 [[nodiscard]] std::vector<LocalMinimum> local_minima(
     const std::vector<std::vector<double>>& values);
 
-/// What the run did.
+/// What the study did.
 struct StudyReport {
+  /// Window rows (window by window, the grid's order) then the "all" rows; empty when
+  /// interrupted.
   std::vector<StudyRow> rows;
   double wall_seconds = 0;
-  double advance_seconds = 0;
-  std::size_t measurements = 0;
+  double advance_seconds = 0;    ///< Advancing the flow to the windows (by the run that did it).
+  std::size_t measurements = 0;  ///< Measured by this call.
+  std::size_t resumed = 0;       ///< Taken from the journal of an earlier, interrupted call.
+  bool interrupted = false;      ///< Stopped by StudyContext::stop; no study.csv / study.md.
+  bool figures_made = false;     ///< The figure maker made fig13.png and fig14.png.
+};
+
+/// The machine that measured, as the program found it (the library reads no /proc): recorded on
+/// study.md's "Machine" line.
+struct MachineDescription {
+  std::string cpu_model = "unknown";
+  unsigned logical_cores = 0;  ///< 0: unknown.
+  /// The 1, 5 and 15-minute load averages as text ("0.52, 0.61, 0.7"), asked for before and
+  /// after the measurements; empty: "unknown".
+  std::function<std::string()> load_average;
+};
+
+/// What became of the figures: `message` is one line, what was written or why nothing was and
+/// the command that makes the figures later.
+struct FigureOutcome {
+  bool made = false;
+  std::string message;
+};
+/// Makes fig13.png and fig14.png in `dir` from its study.csv (the program runs
+/// scripts/plot_study.py); never throws for a missing interpreter or plotting library.
+using FigureMaker = std::function<FigureOutcome(const std::filesystem::path& dir)>;
+
+/// What run_study needs from the program that runs it.
+struct StudyContext {
+  std::string command = "sphns study";  ///< Recorded in study.md and in the journal.
+  MachineDescription machine;
+  /// Called after study.csv is written and before study.md, which links the figures only when
+  /// they were made. Empty: no figures; study.md says how to make them.
+  FigureMaker figures;
+  /// Polled between measurements (and between the steps that advance the flow): once
+  /// requested, the study returns with StudyReport::interrupted after the measurement in
+  /// progress. Null: never stops.
+  const StopRequest* stop = nullptr;
+  /// Continue the study whose journal is in run.output.directory (docs/study.md, "Interrupt
+  /// and resume") instead of starting a new one.
+  bool resume = false;
 };
 
 /// Splits `overrides` into study keys (study.*) and run keys, loads the run configuration (file
@@ -168,9 +212,20 @@ struct StudySetup {
 [[nodiscard]] StudySetup load_study_setup(const std::optional<std::string>& file,
                                           std::span<const std::string> overrides, bool quick);
 
-/// Runs the study and writes into run.output.directory: study.csv, study.md, config.toml (the
-/// run configuration) and study-options.txt. Progress lines go to `log`. `command` is recorded
-/// in study.md.
-StudyReport run_study(const StudySetup& setup, std::ostream& log, const std::string& command);
+/// Runs the study into run.output.directory. Writes config.toml (the whole setup) first, the
+/// journal measurements.csv (one line per finished measurement, appended as it goes) and
+/// windows.bin (the flow's states at the windows, once advanced), and at the end study.csv,
+/// the figures (context.figures) and study.md, every file replaced atomically. Progress lines go
+/// to `log`.
+///
+/// Interrupted (context.stop), it returns after the measurement in progress with
+/// `interrupted` set; the journal then holds every finished measurement and nothing else is
+/// half written. With context.resume it reopens the journal, checks that it was written for
+/// this setup (setup_fingerprint), reloads windows.bin instead of advancing again, measures
+/// only what the journal lacks, in the same interleaved order, and writes the outputs from all
+/// measurements. Throws InvalidInput naming the file when the journal or windows.bin is
+/// missing, corrupt, truncated or written for another setup; OutputError when a file cannot be
+/// written.
+StudyReport run_study(const StudySetup& setup, std::ostream& log, const StudyContext& context);
 
 }  // namespace sphns::study
