@@ -190,9 +190,9 @@ class JournalReader {
 
   // The next line without its '\n'; nullopt at the end. Throws for a last line without '\n'.
   std::optional<std::string_view> next() {
+    ++line_;  // at the end too: "the header is incomplete" names the missing line
     if (at_ >= text_.size())
       return std::nullopt;
-    ++line_;
     const std::size_t end = text_.find('\n', at_);
     if (end == std::string_view::npos) {
       fail(

@@ -1,9 +1,12 @@
 # The sensitivity study (issue 4): configuration grid, options, CSV writer, helpers, and a quick
-# end-to-end study (outputs complete and consistent; no timing is asserted).
+# end-to-end study (outputs complete and consistent; no timing is asserted); its resume files
+# (issue 11): journal, window states, interruption and resume through the library.
 add_executable(study_tests
   grid_test.cpp
+  journal_test.cpp
   observer_test.cpp
   quick_study_test.cpp
+  resume_test.cpp
 )
 target_link_libraries(study_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -21,6 +24,25 @@ if(TARGET sphns_cli)
              ${CMAKE_CURRENT_BINARY_DIR}/quick)
     set_tests_properties(study.plots PROPERTIES FIXTURES_REQUIRED study_quick SKIP_RETURN_CODE 77)
   endif()
+  # Interrupted by real signals (SIGINT, then SIGTERM) and resumed to the end; then what
+  # --resume refuses (exit 2). Figures are not made there (SPHNS_PYTHON=/bin/false).
+  find_program(SPHNS_BASH NAMES bash)
+  if(SPHNS_BASH)
+    add_test(NAME study.cli.resume
+             COMMAND ${SPHNS_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:sphns_cli>
+                     ${CMAKE_CURRENT_BINARY_DIR}/resume ${CMAKE_CURRENT_BINARY_DIR}/quick/study.csv)
+    set_tests_properties(study.cli.resume PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED study_quick
+                         FIXTURES_SETUP study_interrupted)
+    add_test(NAME study.cli.resume_refusals
+             COMMAND ${SPHNS_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/resume_refusals.sh
+                     $<TARGET_FILE:sphns_cli> ${CMAKE_CURRENT_BINARY_DIR}/resume)
+    set_tests_properties(study.cli.resume_refusals PROPERTIES FIXTURES_REQUIRED study_interrupted)
+  endif()
+  # Without matplotlib (SPHNS_PYTHON=/bin/false): exit 0, no PNG, no image link, and study.md
+  # and stderr say how to make the figures.
+  add_test(NAME study.cli.no_figures COMMAND ${CMAKE_COMMAND} -DSPHNS=$<TARGET_FILE:sphns_cli>
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/no_figures
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_figures.cmake)
   # Bad input: exit status 2 and a message naming the key.
   add_test(NAME study.cli.exit_status COMMAND ${CMAKE_COMMAND} -DSPHNS=$<TARGET_FILE:sphns_cli>
            -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_status.cmake)

@@ -33,3 +33,12 @@ foreach(section "The optimum against the paper's" "two local minima" "The audit"
     message(FATAL_ERROR "study.md: no section '${section}'")
   endif()
 endforeach()
+# The figures, made by the command (Debian's python3 with matplotlib; CI installs it), and linked.
+foreach(f fig13.png fig14.png)
+  if(NOT EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "sphns study --quick: ${f} missing (is python3-matplotlib installed?)\n${err}")
+  endif()
+  if(NOT md MATCHES "!\\[[^]]*\\]\\(${f}\\)")
+    message(FATAL_ERROR "study.md: no image link to ${f}")
+  endif()
+endforeach()
