@@ -87,17 +87,52 @@ std::string command_line(const std::string& config, bool quick,
   return command;
 }
 
+struct StudyCommandOptions {
+  std::string config;
+  std::vector<std::string> overrides;
+  bool quick = false;
+  bool print_config = false;
+  std::string resume;
+};
+
+// The command once parsed: the setup (new, or the interrupted study's), then the study with the
+// program's machine description, figures and signals. Returns the exit status.
+int run_study_command(const StudyCommandOptions& opts) {
+  study::StudyContext context;
+  study::StudySetup setup;
+  if (!opts.resume.empty()) {
+    study::JournalHeader header;
+    setup = resumed_setup(opts.resume, opts.overrides, header);
+    context.command = header.command;
+    context.resume = true;
+  } else {
+    std::optional<std::string> file;
+    if (!opts.config.empty())
+      file = opts.config;
+    setup = study::load_study_setup(file, opts.overrides, opts.quick);
+    context.command = command_line(opts.config, opts.quick, opts.overrides);
+  }
+  if (opts.print_config) {
+    std::cout << setup.run.to_toml();
+    return 0;
+  }
+  context.machine = this_machine();
+  context.figures = make_figures;
+  const InterruptGuard guard;
+  context.stop = &guard.stop();
+  const study::StudyReport report = study::run_study(setup, std::cerr, context);
+  if (report.interrupted) {
+    std::cerr << "sphns study: continue with: sphns study --resume " << setup.run.output.directory
+              << "\n";
+    return interrupted_exit_status(guard.stop());
+  }
+  return 0;
+}
+
 }  // namespace
 
 Action add_study_command(CLI::App& app) {
-  struct Options {
-    std::string config;
-    std::vector<std::string> overrides;
-    bool quick = false;
-    bool print_config = false;
-    std::string resume;
-  };
-  auto opts = std::make_shared<Options>();
+  auto opts = std::make_shared<StudyCommandOptions>();
   auto* cmd = app.add_subcommand(
       "study",
       "The paper's sensitivity study: tau_s and tau_tot against cell size and alpha = rv/rc, "
@@ -123,37 +158,7 @@ Action add_study_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory)
       ->excludes(config)
       ->excludes(quick);
-  return [opts] {
-    study::StudyContext context;
-    study::JournalHeader header;
-    study::StudySetup setup;
-    if (!opts->resume.empty()) {
-      setup = resumed_setup(opts->resume, opts->overrides, header);
-      context.command = header.command;
-      context.resume = true;
-    } else {
-      std::optional<std::string> file;
-      if (!opts->config.empty())
-        file = opts->config;
-      setup = study::load_study_setup(file, opts->overrides, opts->quick);
-      context.command = command_line(opts->config, opts->quick, opts->overrides);
-    }
-    if (opts->print_config) {
-      std::cout << setup.run.to_toml();
-      return 0;
-    }
-    context.machine = this_machine();
-    context.figures = make_figures;
-    const InterruptGuard guard;
-    context.stop = &guard.stop();
-    const study::StudyReport report = study::run_study(setup, std::cerr, context);
-    if (report.interrupted) {
-      std::cerr << "sphns study: continue with: sphns study --resume " << setup.run.output.directory
-                << "\n";
-      return interrupted_exit_status(guard.stop());
-    }
-    return 0;
-  };
+  return [opts] { return run_study_command(*opts); };
 }
 
 }  // namespace sphns::cli

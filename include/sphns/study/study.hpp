@@ -20,6 +20,11 @@
 ///    list (sorted-cells, itself tested equal to brute force) at the same positions and the
 ///    pairs missing from the solver's list are counted. The audit's time is excluded from the
 ///    solver's timers (Solver::set_search_observer).
+///  - Resumable (journal.hpp): every finished measurement is appended to a journal in the output
+///    directory and the window states are stored once advanced, so that an interrupted study
+///    continues where it stopped. The library touches no global state: threads go through the
+///    run configuration's parameters, and the program supplies the machine description, the
+///    figures and the stop request (StudyContext).
 
 #include <cstdint>
 #include <filesystem>
