@@ -35,16 +35,6 @@ std::string hex16(std::uint64_t v) {
   return s;
 }
 
-// "text" as a TOML string (the labels and names written have no quotes or backslashes).
-std::string toml_string(std::string_view text) {
-  std::string s;
-  s.reserve(text.size() + 2);
-  s += '"';
-  s += text;
-  s += '"';
-  return s;
-}
-
 // A header value on one line.
 std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
@@ -107,35 +97,10 @@ std::uint64_t checksum64(std::string_view bytes) noexcept {
   return h;
 }
 
-std::vector<std::string> study_keys(const StudyOptions& o) {
-  const auto real = [](double v) { return toml_float(v); };
-  const auto cell = [](const CellSizeSpec& c) {
-    return c.kind == CellSizeSpec::Kind::metres ? toml_float(c.metres) : toml_string(c.label());
-  };
-  const auto policy = [](RefreshPolicy p) { return toml_string(to_string(p)); };
-  const auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
-  return {"study.windows=" + joined(o.windows, real),
-          "study.window_steps=" + std::to_string(o.window_steps),
-          "study.warmup_steps=" + std::to_string(o.warmup_steps),
-          "study.repeats=" + std::to_string(o.repeats),
-          "study.cell_sizes=" + joined(o.cell_sizes, cell),
-          "study.alphas=" + joined(o.alphas, real),
-          "study.refresh=" + joined(o.refresh, policy),
-          "study.audit=" + flag(o.audit),
-          "study.audit_steps=" + std::to_string(o.audit_steps),
-          "study.fast=" + flag(o.fast),
-          "study.seed=" + std::to_string(o.seed),
-          "study.advance_method=" + toml_string(to_string(o.advance_method)),
-          "study.advance_threads=" + std::to_string(o.advance_threads)};
-}
-
 std::string measurement_plan(const StudySetup& setup) {
-  RunConfig run = setup.run;
-  run.output.directory.clear();
-  std::string plan = run.to_toml() + "# study plan\n";
-  for (const auto& kv : study_keys(setup.options))
-    plan += kv + "\n";
-  return plan;
+  StudySetup plan = setup;
+  plan.run.output.directory = "(any)";  // a study may be resumed from a moved directory
+  return plan.to_toml();
 }
 
 std::string setup_fingerprint(const StudySetup& setup) {
@@ -144,10 +109,8 @@ std::string setup_fingerprint(const StudySetup& setup) {
 
 std::string journal_header_text(const JournalHeader& header) {
   std::string text(journal_magic);
-  text += "\n# fingerprint: " + header.fingerprint + "\n# command: " + one_line(header.command) +
-          "\n# quick: " + (header.quick ? "true" : "false") + "\n";
-  for (const auto& kv : header.study_keys)
-    text += "# set: " + one_line(kv) + "\n";
+  text +=
+      "\n# fingerprint: " + header.fingerprint + "\n# command: " + one_line(header.command) + "\n";
   return text + "# columns: " + std::string(journal_columns) + "\n";
 }
 
@@ -240,14 +203,7 @@ JournalHeader read_header(JournalReader& in) {
   JournalHeader h;
   h.fingerprint = in.header_value("fingerprint");
   h.command = in.header_value("command");
-  const std::string quick = in.header_value("quick");
-  if (quick != "true" && quick != "false")
-    in.fail("quick: expected true or false, got '" + quick + "'");
-  h.quick = quick == "true";
-  std::string line = in.header_line();
-  for (; line.starts_with("set: "); line = in.header_line())
-    h.study_keys.push_back(line.substr(5));
-  if (line != "columns: " + std::string(journal_columns))
+  if (in.header_line() != "columns: " + std::string(journal_columns))
     in.fail("expected the columns of this program: '# columns: " + std::string(journal_columns) +
             "'");
   return h;

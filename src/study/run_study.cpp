@@ -51,8 +51,7 @@ Journal start_journal(const StudySetup& setup, const StudyContext& context,
   std::error_code ec;
   fs::remove(dir / windows_name, ec);
   Journal j;
-  j.contents.header = {fingerprint, context.command, setup.options.quick,
-                       study_keys(setup.options)};
+  j.contents.header = {fingerprint, context.command};
   j.appender = std::make_unique<LineAppender>(dir / journal_name);
   j.appender->append(journal_header_text(j.contents.header));
   return j;
@@ -208,7 +207,7 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const StudyConte
   }
   facts.dimension = Dim;
   facts.command = journal.contents.header.command;
-  facts.quick = journal.contents.header.quick;
+  facts.quick = setup.options.quick;
   facts.machine = context.machine;
   facts.flow = &*flow;
   facts.measurements = progress.total;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <string>
@@ -56,10 +58,7 @@ const std::vector<std::string> labels = {"brute-force alpha=1", "verlet-list alp
                                          "cell-list Lc=rc alpha=1", "sorted-cells Lc=rc/2"};
 
 std::string sample_journal() {
-  JournalHeader h{"0123456789abcdef",
-                  "sphns study --quick --set study.alphas=[1,1.3]",
-                  true,
-                  {"study.windows=[0.0,0.5]", "study.seed=3"}};
+  JournalHeader h{"0123456789abcdef", "sphns study --quick --set study.alphas=[1,1.3]"};
   Measurement first = sample_measurement();
   first.key = {0, 0, 1};
   return journal_header_text(h) + journal_line(first, labels[1]) +
@@ -70,9 +69,6 @@ TEST(Journal, LinesAndHeaderReadBackExactly) {
   const auto j = parse_journal(sample_journal(), "j.csv", labels, 3, 2);
   EXPECT_EQ(j.header.fingerprint, "0123456789abcdef");
   EXPECT_EQ(j.header.command, "sphns study --quick --set study.alphas=[1,1.3]");
-  EXPECT_TRUE(j.header.quick);
-  EXPECT_EQ(j.header.study_keys,
-            (std::vector<std::string>{"study.windows=[0.0,0.5]", "study.seed=3"}));
   ASSERT_EQ(j.measurements.size(), 2u);
   const Measurement& m = j.measurements[1];
   const Measurement e = sample_measurement();
@@ -85,7 +81,7 @@ TEST(Journal, LinesAndHeaderReadBackExactly) {
   EXPECT_EQ(m.pairs, e.pairs);
   EXPECT_EQ(m.missed_pairs, std::optional<std::uint64_t>(0));
   EXPECT_FALSE(m.audited_pairs.has_value());
-  EXPECT_EQ(parse_journal_header(sample_journal(), "j.csv").study_keys, j.header.study_keys);
+  EXPECT_EQ(parse_journal_header(sample_journal(), "j.csv").command, j.header.command);
 }
 
 // The message of parse_journal on `text`, which must throw InvalidInput.
@@ -101,20 +97,20 @@ std::string refusal(const std::string& text, int windows = 3, int repeats = 2) {
 
 TEST(Journal, DamageIsRefusedWithItsLine) {
   const std::string good = sample_journal();
-  const std::size_t last = good.rfind('\n', good.size() - 2) + 1;  // start of line 9
+  const std::size_t last = good.rfind('\n', good.size() - 2) + 1;  // start of line 6
   std::string flipped = good;
   flipped[last + 10] = flipped[last + 10] == '1' ? '2' : '1';
-  EXPECT_NE(refusal(flipped).find("j.csv:9: checksum mismatch"), std::string::npos);
-  EXPECT_NE(refusal(good.substr(0, good.size() - 1)).find("j.csv:9: the line is incomplete"),
+  EXPECT_NE(refusal(flipped).find("j.csv:6: checksum mismatch"), std::string::npos);
+  EXPECT_NE(refusal(good.substr(0, good.size() - 1)).find("j.csv:6: the line is incomplete"),
             std::string::npos);
   EXPECT_NE(refusal(good.substr(0, last - 5)).find("incomplete"), std::string::npos);
   EXPECT_NE(refusal("hello\n").find("j.csv:1: not an sphns study journal"), std::string::npos);
-  EXPECT_NE(refusal(good.substr(0, good.find("# quick"))).find("j.csv:4"), std::string::npos);
+  EXPECT_NE(refusal(good.substr(0, good.find("# columns"))).find("j.csv:4"), std::string::npos);
   EXPECT_NE(refusal(good + good.substr(last))
-                .find("j.csv:10: the measurement is in the journal "
+                .find("j.csv:7: the measurement is in the journal "
                       "twice"),
             std::string::npos);
-  EXPECT_NE(refusal(good, 2).find("j.csv:9: measurement (repeat 1, window 2, configuration 3) is "
+  EXPECT_NE(refusal(good, 2).find("j.csv:6: measurement (repeat 1, window 2, configuration 3) is "
                                   "not part of this study"),
             std::string::npos);
   std::vector<std::string> other = labels;
@@ -123,7 +119,7 @@ TEST(Journal, DamageIsRefusedWithItsLine) {
     (void)parse_journal(good, "j.csv", other, 3, 2);
     ADD_FAILURE() << "a journal of another grid was accepted";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("j.csv:8: configuration 1 is"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("j.csv:5: configuration 1 is"), std::string::npos);
   }
 }
 
@@ -163,7 +159,7 @@ TEST(WindowStates, RoundTripAndRefusals) {
   }
 }
 
-TEST(StudyKeys, ReloadTheSameOptions) {
+TEST(StudyKeys, TheWrittenConfigurationReloadsToTheSameFingerprint) {
   const std::vector<std::string> run = {"case.spacing=0.2"};
   StudySetup a = load_study_setup(std::nullopt, run, true);
   a.options.audit = false;
@@ -171,9 +167,10 @@ TEST(StudyKeys, ReloadTheSameOptions) {
   a.options.cell_sizes.push_back({CellSizeSpec::Kind::half_rc, 0});
   a.options.refresh = {RefreshPolicy::safe};
   a.options.advance_method = Method::cell_list;
-  std::vector<std::string> keys = study_keys(a.options);
-  keys.insert(keys.begin(), run.begin(), run.end());
-  const StudySetup b = load_study_setup(std::nullopt, keys, false);
+  const std::string file =
+      (std::filesystem::temp_directory_path() / "sphns_journal_test_config.toml").string();
+  std::ofstream(file) << a.to_toml();
+  const StudySetup b = load_study_setup(file, {}, false);
   EXPECT_EQ(measurement_plan(b), measurement_plan(a));
   EXPECT_EQ(setup_fingerprint(b), setup_fingerprint(a));
   StudySetup c = a;

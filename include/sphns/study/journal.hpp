@@ -58,13 +58,9 @@ struct Measurement {
 /// Detects corruption and truncation, not tampering.
 [[nodiscard]] std::uint64_t checksum64(std::string_view bytes) noexcept;
 
-/// Every study option as `--set` overrides with TOML values ("study.windows=[0.0, 0.5]",
-/// "study.cell_sizes=[\"none\", \"rc\", 0.8]"), in a fixed order: load_study_setup with these
-/// (and the run configuration) gives the same options back.
-[[nodiscard]] std::vector<std::string> study_keys(const StudyOptions& options);
-/// The setup's measurement plan as text: run.to_toml() without the output directory (a study
-/// may be resumed from a moved directory) and study_keys. Two setups with the same plan
-/// measure the same things.
+/// The setup's measurement plan as text: StudySetup::to_toml() (every run and study key) with
+/// the output directory left out (a study may be resumed from a moved directory). Two setups
+/// with the same plan measure the same things.
 [[nodiscard]] std::string measurement_plan(const StudySetup& setup);
 /// checksum64(measurement_plan(setup)) as 16 hex digits.
 [[nodiscard]] std::string setup_fingerprint(const StudySetup& setup);
@@ -73,9 +69,6 @@ struct Measurement {
 struct JournalHeader {
   std::string fingerprint;  ///< setup_fingerprint of the study that wrote it.
   std::string command;      ///< The command that started the study.
-  bool quick = false;       ///< Started with --quick.
-  /// study_keys of the setup: with the directory's config.toml they reload the setup.
-  std::vector<std::string> study_keys;
 };
 
 /// The header lines of a new journal (each ending with '\n').
