@@ -77,6 +77,8 @@ sphns_add_library(sphns_sph sph ${SPHNS_SPH_PARTS})
 target_link_libraries(sphns_sph PUBLIC sphns_search PRIVATE tomlplusplus::tomlplusplus
                       $<BUILD_INTERFACE:fmt::fmt-header-only>
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# The version recorded in `sphns run`'s checkpoints (src/sph/run.cpp).
+target_compile_definitions(sphns_sph PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
 
 # Everything: what the program, the tests and the benchmarks link.
 add_library(sphns INTERFACE)

@@ -85,6 +85,8 @@ def main():
     ap.add_argument("--from-csv", help="read the dimensionless front (T, Z) from here instead")
     ap.add_argument("--png", help="write the plot here")
     ap.add_argument("--label", default="sphns WCSPH")
+    ap.add_argument("--quiet", action="store_true",
+                    help="do not print the deviation tables (sphns run calls it so)")
     ap.add_argument("--zmax", type=float, default=4.0, help="compare up to this Z")
     ap.add_argument("--shift", type=float, default=0.175,
                     help="also compare with the simulation delayed by this T (the gate-opening "
@@ -113,7 +115,7 @@ def main():
                 for t, z in zip(T, Z):
                     f.write("%.6f,%.6f\n" % (t, z))
 
-    for shift in (0.0, args.shift):
+    for shift in () if args.quiet else (0.0, args.shift):
         table = deviation_table(T, Z, args.zmax, shift)
         print("\nDeviation of the front, simulation delayed by dT = %g:\n" % shift)
         print("| data set | points (Z <= %g) | mean deviation | mean abs deviation | worst |"

@@ -1,26 +1,105 @@
-// `sphns run [CONFIG.toml] [--set section.key=value ...] [--print-config]`: the WCSPH solver on
-// the paper's dam break (issue 3). The configuration keys are listed in sphns/sph/run_config.hpp.
+// `sphns run [CONFIG.toml] [--set section.key=value ...] [--print-config]` and
+// `sphns run --resume DIR [--set time.end=T ...]`: the WCSPH solver on the paper's dam break
+// (issue 3), interruptible (SIGINT / SIGTERM: checkpoint, summary, exit 130 / 143) and
+// resumable (issue 11). The configuration keys are listed in sphns/sph/run_config.hpp.
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
+#include "plots.hpp"
+#include "sphns/core/error.hpp"
+#include "sphns/io/text.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/sph/run_config.hpp"
 
 namespace sphns::cli {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// The process's peak resident set size (VmHWM of /proc/self/status, Linux); 0 where missing.
+std::size_t peak_rss_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      std::istringstream s(line.substr(6));
+      std::size_t kb = 0;
+      s >> kb;
+      return kb * 1024;
+    }
+  }
+  return 0;
+}
+
+// The surge-front plot of a finished dam break: DIR/front.png and its dimensionless curve
+// DIR/front.csv from DIR/series.csv (scripts/plot_dam_break_front.py). One line either way.
+void plot_front(const RunConfig& config) {
+  const fs::path dir = config.output.directory;
+  const PlotOutcome outcome = run_plot_script(
+      "plot_dam_break_front.py",
+      {(dir / "series.csv").string(), "--width", shortest(config.geometry.column_width),
+       "--gravity", shortest(config.sph.gravity), "--csv", (dir / "front.csv").string(), "--png",
+       (dir / "front.png").string(), "--quiet"});
+  std::cerr << "sphns run: "
+            << (outcome.made ? "surge front plotted: " + (dir / "front.png").string()
+                             : outcome.message)
+            << "\n";
+}
+
+struct Options {
+  std::string config;
+  std::vector<std::string> overrides;
+  std::string resume;
+  bool print_config = false;
+};
+
+RunConfig effective_config(const Options& o) {
+  if (o.resume.empty()) {
+    std::optional<fs::path> file;
+    if (!o.config.empty())
+      file = o.config;
+    return load_run_config(file, o.overrides);
+  }
+  if (!o.config.empty()) {
+    throw InvalidParameter("--resume " + o.resume + " continues with " + o.resume +
+                           "/config.toml: give no CONFIG file (" + o.config + ")");
+  }
+  return load_resume_config(o.resume, o.overrides);
+}
+
+int run(const Options& o) {
+  const RunConfig config = effective_config(o);
+  if (o.print_config) {
+    std::cout << config.to_toml();
+    return 0;
+  }
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  const InterruptGuard guard;
+  RunControl control;
+  control.stop = &guard.stop();
+  control.peak_rss_bytes = peak_rss_bytes;
+  control.resume = !o.resume.empty();
+  const RunReport report = run_simulation(config, std::cerr, terminal, control);
+  if (report.status == RunStatus::interrupted)
+    return interrupted_exit_status(guard.stop());
+  if (config.case_name == "dam-break")
+    plot_front(config);
+  return 0;
+}
+
+}  // namespace
+
 Action add_run_command(CLI::App& app) {
-  struct Options {
-    std::string config;
-    std::vector<std::string> overrides;
-    bool print_config = false;
-  };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
       "run", "Run the weakly compressible SPH dam break (the paper's case by default)");
@@ -29,21 +108,17 @@ Action add_run_command(CLI::App& app) {
   cmd->add_option("--set", opts->overrides,
                   "Override one key: section.key=value (repeatable), e.g. --set time.end=0.1")
       ->take_all();
+  cmd->add_option("--resume", opts->resume,
+                  "Continue the run saved in DIR (its checkpoint.bin and config.toml); with "
+                  "--set only time.end (extend a run), output.progress and threads")
+      ->type_name("DIR");
   cmd->add_flag("--print-config", opts->print_config,
                 "Print the effective configuration (TOML) and exit");
-  return [opts] {
-    std::optional<std::filesystem::path> file;
-    if (!opts->config.empty())
-      file = opts->config;
-    const RunConfig config = load_run_config(file, opts->overrides);
-    if (opts->print_config) {
-      std::cout << config.to_toml();
-      return 0;
-    }
-    const bool terminal = isatty(fileno(stderr)) != 0;
-    run_simulation(config, std::cerr, terminal);
-    return 0;
-  };
+  cmd->footer(
+      "SIGINT (Ctrl-C) or SIGTERM: the run stops after the current step, writes checkpoint.bin "
+      "and summary.json (status interrupted) and exits with 130 / 143; a second signal stops "
+      "at once. Continue with --resume DIR.");
+  return [opts] { return run(*opts); };
 }
 
 }  // namespace sphns::cli

@@ -3,12 +3,12 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iomanip>
 #include <sstream>
+#include <string_view>
 
 #include "../search/instantiate.hpp"
-#include "sphns/core/error.hpp"
+#include "sphns/io/atomic_file.hpp"
+#include "sphns/io/text.hpp"
 
 namespace sphns {
 
@@ -72,53 +72,48 @@ void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& 
   add("Int32", "connectivity", 1, raw(connectivity));
   add("Int32", "offsets", 1, raw(offsets));
 
-  std::ofstream out(file, std::ios::binary);
-  if (!out)
-    throw InvalidInput("cannot write " + file.string());
-  out << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt64\">\n"
-      << "<PolyData>\n"
-      << "<FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
-         "format=\"ascii\">"
-      << std::setprecision(17) << time << "</DataArray></FieldData>\n"
-      << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
-      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-      << "<PointData Scalars=\"density\" Vectors=\"velocity\">\n";
+  std::ostringstream head;
+  head << "<?xml version=\"1.0\"?>\n"
+       << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+          "header_type=\"UInt64\">\n"
+       << "<PolyData>\n"
+       << "<FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+          "format=\"ascii\">"
+       << shortest(time) << "</DataArray></FieldData>\n"
+       << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+       << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+       << "<PointData Scalars=\"density\" Vectors=\"velocity\">\n";
   for (int b = 0; b < 5; ++b)
-    out << blocks[b].header << "\n";
-  out << "</PointData>\n<Points>\n" << blocks[5].header << "\n</Points>\n<Verts>\n";
-  out << blocks[6].header << "\n" << blocks[7].header << "\n</Verts>\n</Piece>\n</PolyData>\n";
-  out << "<AppendedData encoding=\"raw\">\n_";
+    head << blocks[b].header << "\n";
+  head << "</PointData>\n<Points>\n" << blocks[5].header << "\n</Points>\n<Verts>\n";
+  head << blocks[6].header << "\n" << blocks[7].header << "\n</Verts>\n</Piece>\n</PolyData>\n";
+  head << "<AppendedData encoding=\"raw\">\n_";
+  // Temporary name, fsync, rename: a snapshot is whole or absent, also after a crash.
+  AtomicFile out(file);
+  out.write(head.str());
   for (const auto& b : blocks) {
     const std::uint64_t size = b.bytes.size();
-    out.write(reinterpret_cast<const char*>(&size), sizeof size);
-    out.write(b.bytes.data(), static_cast<std::streamsize>(b.bytes.size()));
+    out.write(std::string_view(reinterpret_cast<const char*>(&size), sizeof size));
+    out.write(std::string_view(b.bytes.data(), b.bytes.size()));
   }
-  out << "\n</AppendedData>\n</VTKFile>\n";
-  if (!out)
-    throw InvalidInput("write failed: " + file.string());
+  out.write("\n</AppendedData>\n</VTKFile>\n");
+  out.commit();
 }
+
+PvdCollection::PvdCollection(std::filesystem::path file,
+                             std::vector<std::pair<double, std::string>> entries)
+    : file_(std::move(file)), entries_(std::move(entries)) {}
 
 void PvdCollection::add(double time, const std::string& snapshot) {
   entries_.emplace_back(time, snapshot);
-  const auto tmp = std::filesystem::path(file_.string() + ".tmp");
-  {
-    std::ofstream out(tmp);
-    if (!out)
-      throw InvalidInput("cannot write " + tmp.string());
-    out << "<?xml version=\"1.0\"?>\n"
-        << "<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-        << "<Collection>\n";
-    out << std::setprecision(17);
-    for (const auto& [t, f] : entries_) {
-      out << "<DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << f << "\"/>\n";
-    }
-    out << "</Collection>\n</VTKFile>\n";
-    if (!out)
-      throw InvalidInput("write failed: " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file_);
+  std::string text =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+      "<Collection>\n";
+  for (const auto& [t, f] : entries_)
+    text += "<DataSet timestep=\"" + shortest(t) + "\" part=\"0\" file=\"" + f + "\"/>\n";
+  text += "</Collection>\n</VTKFile>\n";
+  write_file_atomically(file_, text);
 }
 
 #define SPHNS_INST(D, R) \

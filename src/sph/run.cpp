@@ -1,28 +1,31 @@
 #include "sphns/sph/run.hpp"
 
-#include "sphns/search/auto_tuned.hpp"
+#include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "run_checkpoint.hpp"
+#include "run_summary.hpp"
 #include "sphns/cases/dam_break.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/stopwatch.hpp"
+#include "sphns/io/atomic_file.hpp"
+#include "sphns/io/text.hpp"
 #include "sphns/io/vtk.hpp"
-#include "sphns/search/simd.hpp"
 #include "sphns/sph/diagnostics.hpp"
 #include "sphns/sph/solver.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
+#ifndef SPHNS_VERSION
+#error "SPHNS_VERSION (the CMake project version) must be defined by the build"
 #endif
 
 namespace sphns {
@@ -30,117 +33,48 @@ namespace sphns {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(ch) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v))
-    return "null";
-  std::ostringstream s;
-  s << std::setprecision(15) << v;
-  return s.str();
-}
-
-// Peak resident set size from /proc (Linux); 0 where unavailable.
-std::size_t peak_rss_bytes() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) {
-      std::istringstream s(line.substr(6));
-      std::size_t kb = 0;
-      s >> kb;
-      return kb * 1024;
-    }
-  }
-  return 0;
-}
-
-std::string format_duration(double s) {
-  if (!std::isfinite(s) || s < 0)
-    return "?";
-  const long t = std::lround(s);
-  std::ostringstream o;
-  if (t >= 3600)
-    o << t / 3600 << "h";
-  if (t >= 60)
-    o << std::setw(t >= 3600 ? 2 : 1) << std::setfill('0') << (t / 60) % 60 << "m";
-  o << std::setw(t >= 60 ? 2 : 1) << std::setfill('0') << t % 60 << "s";
-  return o.str();
-}
+constexpr const char* series_header =
+    "time,step,fluid,lost,front,residual_height,kinetic_energy,max_speed,max_density_error,"
+    "search_seconds,total_seconds\n";
 
 // The progress display: a bar redrawn in place on a terminal, plain lines every 10 s otherwise.
 class Progress {
  public:
   Progress(std::ostream& log, const std::string& mode, bool terminal, double end)
-      : log_(log), end_(end) {
-    bar_ = mode == "bar" || (mode == "auto" && terminal);
-    off_ = mode == "off";
-  }
+      : log_(log),
+        end_(end),
+        bar_(mode == "bar" || (mode == "auto" && terminal)),
+        off_(mode == "off") {}
+  /// `steps`: the steps of this session (for the rate).
   void update(double time, std::uint64_t steps, bool final = false) {
     if (off_)
       return;
-    const double wall = since(start_);
-    const double gap = bar_ ? 0.25 : 10.0;
-    if (!final && wall - last_ < gap)
+    const double wall = clock_.seconds();
+    if (!final && wall - last_ < (bar_ ? 0.25 : 10.0))
       return;
     last_ = wall;
     const double rate = wall > 0 ? double(steps) / wall : 0;
     const double fraction = end_ > 0 ? std::clamp(time / end_, 0.0, 1.0) : 1.0;
     const double eta = fraction > 0 ? wall * (1 - fraction) / fraction : NAN;
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(4) << "t = " << time << "/" << end_ << " s  step " << steps
-      << "  " << std::setprecision(1) << rate << " steps/s  ";
-    if (final) {
-      s << "done in " << format_duration(wall);
-    } else {
-      s << "ETA " << format_duration(eta);
+    const std::string line =
+        fmt::format("t = {:.4f}/{:.4f} s  step {}  {:.1f} steps/s  {}", time, end_, steps, rate,
+                    final ? "done in " + duration(wall) : "ETA " + duration(eta));
+    if (!bar_) {
+      log_ << "sphns run: " << line << "\n" << std::flush;
+      return;
     }
-    if (bar_) {
-      constexpr int width = 30;
-      const int filled = static_cast<int>(fraction * width);
-      std::string bar(static_cast<std::size_t>(filled), '=');
-      if (filled < width)
-        bar += '>';
-      bar.resize(width, ' ');
-      log_ << "\r[" << bar << "] " << std::setw(3) << static_cast<int>(fraction * 100) << "%  "
-           << s.str() << "   " << (final ? "\n" : "") << std::flush;
-    } else {
-      log_ << "sphns run: " << s.str() << "\n" << std::flush;
-    }
+    constexpr int width = 30;
+    const int filled = static_cast<int>(fraction * width);
+    std::string bar(static_cast<std::size_t>(filled), '=');
+    if (filled < width)
+      bar += '>';
+    bar.resize(width, ' ');
+    log_ << fmt::format("\r[{}] {:3d}%  {}   {}", bar, static_cast<int>(fraction * 100), line,
+                        final ? "\n" : "")
+         << std::flush;
   }
+  /// Ends a bar line before other messages.
   void interrupt() {
     if (bar_ && !off_)
       log_ << "\n";
@@ -151,237 +85,408 @@ class Progress {
   double end_;
   bool bar_ = false;
   bool off_ = false;
-  Clock::time_point start_ = Clock::now();
+  Stopwatch clock_;
   double last_ = -1e30;
 };
 
-/// With search.method = auto: what the tuner measured and chose, and why (issue 5).
-template <int Dim>
-std::string auto_tuner_json(const NeighbourSearch<Dim, double>& search) {
-  const auto* tuner = dynamic_cast<const AutoTunedSearch<Dim, double>*>(&search);
-  if (tuner == nullptr)
-    return "";
-  std::ostringstream o;
-  o << ",\n    \"auto\": {\n      \"choice\": " << json_string(tuner->choice())
-    << ",\n      \"candidates\": [";
-  for (std::size_t c = 0; c < tuner->candidates().size(); ++c) {
-    o << (c ? ", " : "") << json_string(tuner->candidates()[c].name);
+/// The length in bytes of the header and the first `rows` rows of the series `file` (where a
+/// resumed run cuts it). Throws InvalidInput when the file has fewer rows.
+std::uint64_t series_length(const fs::path& file, std::uint64_t rows) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw InvalidInput(file.string() + ": cannot open the series of the run to resume");
+  std::uint64_t length = 0, lines = 0;
+  for (std::string line; lines < rows + 1 && std::getline(in, line) && !in.eof(); ++lines)
+    length += line.size() + 1;
+  if (lines < rows + 1) {
+    throw InvalidInput(file.string() + ": " + std::to_string(lines == 0 ? 0 : lines - 1) +
+                       " whole rows, but the checkpoint counts " + std::to_string(rows));
   }
-  o << "],\n      \"decisions\": [";
-  for (std::size_t d = 0; d < tuner->decisions().size(); ++d) {
-    const auto& dec = tuner->decisions()[d];
-    o << (d ? "," : "") << "\n        {\"at_search\": " << dec.at_search
-      << ", \"chosen\": " << json_string(tuner->candidates()[dec.chosen].name)
-      << ", \"reason\": " << json_string(dec.reason) << ", \"ms_per_search\": [";
-    for (std::size_t c = 0; c < dec.costs.size(); ++c) {
-      o << (c ? ", " : "") << json_number(dec.costs[c] * 1e3);
-    }
-    o << "]}";
+  return length;
+}
+
+/// The keys a checkpoint's configuration may differ in from the resumed run's.
+constexpr std::array<std::string_view, resumable_keys.size() + 1> free_on_resume() {
+  std::array<std::string_view, resumable_keys.size() + 1> keys{};
+  std::copy(resumable_keys.begin(), resumable_keys.end(), keys.begin());
+  keys.back() = "output.directory";
+  return keys;
+}
+
+std::string quoted_toml(const std::string& s) {
+  std::string q = "\"";
+  for (const char ch : s) {
+    if (ch == '"' || ch == '\\')
+      q += '\\';
+    q += ch;
   }
-  o << "\n      ]\n    }";
-  return o.str();
+  return q + "\"";
+}
+
+/// One run of the driver: from the initial state or a checkpoint to the end, an interruption
+/// or a blow-up. The stages are the member functions, in the order run() calls them.
+// The configuration a checkpoint records: the run's, with the keys that cannot change its
+// results (output.directory, output.progress, threads) at their defaults, so that a run made
+// in another directory, or resumed with another thread count, ends with the same bytes.
+std::string results_config_toml(const RunConfig& c) {
+  RunConfig neutral = c;
+  const RunConfig defaults;
+  neutral.output.directory = defaults.output.directory;
+  neutral.output.progress = defaults.output.progress;
+  neutral.threads = defaults.threads;
+  return neutral.to_toml();
 }
 
 template <int Dim>
-void write_summary(const fs::path& file, const RunConfig& c, const Solver<Dim, double>& solver,
-                   const RunReport& r, double output_seconds) {
-  const auto& st = solver.search().stats();
-  const auto& tm = solver.timers();
-  std::ofstream o(file);
-  if (!o)
-    throw InvalidInput("cannot write " + file.string());
-  const double ms_per_step = r.steps > 0 ? 1e3 * tm.total / double(r.steps) : 0.0;
-  o << "{\n"
-    << "  \"case\": " << json_string(c.case_name) << ",\n"
-    << "  \"dimension\": " << Dim << ",\n"
-    << "  \"status\": " << json_string(r.completed ? "completed" : "diverged") << ",\n"
-    << "  \"message\": " << json_string(r.message) << ",\n"
-    << "  \"particles\": {\"fluid\": " << solver.initial_fluid()
-    << ", \"boundary\": " << solver.particles().n_boundary()
-    << ", \"fluid_remaining\": " << solver.particles().n_fluid
-    << ", \"lost\": " << solver.lost_particles() << "},\n"
-    << "  \"steps\": " << r.steps << ",\n"
-    << "  \"simulated_time\": " << json_number(r.simulated_time) << ",\n"
-    << "  \"time_step\": "
-    << json_number(c.time.variable && r.steps > 0 ? r.simulated_time / double(r.steps)
-                                                  : c.time.step)
-    << ",  \"time_step_is_mean\": " << (c.time.variable ? "true" : "false") << ",\n"
-    << "  \"variable_step\": " << (c.time.variable ? "true" : "false") << ",\n"
-    << "  \"threads\": " << c.threads << ",\n"
-    << "  \"simd\": " << json_string(simd_target()) << ",\n"
-    << "  \"tau_s\": " << json_number(tm.search) << ",\n"
-    << "  \"tau_int\": " << json_number(tm.integration()) << ",\n"
-    << "  \"tau_tot\": " << json_number(tm.total) << ",\n"
-    << "  \"tau_s_share\": " << json_number(tm.total > 0 ? tm.search / tm.total : 0.0) << ",\n"
-    << "  \"ms_per_step\": " << json_number(ms_per_step) << ",\n"
-    << "  \"output_seconds\": " << json_number(output_seconds) << ",\n"
-    << "  \"wall_seconds\": " << json_number(r.wall_seconds) << ",\n"
-    << "  \"search\": {\n"
-    << "    \"method\": " << json_string(std::string(to_string(c.search.method))) << ",\n"
-    << "    \"cell_size\": " << json_number(c.search.cell_size) << ",\n"
-    << "    \"alpha\": " << json_number(c.search.alpha) << ",\n"
-    << "    \"refresh\": " << json_string(std::string(to_string(c.search.refresh))) << ",\n"
-    << "    \"buffered_lists\": "
-    << (c.search.buffered_lists && solver.search().has_potential_lists() ? "true" : "false")
-    << ",\n"
-    << "    \"reorder_every\": " << c.sph.reorder_every << ",\n"
-    << "    \"reorder_curve\": " << json_string(std::string(to_string(c.sph.reorder_curve)))
-    << ",\n"
-    << "    \"searches\": " << st.searches << ",\n"
-    << "    \"refreshes\": " << st.full_rebuilds << ",\n"
-    << "    \"refreshed_particles\": " << st.refreshed_particles << ",\n"
-    << "    \"distance_evaluations\": " << st.distance_evaluations << ",\n"
-    << "    \"axis_tests\": " << st.axis_tests << ",\n"
-    << "    \"cell_migrations\": " << st.cell_migrations << ",\n"
-    << "    \"grid_rebuilds\": " << st.grid_rebuilds << ",\n"
-    << "    \"cells\": {\"filled\": " << st.filled_cells << ", \"grid\": " << st.grid_cells
-    << "},\n"
-    // With buffered lists: the entries within rv that the pair loops read.
-    << "    \"pairs_last_search\": " << solver.last_pair_count() << ",\n"
-    << "    \"bytes\": " << st.bytes << auto_tuner_json(solver.search()) << "\n"
-    << "  },\n"
-    << "  \"memory\": {\"solver_bytes\": " << solver.bytes()
-    << ", \"peak_rss_bytes\": " << peak_rss_bytes() << "}\n"
-    << "}\n";
-  if (!o)
-    throw InvalidInput("write failed: " + file.string());
-}
+class RunDriver {
+ public:
+  RunDriver(const RunConfig& c, std::ostream& log, bool terminal, const RunControl& control)
+      : c_(c),
+        log_(log),
+        terminal_(terminal),
+        control_(control),
+        dir_(c.output.directory),
+        solver_(make_case_solver<Dim>(c)) {}
 
-}  // namespace
-
-void prepare_output_directory(const RunConfig& config) {
-  const fs::path dir = config.output.directory;
-  try {
-    fs::create_directories(dir);
-  } catch (const fs::filesystem_error& e) {
-    throw InvalidInput("output.directory: cannot create '" + dir.string() + "': " + e.what());
+  RunReport run() {
+    if (control_.resume)
+      start_from_checkpoint();
+    else
+      start_fresh();
+    announce();
+    const RunStatus status = advance();
+    return finish(status, "");
   }
-  std::ofstream cfg(dir / "config.toml");
-  if (!cfg)
-    throw InvalidInput("output.directory: cannot write into '" + dir.string() + "'");
-  cfg << config.to_toml();
-  if (!cfg)
-    throw InvalidInput("output.directory: cannot write config.toml into '" + dir.string() + "'");
-}
 
-namespace {
-
-template <int Dim>
-RunReport run_dim(const RunConfig& c, std::ostream& log, bool terminal) {
+ private:
   using Real = double;
-  const auto wall0 = Clock::now();
-#ifdef _OPENMP
-  if (c.threads > 0)
-    omp_set_num_threads(c.threads);
-#endif
-  const fs::path dir = c.output.directory;
-  prepare_output_directory(c);
 
-  std::unique_ptr<Solver<Dim, Real>> owned = make_case_solver<Dim>(c);
-  Solver<Dim, Real>& solver = *owned;
-  const SphParams& sp = solver.sph_params();
-  const double d0 = c.geometry.spacing;
-  RunReport report;
-  report.fluid = solver.particles().n_fluid;
-  report.boundary = solver.particles().n_boundary();
-  log << "sphns run: " << c.case_name << " " << Dim << "D, " << report.fluid << " fluid + "
-      << report.boundary << " boundary particles, h = " << sp.smoothing_length
-      << " m, c0 = " << sp.sound_speed << " m/s, search " << to_string(c.search.method)
-      << ", output in " << dir.string() << "\n";
-  if (!c.time.variable && c.time.step > solver.stability_bound()) {
-    log << "sphns: warning: time.step = " << c.time.step
-        << " s exceeds the stability bound cfl min(h/c0, sqrt(h/g)) = " << solver.stability_bound()
-        << " s (Monaghan & Kos 1999, cfl = " << c.time.cfl
-        << "); the run may blow up: lower time.step or set time.variable = true\n";
+  void start_fresh() {
+    prepare_output_directory(c_);
+    series_.emplace(dir_ / "series.csv");
+    series_->append(series_header);
+    pvd_.emplace(dir_ / "particles.pvd");
+    write_output();
   }
 
-  std::ofstream series(dir / "series.csv");
-  if (!series)
-    throw InvalidInput("cannot write " + (dir / "series.csv").string());
-  series << "time,step,fluid,lost,front,residual_height,kinetic_energy,max_speed,"
-            "max_density_error,search_seconds,total_seconds\n";
-  PvdCollection pvd(dir / "particles.pvd");
-  int snapshot = 0;
-  double output_seconds = 0;
-  double last_output_time = -1;
-  auto write_output = [&] {
-    const auto t0 = Clock::now();
-    // Snapshots in the input numbering (the solver works in its own, reordered one).
-    const auto p = solver.particles_in_input_order();
-    const FlowDiagnostics d = measure_flow(p, sp.particle_mass, sp.reference_density, d0);
-    series << std::setprecision(10) << solver.time() << "," << solver.steps() << "," << d.fluid
-           << "," << solver.lost_particles() << "," << d.front << "," << d.residual_height << ","
-           << d.kinetic_energy << "," << d.max_speed << "," << d.max_density_error << ","
-           << solver.timers().search << "," << solver.timers().total << "\n"
-           << std::flush;
-    if (c.output.vtk) {
-      std::ostringstream name;
-      name << "particles_" << std::setw(5) << std::setfill('0') << snapshot++ << ".vtp";
-      write_vtp(dir / name.str(), p, solver.time());
-      pvd.add(solver.time(), name.str());
-    }
-    last_output_time = solver.time();
-    output_seconds += since(t0);
-  };
-  auto finish = [&](bool completed, const std::string& message) {
-    report.completed = completed;
-    report.message = message;
-    report.steps = solver.steps();
-    report.simulated_time = solver.time();
-    report.tau_s = solver.timers().search;
-    report.tau_tot = solver.timers().total;
-    report.lost = solver.lost_particles();
-    report.wall_seconds = since(wall0);
-    write_summary(dir / "summary.json", c, solver, report, output_seconds);
-    if (c.output.checkpoint) {
-      std::ofstream ck(dir / "checkpoint.bin", std::ios::binary);
-      solver.save_state(ck);
-    }
-  };
+  void start_from_checkpoint();
+  void restore(const detail::RunCheckpoint& ck, const std::string& file);
+  void announce() const;
+  RunStatus advance();
+  bool at_end() const;
+  void after_step();
+  void write_output();
+  void write_checkpoint();
+  detail::RunTimers timers_now() const;
+  RunReport finish(RunStatus status, const std::string& message);
+  void log_totals(const RunReport& r) const;
 
-  write_output();
-  Progress progress(log, c.output.progress, terminal, c.time.end);
-  const double end = c.time.end;
-  const double interval = c.output.interval;
-  std::uint64_t next_output = 1;
+  const RunConfig& c_;
+  std::ostream& log_;
+  bool terminal_;
+  const RunControl& control_;
+  const fs::path dir_;
+  std::unique_ptr<Solver<Dim, Real>> solver_;
+  std::optional<LineAppender> series_;
+  std::optional<PvdCollection> pvd_;
+  std::uint64_t series_rows_ = 0;  // rows of series.csv, header excluded
+  std::uint64_t next_output_ = 1;
+  std::uint64_t next_checkpoint_ = 1;
+  double last_output_time_ = -1;
+  std::uint64_t first_step_ = 0;                  // where this session started
+  std::optional<std::uint64_t> checkpoint_step_;  // step of the last checkpoint written
+  detail::RunTimers before_;                      // the sessions before this one (resumed runs)
+  double output_seconds_ = 0;
+  Stopwatch wall_;
+  RunReport report_;
+};
+
+template <int Dim>
+void RunDriver<Dim>::start_from_checkpoint() {
+  const fs::path file = dir_ / "checkpoint.bin";
+  if (!fs::exists(file)) {
+    throw InvalidInput(dir_.string() +
+                       ": no checkpoint.bin to resume from (the run had output.checkpoint = "
+                       "false, or stopped before its first checkpoint)");
+  }
+  const detail::RunCheckpoint ck = detail::read_run_checkpoint(file);
+  constexpr auto ignored = free_on_resume();
+  if (const auto d =
+          detail::first_config_difference(ck.config_toml, results_config_toml(c_), ignored)) {
+    throw InvalidInput(file.string() + ": made with another configuration: " + d->key + " = " +
+                       d->first + " in the checkpoint, " + d->second + " in " +
+                       (dir_ / "config.toml").string() +
+                       " (only time.end, output.progress and threads may change on resume)");
+  }
+  restore(ck, file.string());
+  // Everything checked: from here on the directory is written.
+  prepare_output_directory(c_);
+  series_.emplace(dir_ / "series.csv", series_length(dir_ / "series.csv", ck.series_rows));
+  series_rows_ = ck.series_rows;
+  pvd_.emplace(dir_ / "particles.pvd", ck.snapshots);
+  before_ = detail::read_run_timers(dir_ / "checkpoint_timers.json", solver_->steps(), log_)
+                .value_or(detail::RunTimers{});
+  ++before_.sessions;
+  report_.resumed = true;
+  report_.resumed_from_time = solver_->time();
+  report_.resumed_from_step = solver_->steps();
+}
+
+template <int Dim>
+void RunDriver<Dim>::restore(const detail::RunCheckpoint& ck, const std::string& file) {
   try {
-    while (true) {
-      const double dt_guess = c.time.variable ? 0.0 : c.time.step;
-      if (solver.time() + 0.5 * dt_guess >= end || (c.time.variable && solver.time() >= end)) {
-        break;
-      }
+    std::istringstream state(ck.solver_state);
+    solver_->restore_state(state);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(file + ": " + e.what());
+  }
+  if (solver_->time() > c_.time.end + 0.5 * (c_.time.variable ? 0.0 : c_.time.step)) {
+    throw InvalidInput(file + ": the checkpoint is at t = " + shortest(solver_->time()) +
+                       " s, after time.end = " + shortest(c_.time.end) +
+                       " s (give a later --set time.end)");
+  }
+  next_output_ = ck.next_output;
+  next_checkpoint_ = ck.next_checkpoint;
+  last_output_time_ = ck.last_output_time;
+  first_step_ = solver_->steps();
+  checkpoint_step_ = solver_->steps();
+}
+
+template <int Dim>
+void RunDriver<Dim>::announce() const {
+  const SphParams& sp = solver_->sph_params();
+  log_ << "sphns run: " << c_.case_name << " " << Dim << "D, " << solver_->initial_fluid()
+       << " fluid + " << solver_->particles().n_boundary()
+       << " boundary particles, h = " << significant(sp.smoothing_length, 6)
+       << " m, c0 = " << significant(sp.sound_speed, 6) << " m/s, search "
+       << to_string(c_.search.method) << ", output in " << dir_.string() << "\n";
+  if (report_.resumed) {
+    log_ << "sphns run: resuming from the checkpoint at t = " << shortest(solver_->time())
+         << " s (step " << solver_->steps() << ") to time.end = " << shortest(c_.time.end)
+         << " s\n";
+  }
+  if (!c_.time.variable && c_.time.step > solver_->stability_bound()) {
+    log_ << "sphns: warning: time.step = " << shortest(c_.time.step)
+         << " s exceeds the stability bound cfl min(h/c0, sqrt(h/g)) = "
+         << significant(solver_->stability_bound(), 6)
+         << " s (Monaghan & Kos 1999, cfl = " << shortest(c_.time.cfl)
+         << "); the run may blow up: lower time.step or set time.variable = true\n";
+  }
+}
+
+template <int Dim>
+bool RunDriver<Dim>::at_end() const {
+  // A fixed step's time is steps * dt: stop within half a step of the end.
+  const double t = solver_->time();
+  return c_.time.variable ? t >= c_.time.end : t + 0.5 * c_.time.step >= c_.time.end;
+}
+
+// The step loop: returns completed at time.end, interrupted on a stop request. A blow-up
+// writes what it can and rethrows.
+template <int Dim>
+RunStatus RunDriver<Dim>::advance() {
+  Progress progress(log_, c_.output.progress, terminal_, c_.time.end);
+  try {
+    while (!at_end()) {
       // A variable step is cut so as to land on the end time.
-      solver.step(c.time.variable ? end - solver.time() : std::numeric_limits<double>::infinity());
-      const double t = solver.time();
-      const double half = 0.5 * (c.time.variable ? 0.0 : c.time.step);
-      if (t + half >= double(next_output) * interval) {
-        write_output();
-        while (t + half >= double(next_output) * interval)
-          ++next_output;
+      solver_->step(c_.time.variable ? c_.time.end - solver_->time()
+                                     : std::numeric_limits<double>::infinity());
+      after_step();
+      progress.update(solver_->time(), solver_->steps() - first_step_);
+      if (control_.stop != nullptr && control_.stop->requested()) {
+        progress.interrupt();
+        return RunStatus::interrupted;
       }
-      progress.update(t, solver.steps());
     }
   } catch (const SimulationDiverged& e) {
     progress.interrupt();
-    if (last_output_time != solver.time())
+    if (last_output_time_ != solver_->time())
       write_output();
-    finish(false, e.what());
+    (void)finish(RunStatus::diverged, e.what());
     throw;
   }
-  if (last_output_time != solver.time())
+  if (last_output_time_ != solver_->time())
     write_output();
-  progress.update(solver.time(), solver.steps(), true);
-  finish(true, "");
-  const auto& tm = solver.timers();
-  log << std::setprecision(4) << "sphns run: " << report.steps << " steps, "
-      << (report.steps ? 1e3 * tm.total / double(report.steps) : 0.0) << " ms/step, tau_s "
-      << tm.search << " s of tau_tot " << tm.total << " s ("
-      << (tm.total > 0 ? 100 * tm.search / tm.total : 0.0) << "%), " << report.lost
-      << " particles lost, wall " << report.wall_seconds << " s\n";
-  return report;
+  progress.update(solver_->time(), solver_->steps() - first_step_, true);
+  return RunStatus::completed;
+}
+
+// The outputs due after a step: a series row (and snapshot) every output.interval, then a
+// checkpoint every output.checkpoint_interval (after the row, so that it counts it).
+template <int Dim>
+void RunDriver<Dim>::after_step() {
+  const double t = solver_->time();
+  const double half = c_.time.variable ? 0.0 : 0.5 * c_.time.step;
+  const double interval = c_.output.interval;
+  if (t + half >= double(next_output_) * interval) {
+    write_output();
+    while (t + half >= double(next_output_) * interval)
+      ++next_output_;
+  }
+  const double every = c_.output.checkpoint_interval;
+  if (c_.output.checkpoint && every > 0 && t + half >= double(next_checkpoint_) * every) {
+    while (t + half >= double(next_checkpoint_) * every)
+      ++next_checkpoint_;
+    write_checkpoint();
+  }
+}
+
+template <int Dim>
+void RunDriver<Dim>::write_output() {
+  const Stopwatch clock;
+  // Snapshots in the input numbering (the solver works in its own, reordered one).
+  const auto p = solver_->particles_in_input_order();
+  const SphParams& sp = solver_->sph_params();
+  const FlowDiagnostics d =
+      measure_flow(p, sp.particle_mass, sp.reference_density, c_.geometry.spacing);
+  const auto g = [](double v) { return significant(v, 10, "nan"); };
+  const detail::RunTimers tm = timers_now();
+  series_->append(fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", g(solver_->time()),
+                              solver_->steps(), d.fluid, solver_->lost_particles(), g(d.front),
+                              g(d.residual_height), g(d.kinetic_energy), g(d.max_speed),
+                              g(d.max_density_error), g(tm.tau_s), g(tm.tau_tot)));
+  ++series_rows_;
+  if (c_.output.vtk) {
+    const std::string name = fmt::format("particles_{:05d}.vtp", pvd_->entries().size());
+    write_vtp(dir_ / name, p, solver_->time());
+    pvd_->add(solver_->time(), name);
+  }
+  last_output_time_ = solver_->time();
+  output_seconds_ += clock.seconds();
+}
+
+// checkpoint.bin (state only), then checkpoint_timers.json. The search is invalidated here in
+// every run, so that the run that wrote the checkpoint and a run resumed from it (whose search
+// starts empty) continue from the same search state.
+template <int Dim>
+void RunDriver<Dim>::write_checkpoint() {
+  const Stopwatch clock;
+  series_->sync();  // the rows the checkpoint counts are on the disk before it
+  detail::RunCheckpoint ck;
+  ck.sphns_version = SPHNS_VERSION;
+  ck.config_toml = results_config_toml(c_);
+  ck.series_rows = series_rows_;
+  ck.next_output = next_output_;
+  ck.next_checkpoint = next_checkpoint_;
+  ck.last_output_time = last_output_time_;
+  ck.snapshots = pvd_->entries();
+  std::ostringstream state;
+  solver_->save_state(state);
+  ck.solver_state = std::move(state).str();
+  detail::write_run_checkpoint(dir_ / "checkpoint.bin", ck);
+  solver_->invalidate_search();
+  checkpoint_step_ = solver_->steps();
+  output_seconds_ += clock.seconds();
+  detail::write_run_timers(dir_ / "checkpoint_timers.json", timers_now());
+}
+
+template <int Dim>
+detail::RunTimers RunDriver<Dim>::timers_now() const {
+  detail::RunTimers t = before_;
+  t.steps = solver_->steps();
+  t.tau_s += solver_->timers().search;
+  t.tau_tot += solver_->timers().total;
+  t.output_seconds += output_seconds_;
+  t.wall_seconds += wall_.seconds();
+  t.search = detail::add_counters(solver_->search().stats(), before_.search);
+  return t;
+}
+
+template <int Dim>
+RunReport RunDriver<Dim>::finish(RunStatus status, const std::string& message) {
+  // A diverged state is not worth resuming: the last periodic checkpoint stays.
+  const bool ends_with_checkpoint = c_.output.checkpoint && status != RunStatus::diverged;
+  if (ends_with_checkpoint && checkpoint_step_ != solver_->steps())
+    write_checkpoint();
+  RunReport& r = report_;
+  r.status = status;
+  r.message = message;
+  r.signal = status == RunStatus::interrupted ? control_.stop->signal() : 0;
+  r.steps = solver_->steps();
+  r.simulated_time = solver_->time();
+  const detail::RunTimers tm = timers_now();
+  r.tau_s = tm.tau_s;
+  r.tau_tot = tm.tau_tot;
+  r.wall_seconds = tm.wall_seconds;
+  r.fluid = solver_->initial_fluid();
+  r.boundary = solver_->particles().n_boundary();
+  r.lost = solver_->lost_particles();
+  detail::SummaryInputs in;
+  in.report = &r;
+  in.timers = &tm;
+  if (control_.peak_rss_bytes)
+    in.peak_rss_bytes = control_.peak_rss_bytes();
+  in.checkpoint_written = checkpoint_step_.has_value();
+  detail::write_summary<Dim>(dir_ / "summary.json", c_, *solver_, in);
+  log_totals(r);
+  return r;
+}
+
+template <int Dim>
+void RunDriver<Dim>::log_totals(const RunReport& r) const {
+  if (r.status == RunStatus::interrupted) {
+    log_ << "sphns run: interrupted at t = " << shortest(r.simulated_time) << " s (step " << r.steps
+         << "); "
+         << (c_.output.checkpoint ? "continue with: sphns run --resume " + dir_.string()
+                                  : std::string("no checkpoint (output.checkpoint = false)"))
+         << "\n";
+    return;
+  }
+  if (r.status != RunStatus::completed)
+    return;
+  const std::uint64_t steps = r.steps - first_step_;
+  const double tau_tot = solver_->timers().total, tau_s = solver_->timers().search;
+  log_ << "sphns run: " << steps << " steps, "
+       << significant(steps ? 1e3 * tau_tot / double(steps) : 0.0, 4) << " ms/step, tau_s "
+       << significant(tau_s, 4) << " s of tau_tot " << significant(tau_tot, 4) << " s ("
+       << fixed(tau_tot > 0 ? 100 * tau_s / tau_tot : 0.0, 1) << "%), " << r.lost
+       << " particles lost, wall " << significant(wall_.seconds(), 4) << " s\n";
 }
 
 }  // namespace
+
+std::string_view to_string(RunStatus status) noexcept {
+  switch (status) {
+    case RunStatus::completed:
+      return "completed";
+    case RunStatus::diverged:
+      return "diverged";
+    case RunStatus::interrupted:
+      return "interrupted";
+  }
+  return "?";
+}
+
+void prepare_output_directory(const RunConfig& config) {
+  const fs::path dir = config.output.directory;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw OutputError("output.directory: cannot create '" + dir.string() + "': " + ec.message());
+  }
+  write_file_atomically(dir / "config.toml", config.to_toml());
+}
+
+RunConfig load_resume_config(const fs::path& directory, std::span<const std::string> overrides) {
+  for (const std::string& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    const auto trimmed = key.substr(0, key.find_last_not_of(" \t") + 1);
+    if (std::find(resumable_keys.begin(), resumable_keys.end(), trimmed) == resumable_keys.end()) {
+      throw InvalidParameter("--set " + trimmed +
+                             ": cannot change on --resume (the run continues with " +
+                             (directory / "config.toml").string() +
+                             "); only time.end, output.progress and threads may be given");
+    }
+  }
+  const fs::path file = directory / "config.toml";
+  if (!fs::is_regular_file(file)) {
+    throw InvalidInput(directory.string() +
+                       ": not the output directory of a run (it has no config.toml)");
+  }
+  std::vector<std::string> sets(overrides.begin(), overrides.end());
+  sets.push_back("output.directory=" + quoted_toml(directory.string()));
+  return load_run_config(file, sets);
+}
 
 template <int Dim>
 std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& c) {
@@ -415,11 +520,12 @@ std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& c) {
 template std::unique_ptr<Solver<2, double>> make_case_solver<2>(const RunConfig&);
 template std::unique_ptr<Solver<3, double>> make_case_solver<3>(const RunConfig&);
 
-RunReport run_simulation(const RunConfig& config, std::ostream& log, bool terminal) {
+RunReport run_simulation(const RunConfig& config, std::ostream& log, bool terminal,
+                         const RunControl& control) {
   config.validate();
   if (config.dimension == 2)
-    return run_dim<2>(config, log, terminal);
-  return run_dim<3>(config, log, terminal);
+    return RunDriver<2>(config, log, terminal, control).run();
+  return RunDriver<3>(config, log, terminal, control).run();
 }
 
 }  // namespace sphns

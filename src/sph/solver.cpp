@@ -743,6 +743,13 @@ void Solver<Dim, Real>::restore_state(std::istream& in) {
   resize_work();
 }
 
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::invalidate_search() {
+  const Stopwatch invalidate_time;
+  sets_->invalidate();
+  timers_.search += invalidate_time.seconds();
+}
+
 #define SPHNS_INST(D, R)                                                               \
   template class Solver<D, R>;                                                         \
   template ParticleSet<D, R> make_hydrostatic_particles<D, R>(const PointCloud<D, R>&, \

@@ -6,6 +6,7 @@ add_executable(sph_tests
   buffered_reorder_test.cpp
   run_config_test.cpp
   run_test.cpp
+  resume_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 # One OpenMP thread that sleeps when idle: CTest runs tests side by side on 2 cores, and

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "run_files.hpp"
 #include "sphns/search/simd.hpp"
 #include "sphns/sph/run.hpp"
 
@@ -18,42 +19,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    out.push_back(l);
-  return out;
-}
-
-sphns::RunConfig tiny(const std::string& name) {
-  const std::vector<std::string> sets = {
-      "case.column_width=0.4",
-      "case.column_height=0.8",
-      "case.channel_length=1.6",
-      "case.wall_height=1.0",
-      "case.spacing=0.04",
-      "time.end=0.02",
-      "output.interval=0.005",
-      "output.progress=lines",
-      "output.checkpoint=true",
-      "output.directory=\"" + (fs::temp_directory_path() / name).string() + "\""};
-  return sphns::load_run_config(std::nullopt, sets);
-}
+using sphns_test::lines;
+using sphns_test::read;
+using sphns_test::tiny;
 
 TEST(Run, WritesSeriesSnapshotsCollectionAndSummary) {
   const auto c = tiny("sphns_run_test_ok");
   fs::remove_all(c.output.directory);
   std::ostringstream log;
   const auto r = sphns::run_simulation(c, log, false);
-  EXPECT_TRUE(r.completed);
+  EXPECT_TRUE(r.completed());
   EXPECT_EQ(r.steps, 200u);
   EXPECT_NEAR(r.simulated_time, 0.02, 1e-12);
   const fs::path dir = c.output.directory;
@@ -111,7 +86,7 @@ TEST(Run, ReorderedRunsWriteSnapshotsInTheInputNumbering) {
   for (const auto* c : {&plain, &reordered}) {
     fs::remove_all(c->output.directory);
     std::ostringstream log;
-    ASSERT_TRUE(sphns::run_simulation(*c, log, false).completed);
+    ASSERT_TRUE(sphns::run_simulation(*c, log, false).completed());
   }
   const std::string a = read(fs::path(plain.output.directory) / "particles_00004.vtp");
   const std::string b = read(fs::path(reordered.output.directory) / "particles_00004.vtp");
@@ -148,11 +123,34 @@ TEST(Run, ABlowUpKeepsItsOutputsAndSaysWhy) {
   EXPECT_TRUE(fs::exists(dir / "particles.pvd"));
 }
 
-TEST(Run, UnwritableOutputDirectoryIsAnError) {
+TEST(Run, UnwritableOutputDirectoryIsAnErrorNamingIt) {
   auto c = tiny("sphns_run_test_unwritable");
   c.output.directory = "/proc/sphns_cannot_write_here";
   std::ostringstream log;
-  EXPECT_THROW((void)sphns::run_simulation(c, log, false), sphns::InvalidInput);
+  try {
+    (void)sphns::run_simulation(c, log, false);
+    FAIL() << "no OutputError";
+  } catch (const sphns::OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/proc/sphns_cannot_write_here"), std::string::npos)
+        << e.what();
+  }
+}
+
+// A directory that cannot exist (its parent is a regular file): the error names the path.
+TEST(Run, OutputDirectoryUnderARegularFileIsAnErrorNamingIt) {
+  const fs::path file = fs::temp_directory_path() / "sphns_run_test_regular_file";
+  fs::remove_all(file);
+  std::ofstream(file) << "not a directory\n";
+  auto c = tiny("sphns_run_test_regular_file/out");
+  std::ostringstream log;
+  try {
+    (void)sphns::run_simulation(c, log, false);
+    FAIL() << "no OutputError";
+  } catch (const sphns::OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sphns_run_test_regular_file/out"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(file);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <concepts>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sphns/sph/solver.hpp"
@@ -15,18 +16,29 @@ namespace sphns {
 /// velocity (3 components, 0 for the missing one in 2D), density, pressure and kind (0 fluid,
 /// 1 boundary), positions padded to 3D, and the simulated time as field data TimeValue. Binary,
 /// appended raw, little endian, Float32 fields and Int32 connectivity (about 40 bytes per
-/// particle). Throws InvalidInput when the file cannot be written.
+/// particle). The file is replaced atomically (AtomicFile: temporary name, fsync, rename), so a
+/// snapshot is never seen half written. Throws OutputError naming the file when it cannot be
+/// written.
 template <int Dim, std::floating_point Real>
 void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& particles,
                double time);
 
-/// A ParaView .pvd collection of snapshots. The file is rewritten completely after each
-/// `add()`, so that it stays valid (and lists every snapshot written) if the run stops.
+/// A ParaView .pvd collection of snapshots. The file is replaced atomically after each `add()`
+/// (write_file_atomically), so that it stays valid, and lists every snapshot written, if the
+/// run stops or is killed.
 class PvdCollection {
  public:
-  explicit PvdCollection(std::filesystem::path file) : file_(std::move(file)) {}
+  /// A collection written to `file` that already lists `entries` ((time, snapshot) in order; a
+  /// resumed run passes those of its checkpoint). Nothing is written before the first add().
+  explicit PvdCollection(std::filesystem::path file,
+                         std::vector<std::pair<double, std::string>> entries = {});
   /// Records `snapshot` (a path relative to the .pvd's folder) at `time` and rewrites the file.
+  /// Throws OutputError naming the file when it cannot be written.
   void add(double time, const std::string& snapshot);
+  /// The entries so far, in order (what a checkpoint stores).
+  [[nodiscard]] const std::vector<std::pair<double, std::string>>& entries() const noexcept {
+    return entries_;
+  }
 
  private:
   std::filesystem::path file_;

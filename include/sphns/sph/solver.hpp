@@ -190,6 +190,12 @@ class Solver {
   /// Real. Throws InvalidInput naming what does not match (magic, dimension, precision,
   /// truncated file). Timers are kept; the search is invalidated.
   void restore_state(std::istream& in);
+  /// Drops the search's cached structures (Verlet lists, grids): the next step rebuilds them
+  /// from the positions alone, as it does after restore_state(). A run calls it at each of its
+  /// checkpoints, so that a run resumed from one continues exactly as the run that wrote it
+  /// even where the search's history matters (the paper's refresh policy, unsorted rows).
+  /// Counted in tau_s.
+  void invalidate_search();
 
   /// Called after every neighbour search (twice per step) with the positions searched and the
   /// list the pair loops use (rows sorted when sort_neighbours), e.g. to audit a refresh policy

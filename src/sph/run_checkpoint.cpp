@@ -1,0 +1,239 @@
+#include "run_checkpoint.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <type_traits>
+
+#include "sphns/core/error.hpp"
+#include "sphns/io/atomic_file.hpp"
+
+namespace sphns::detail {
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "checkpoints are little endian");
+
+constexpr std::string_view magic = "SPHNSRUN";
+constexpr std::size_t checksum_bytes = sizeof(std::uint64_t);
+
+class ByteWriter {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_string(std::string_view s) {
+    put(std::uint64_t{s.size()});
+    bytes_.append(s);
+  }
+  [[nodiscard]] std::string& bytes() noexcept { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+// Reads fields in order; running past the end is a truncated file.
+class ByteReader {
+ public:
+  ByteReader(std::string_view bytes, const std::string& file) : bytes_(bytes), file_(file) {}
+  template <class T>
+  T get(const char* what) {
+    T v{};
+    std::memcpy(&v, take(sizeof v, what).data(), sizeof v);
+    return v;
+  }
+  std::string get_string(const char* what) {
+    return std::string(take(get<std::uint64_t>(what), what));
+  }
+  [[nodiscard]] std::size_t position() const noexcept { return at_; }
+  void skip(std::size_t n) { at_ += n; }
+
+ private:
+  std::string_view take(std::uint64_t n, const char* what) {
+    if (n > bytes_.size() - at_) {
+      throw InvalidInput(file_ + ": truncated: the file ends at byte " +
+                         std::to_string(bytes_.size() + checksum_bytes) + " while reading the " +
+                         what + " (a partial copy? resume from a complete checkpoint)");
+    }
+    const std::string_view piece = bytes_.substr(at_, n);
+    at_ += n;
+    return piece;
+  }
+  std::string_view bytes_;
+  const std::string& file_;
+  std::size_t at_ = 0;
+};
+
+RunCheckpoint read_sections(ByteReader& in) {
+  RunCheckpoint c;
+  c.sphns_version = in.get_string("sphns version");
+  c.config_toml = in.get_string("configuration");
+  c.series_rows = in.get<std::uint64_t>("series row count");
+  c.next_output = in.get<std::uint64_t>("output index");
+  c.next_checkpoint = in.get<std::uint64_t>("checkpoint index");
+  c.last_output_time = in.get<double>("last output time");
+  const auto snapshots = in.get<std::uint64_t>("snapshot count");
+  for (std::uint64_t s = 0; s < snapshots; ++s) {
+    const double t = in.get<double>("snapshot time");
+    c.snapshots.emplace_back(t, in.get_string("snapshot name"));
+  }
+  c.solver_state = in.get_string("solver state");
+  return c;
+}
+
+void check_header(std::string_view bytes, const std::string& file) {
+  if (bytes.size() < magic.size() || bytes.substr(0, magic.size()) != magic)
+    throw InvalidInput(file + ": not an sphns run checkpoint (bad magic)");
+  if (bytes.size() < magic.size() + sizeof(std::uint32_t) + checksum_bytes)
+    throw InvalidInput(file + ": truncated: " + std::to_string(bytes.size()) + " bytes");
+  std::uint32_t version = 0;
+  std::memcpy(&version, bytes.data() + magic.size(), sizeof version);
+  if (version != run_checkpoint_version) {
+    throw InvalidInput(file + ": checkpoint format version " + std::to_string(version) +
+                       ", but this sphns reads version " + std::to_string(run_checkpoint_version) +
+                       " (resume it with the sphns that wrote it)");
+  }
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) noexcept {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char ch : bytes) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string encode_run_checkpoint(const RunCheckpoint& c) {
+  ByteWriter out;
+  out.bytes().append(magic);
+  out.put(run_checkpoint_version);
+  out.put_string(c.sphns_version);
+  out.put_string(c.config_toml);
+  out.put(c.series_rows);
+  out.put(c.next_output);
+  out.put(c.next_checkpoint);
+  out.put(c.last_output_time);
+  out.put(std::uint64_t{c.snapshots.size()});
+  for (const auto& [t, name] : c.snapshots) {
+    out.put(t);
+    out.put_string(name);
+  }
+  out.put_string(c.solver_state);
+  out.put(fnv1a64(out.bytes()));
+  return std::move(out.bytes());
+}
+
+RunCheckpoint decode_run_checkpoint(std::string_view bytes, const std::string& file) {
+  check_header(bytes, file);
+  const std::string_view body = bytes.substr(0, bytes.size() - checksum_bytes);
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + body.size(), sizeof stored);
+  const std::size_t header = magic.size() + sizeof(std::uint32_t);
+  if (fnv1a64(body) != stored) {
+    // A truncated file fails the checksum too; walking the sections tells the two apart.
+    ByteReader walk(body, file);
+    walk.skip(header);
+    (void)read_sections(walk);
+    throw InvalidInput(file + ": corrupt: the checksum does not match the contents (" +
+                       std::to_string(bytes.size()) + " bytes; the file was changed after it " +
+                       "was written)");
+  }
+  ByteReader in(body, file);
+  in.skip(header);
+  RunCheckpoint c = read_sections(in);
+  if (in.position() != body.size())
+    throw InvalidInput(file + ": corrupt: bytes after the solver state");
+  return c;
+}
+
+void write_run_checkpoint(const std::filesystem::path& file, const RunCheckpoint& c) {
+  write_file_atomically(file, encode_run_checkpoint(c));
+}
+
+RunCheckpoint read_run_checkpoint(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw InvalidInput(file.string() + ": cannot open the checkpoint");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad())
+    throw InvalidInput(file.string() + ": cannot read the checkpoint");
+  return decode_run_checkpoint(bytes, file.string());
+}
+
+namespace {
+
+// "section.key" -> value of a to_toml() text, in order of appearance; comments dropped.
+std::vector<std::pair<std::string, std::string>> toml_values(std::string_view text) {
+  const auto trim = [](std::string_view s) {
+    const auto b = s.find_first_not_of(" \t\r");
+    return b == std::string_view::npos ? std::string_view{}
+                                       : s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+  };
+  std::vector<std::pair<std::string, std::string>> values;
+  std::string section;
+  while (!text.empty()) {
+    const auto eol = std::min(text.find('\n'), text.size());
+    const std::string_view line = trim(text.substr(0, eol));
+    text.remove_prefix(std::min(eol + 1, text.size()));
+    if (line.empty() || line.front() == '#')
+      continue;
+    if (line.front() == '[') {
+      section = std::string(trim(line.substr(1, line.find(']') - 1)));
+      continue;
+    }
+    const auto eq = line.find('=');
+    if (eq == std::string_view::npos)
+      continue;
+    std::string_view value = trim(line.substr(eq + 1));
+    if (!value.empty() && value.front() == '"') {
+      std::size_t end = 1;  // the closing quote of a basic string, escapes skipped
+      while (end < value.size() && value[end] != '"')
+        end += value[end] == '\\' ? 2 : 1;
+      value = value.substr(0, std::min(end + 1, value.size()));
+    } else {
+      value = trim(value.substr(0, value.find('#')));
+    }
+    const std::string key(trim(line.substr(0, eq)));
+    values.emplace_back(section.empty() ? key : section + "." + key, std::string(value));
+  }
+  return values;
+}
+
+}  // namespace
+
+std::optional<ConfigDifference> first_config_difference(std::string_view first,
+                                                        std::string_view second,
+                                                        std::span<const std::string_view> ignored) {
+  const auto a = toml_values(first);
+  const auto b = toml_values(second);
+  const std::map<std::string, std::string> in_b(b.begin(), b.end());
+  const std::map<std::string, std::string> in_a(a.begin(), a.end());
+  const auto skip = [&](const std::string& key) {
+    return std::find(ignored.begin(), ignored.end(), key) != ignored.end();
+  };
+  constexpr const char* missing = "(not set)";
+  for (const auto& [key, value] : a) {
+    const auto other = in_b.find(key);
+    if (skip(key))
+      continue;
+    if (other == in_b.end())
+      return ConfigDifference{key, value, missing};
+    if (other->second != value)
+      return ConfigDifference{key, value, other->second};
+  }
+  for (const auto& [key, value] : b) {
+    if (!skip(key) && in_a.find(key) == in_a.end())
+      return ConfigDifference{key, missing, value};
+  }
+  return std::nullopt;
+}
+
+}  // namespace sphns::detail

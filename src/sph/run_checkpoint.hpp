@@ -1,0 +1,77 @@
+#pragma once
+// The checkpoint of `sphns run` (DIR/checkpoint.bin): what a resumed run needs to continue bit
+// for bit, and nothing measured on the wall clock (those timers go to checkpoint_timers.json
+// beside it), so that an interrupted and resumed run ends with the same checkpoint as an
+// uninterrupted one.
+//
+// Layout (little endian; strings and blobs are a u64 byte count followed by the bytes):
+//   "SPHNSRUN"                  8 bytes, the magic
+//   u32 format version          run_checkpoint_version
+//   string sphns version        of the program that wrote it (informative)
+//   string configuration        RunConfig::to_toml() of the run that wrote it, with the keys
+//                               that cannot change results (output.directory, output.progress,
+//                               threads) at their defaults
+//   driver state                u64 series.csv rows, u64 next output index, u64 next
+//                               checkpoint index, f64 time of the last output, u64 snapshot
+//                               count, then per snapshot f64 time and string file name
+//   blob solver state           Solver::save_state()
+//   u64 checksum                64-bit FNV-1a of every byte before it
+// The magic and version are read first (another format's checksum may differ), then the
+// checksum over the whole file, then the sections.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace sphns::detail {
+
+inline constexpr std::uint32_t run_checkpoint_version = 1;
+
+/// The state of a run at a checkpoint, besides the solver's.
+struct RunCheckpoint {
+  std::string sphns_version;
+  std::string config_toml;
+  /// Rows of series.csv at the checkpoint (header excluded). Rows, not bytes: the wall-clock
+  /// columns make a row's length depend on timing.
+  std::uint64_t series_rows = 0;
+  std::uint64_t next_output = 1;      ///< Index of the next output time (k * output.interval).
+  std::uint64_t next_checkpoint = 1;  ///< Index of the next periodic checkpoint.
+  double last_output_time = -1;       ///< Simulated time of the last series row.
+  /// The .pvd entries so far: (simulated time, snapshot file name), in order.
+  std::vector<std::pair<double, std::string>> snapshots;
+  std::string solver_state;  ///< Solver::save_state() bytes.
+};
+
+/// 64-bit FNV-1a (offset basis 14695981039346656037, prime 1099511628211).
+[[nodiscard]] std::uint64_t fnv1a64(std::string_view bytes) noexcept;
+
+/// The bytes of checkpoint.bin for `checkpoint` (layout above).
+[[nodiscard]] std::string encode_run_checkpoint(const RunCheckpoint& checkpoint);
+/// Reads the bytes of a checkpoint. Throws InvalidInput "FILE: ..." naming what is wrong: not a
+/// checkpoint (magic), another format version, truncated (the sections need more bytes than
+/// the file has), corrupt (checksum mismatch), trailing bytes.
+[[nodiscard]] RunCheckpoint decode_run_checkpoint(std::string_view bytes, const std::string& file);
+
+/// Writes `checkpoint` to `file` atomically (OutputError naming the file on failure).
+void write_run_checkpoint(const std::filesystem::path& file, const RunCheckpoint& checkpoint);
+/// Reads and decodes `file`. Throws InvalidInput naming the file when it is missing or bad.
+[[nodiscard]] RunCheckpoint read_run_checkpoint(const std::filesystem::path& file);
+
+/// A key whose value differs between two configurations written by RunConfig::to_toml().
+struct ConfigDifference {
+  std::string key;            ///< "section.key" ("threads" for a top-level key).
+  std::string first, second;  ///< The values as written; "(not set)" where a side lacks the key.
+};
+
+/// The first key (in `first`'s order, then the keys only `second` has) whose value differs
+/// between two to_toml() texts, ignoring comments and the keys in `ignored`; nullopt when they
+/// agree.
+[[nodiscard]] std::optional<ConfigDifference> first_config_difference(
+    std::string_view first, std::string_view second, std::span<const std::string_view> ignored);
+
+}  // namespace sphns::detail
