@@ -348,3 +348,13 @@ foreach(method sorted-cells sorted-verlet verlet-list cell-verlet)
   sphns_simd_test(${method}.cloud3d_periodic MODE compare EXPECT_TARGET FALLBACK
                   CLOUD 3 600 5 ARGS ${common} --box 0,5,0,5,0,5 --periodic x,y,z)
 endforeach()
+
+# --- `sphns run`: signals, resume, checkpoints, the surge-front plot, failing writes (issue 11) -----
+# Each mode of run_resume.sh (see its header) is one test; a few seconds each in a release
+# build, longer under the sanitizers.
+foreach(mode signal-INT signal-TERM double-INT kill bad extend plot full not-a-directory)
+  add_test(NAME cli.run.${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:sphns_cli> ${mode}
+                   ${CMAKE_CURRENT_BINARY_DIR}/work/run.${mode})
+  set_tests_properties(cli.run.${mode} PROPERTIES TIMEOUT 600 LABELS cli SKIP_RETURN_CODE 77)
+endforeach()
