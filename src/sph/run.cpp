@@ -46,19 +46,19 @@ class Progress {
         end_(end),
         bar_(mode == "bar" || (mode == "auto" && terminal)),
         off_(mode == "off") {}
-  /// `steps`: the steps of this session (for the rate).
-  void update(double time, std::uint64_t steps, bool final = false) {
+  /// `step`: the step count; `session_steps`: the steps of this session (for the rate).
+  void update(double time, std::uint64_t step, std::uint64_t session_steps, bool final = false) {
     if (off_)
       return;
     const double wall = clock_.seconds();
     if (!final && wall - last_ < (bar_ ? 0.25 : 10.0))
       return;
     last_ = wall;
-    const double rate = wall > 0 ? double(steps) / wall : 0;
+    const double rate = wall > 0 ? double(session_steps) / wall : 0;
     const double fraction = end_ > 0 ? std::clamp(time / end_, 0.0, 1.0) : 1.0;
     const double eta = fraction > 0 ? wall * (1 - fraction) / fraction : NAN;
     const std::string line =
-        fmt::format("t = {:.4f}/{:.4f} s  step {}  {:.1f} steps/s  {}", time, end_, steps, rate,
+        fmt::format("t = {:.4f}/{:.4f} s  step {}  {:.1f} steps/s  {}", time, end_, step, rate,
                     final ? "done in " + duration(wall) : "ETA " + duration(eta));
     if (!bar_) {
       log_ << "sphns run: " << line << "\n" << std::flush;
@@ -219,9 +219,10 @@ void RunDriver<Dim>::start_from_checkpoint() {
                        " (only time.end, output.progress and threads may change on resume)");
   }
   restore(ck, file.string());
+  const std::uint64_t series_bytes = series_length(dir_ / "series.csv", ck.series_rows);
   // Everything checked: from here on the directory is written.
   prepare_output_directory(c_);
-  series_.emplace(dir_ / "series.csv", series_length(dir_ / "series.csv", ck.series_rows));
+  series_.emplace(dir_ / "series.csv", series_bytes);
   series_rows_ = ck.series_rows;
   pvd_.emplace(dir_ / "particles.pvd", ck.snapshots);
   before_ = detail::read_run_timers(dir_ / "checkpoint_timers.json", solver_->steps(), log_)
@@ -292,7 +293,7 @@ RunStatus RunDriver<Dim>::advance() {
       solver_->step(c_.time.variable ? c_.time.end - solver_->time()
                                      : std::numeric_limits<double>::infinity());
       after_step();
-      progress.update(solver_->time(), solver_->steps() - first_step_);
+      progress.update(solver_->time(), solver_->steps(), solver_->steps() - first_step_);
       if (control_.stop != nullptr && control_.stop->requested()) {
         progress.interrupt();
         return RunStatus::interrupted;
@@ -307,7 +308,7 @@ RunStatus RunDriver<Dim>::advance() {
   }
   if (last_output_time_ != solver_->time())
     write_output();
-  progress.update(solver_->time(), solver_->steps() - first_step_, true);
+  progress.update(solver_->time(), solver_->steps(), solver_->steps() - first_step_, true);
   return RunStatus::completed;
 }
 

@@ -3,6 +3,7 @@
 // equals a run made to that end directly; bad checkpoints are refused with the problem named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -60,8 +61,16 @@ sphns::RunReport run(const sphns::RunConfig& c, const sphns::RunControl& control
   return sphns::run_simulation(c, log, false, control);
 }
 
+// `name` made unique to the running test: CTest runs the tests of this file side by side.
+std::string unique(const std::string& name) {
+  const auto* test = testing::UnitTest::GetInstance()->current_test_info();
+  std::string id = std::string(test->test_suite_name()) + "." + test->name();
+  std::replace(id.begin(), id.end(), '/', '_');
+  return name + "." + id;
+}
+
 sphns::RunConfig fresh(const std::string& name, const std::vector<std::string>& extra = {}) {
-  auto c = tiny(name, extra);
+  auto c = tiny(unique(name), extra);
   fs::remove_all(c.output.directory);
   return c;
 }
@@ -146,14 +155,14 @@ std::string resume_error(const fs::path& dir, const std::vector<std::string>& se
 
 class BadCheckpoint : public testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  void SetUp() override {
     const auto c = fresh("sphns_resume_bad_source");
     ASSERT_TRUE(run(c).completed());
     source_ = c.output.directory;
   }
   // A copy of the finished run, to damage.
-  static fs::path copy(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("sphns_resume_bad_" + name);
+  fs::path copy(const std::string& name) const {
+    const fs::path dir = fs::temp_directory_path() / unique("sphns_resume_bad_" + name);
     fs::remove_all(dir);
     fs::copy(source_, dir, fs::copy_options::recursive);
     return dir;
@@ -161,7 +170,7 @@ class BadCheckpoint : public testing::Test {
   static void rewrite(const fs::path& file, const std::string& bytes) {
     std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
   }
-  static inline fs::path source_;
+  fs::path source_;
 };
 
 TEST_F(BadCheckpoint, AFlippedByteIsCorrupt) {
@@ -234,7 +243,7 @@ TEST_F(BadCheckpoint, AnEndBeforeTheCheckpointIsRefused) {
 }
 
 TEST(Resume, OnlyTheResumableKeysMayBeSet) {
-  const fs::path dir = fs::temp_directory_path() / "sphns_resume_keys";
+  const fs::path dir = fs::temp_directory_path() / unique("sphns_resume_keys");
   try {
     (void)sphns::load_resume_config(dir, std::vector<std::string>{"sph.viscosity=0.1"});
     FAIL() << "no InvalidParameter";

@@ -123,17 +123,23 @@ TEST(Run, ABlowUpKeepsItsOutputsAndSaysWhy) {
   EXPECT_TRUE(fs::exists(dir / "particles.pvd"));
 }
 
-TEST(Run, UnwritableOutputDirectoryIsAnErrorNamingIt) {
-  auto c = tiny("sphns_run_test_unwritable");
-  c.output.directory = "/proc/sphns_cannot_write_here";
+// The message of the OutputError that running `c` throws (a failure if it throws none).
+std::string output_error(const sphns::RunConfig& c) {
   std::ostringstream log;
   try {
     (void)sphns::run_simulation(c, log, false);
-    FAIL() << "no OutputError";
   } catch (const sphns::OutputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/proc/sphns_cannot_write_here"), std::string::npos)
-        << e.what();
+    return e.what();
   }
+  ADD_FAILURE() << "no OutputError for " << c.output.directory;
+  return "";
+}
+
+TEST(Run, UnwritableOutputDirectoryIsAnErrorNamingIt) {
+  auto c = tiny("sphns_run_test_unwritable");
+  c.output.directory = "/proc/sphns_cannot_write_here";
+  const std::string e = output_error(c);
+  EXPECT_NE(e.find("/proc/sphns_cannot_write_here"), std::string::npos) << e;
 }
 
 // A directory that cannot exist (its parent is a regular file): the error names the path.
@@ -141,15 +147,8 @@ TEST(Run, OutputDirectoryUnderARegularFileIsAnErrorNamingIt) {
   const fs::path file = fs::temp_directory_path() / "sphns_run_test_regular_file";
   fs::remove_all(file);
   std::ofstream(file) << "not a directory\n";
-  auto c = tiny("sphns_run_test_regular_file/out");
-  std::ostringstream log;
-  try {
-    (void)sphns::run_simulation(c, log, false);
-    FAIL() << "no OutputError";
-  } catch (const sphns::OutputError& e) {
-    EXPECT_NE(std::string(e.what()).find("sphns_run_test_regular_file/out"), std::string::npos)
-        << e.what();
-  }
+  const std::string e = output_error(tiny("sphns_run_test_regular_file/out"));
+  EXPECT_NE(e.find("sphns_run_test_regular_file/out"), std::string::npos) << e;
   fs::remove(file);
 }
 
