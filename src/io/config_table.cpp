@@ -209,6 +209,17 @@ void ConfigInput::read_file(const std::filesystem::path& file) {
   add_table(storage_.back(), name);
 }
 
+void ConfigInput::read_text(std::string_view text, const std::string& name) {
+  try {
+    storage_.push_back(toml::parse(text, name));
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InvalidInput(name + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                       ": invalid TOML: " + std::string(e.description()));
+  }
+  add_table(storage_.back(), name);
+}
+
 void ConfigInput::add_table(const toml::table& root, const std::string& file) {
   for (auto&& [k, node] : root) {
     const std::string name(k.str());

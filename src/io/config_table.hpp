@@ -285,6 +285,8 @@ class ConfigInput {
  public:
   /// Throws InvalidInput when the file cannot be read or is not TOML (with line and column).
   void read_file(const std::filesystem::path& file);
+  /// The same for TOML `text` held in memory; `name` stands for the file in messages.
+  void read_text(std::string_view text, const std::string& name);
   /// "section.key=value": the value in TOML syntax; otherwise a bare string, and in an array
   /// written with brackets each item that is not TOML is a bare string ([none, rc/2, 0.1]).
   /// `origin` is "--set " + text unless given.

@@ -364,6 +364,18 @@ std::string config_keys_markdown(std::span<const ConfigKey> keys) {
   return out;
 }
 
+namespace {
+
+RunConfig load_from(detail::ConfigInput& input) {
+  RunConfig c;
+  study::StudyOptions ignored;  // [study] keys are checked (a typo is an error), not used
+  detail::apply_entries(input, c, ignored);
+  c.validate();
+  return c;
+}
+
+}  // namespace
+
 RunConfig load_run_config(const std::optional<std::filesystem::path>& file,
                           std::span<const std::string> overrides) {
   detail::ConfigInput input;
@@ -371,11 +383,13 @@ RunConfig load_run_config(const std::optional<std::filesystem::path>& file,
     input.read_file(*file);
   for (const std::string& o : overrides)
     input.add_override(o);
-  RunConfig c;
-  study::StudyOptions ignored;  // [study] keys are checked (a typo is an error), not used
-  detail::apply_entries(input, c, ignored);
-  c.validate();
-  return c;
+  return load_from(input);
+}
+
+RunConfig parse_run_config(std::string_view text, const std::string& name) {
+  detail::ConfigInput input;
+  input.read_text(text, name);
+  return load_from(input);
 }
 
 }  // namespace sphns

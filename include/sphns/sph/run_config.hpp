@@ -137,5 +137,8 @@ struct ConfigKey {
 /// when the file cannot be read or is not valid TOML (with its line and column).
 [[nodiscard]] RunConfig load_run_config(const std::optional<std::filesystem::path>& file,
                                         std::span<const std::string> overrides);
+/// The configuration written as TOML `text` (a to_toml() kept in a checkpoint), read as
+/// load_run_config reads a file; `name` stands for the file in messages.
+[[nodiscard]] RunConfig parse_run_config(std::string_view text, const std::string& name);
 
 }  // namespace sphns
