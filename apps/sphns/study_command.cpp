@@ -67,9 +67,17 @@ study::StudySetup resumed_setup(const fs::path& dir, const std::vector<std::stri
   header = study::parse_journal_header(
       study::read_study_file(journal, ": no interrupted study to resume in this directory"),
       journal.string());
+  const std::string moved = "output.directory=" + dir.string();
+  const std::string config = (dir / "config.toml").string();
+  const study::StudySetup stored = study::load_study_setup(config, {{moved}}, false);
   std::vector<std::string> keys = overrides;
-  keys.push_back("output.directory=" + dir.string());
-  return study::load_study_setup((dir / "config.toml").string(), keys, false);
+  keys.push_back(moved);
+  study::StudySetup setup = study::load_study_setup(config, keys, false);
+  if (const auto changed = study::differing_keys(stored, setup); !changed.empty()) {
+    throw InvalidParameter("--set " + changed.front() + ": cannot change on --resume (the study " +
+                           "continues with " + config + " and the measurements in its journal)");
+  }
+  return setup;
 }
 
 std::string command_line(const std::string& config, bool quick,

@@ -1,6 +1,7 @@
 #include "sphns/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -101,6 +102,40 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
   AtomicFile file(path);
   file.write(content);
   file.commit();
+}
+
+namespace {
+
+// The writer's process id of a temporary file name ".NAME.tmp.PID-N", or 0.
+pid_t temporary_owner(const std::string& name) {
+  if (name.empty() || name.front() != '.')
+    return 0;
+  const auto tmp = name.rfind(".tmp.");
+  const auto dash = name.rfind('-');
+  if (tmp == std::string::npos || dash == std::string::npos || dash < tmp + 6)
+    return 0;
+  const std::string pid = name.substr(tmp + 5, dash - tmp - 5);
+  const std::string n = name.substr(dash + 1);
+  const auto digits = [](const std::string& s) {
+    return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos && s.size() < 10;
+  };
+  return digits(pid) && digits(n) ? static_cast<pid_t>(std::stol(pid)) : 0;
+}
+
+}  // namespace
+
+std::size_t remove_stale_temporaries(const fs::path& dir) noexcept {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const pid_t owner = temporary_owner(it->path().filename().string());
+    // kill(pid, 0) sends nothing: it only asks whether the process exists.
+    if (owner > 0 && ::kill(owner, 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      removed += fs::remove(it->path(), rm) ? 1 : 0;
+    }
+  }
+  return removed;
 }
 
 LineAppender::LineAppender(const fs::path& path, std::optional<std::uint64_t> keep_bytes)

@@ -234,7 +234,9 @@ void RunDriver<Dim>::start_from_checkpoint() {
   check_same_configuration(ck, file);
   restore(ck, file.string());
   const std::uint64_t series_bytes = series_length(dir_ / "series.csv", ck.series_rows);
-  // Everything checked: from here on the directory is written.
+  // Everything checked: from here on the directory is written, first cleared of the temporary
+  // files a killed run may have left.
+  remove_stale_temporaries(dir_);
   prepare_output_directory(c_);
   series_.emplace(dir_ / "series.csv", series_bytes);
   series_rows_ = ck.series_rows;

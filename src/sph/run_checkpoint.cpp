@@ -10,6 +10,7 @@
 
 #include "sphns/core/error.hpp"
 #include "sphns/io/atomic_file.hpp"
+#include "sphns/io/checksum.hpp"
 
 namespace sphns::detail {
 
@@ -101,15 +102,6 @@ void check_header(std::string_view bytes, const std::string& file) {
 }
 
 }  // namespace
-
-std::uint64_t fnv1a64(std::string_view bytes) noexcept {
-  std::uint64_t h = 14695981039346656037ull;
-  for (const char ch : bytes) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 std::string encode_run_checkpoint(const RunCheckpoint& c) {
   ByteWriter out;

@@ -47,9 +47,6 @@ struct RunCheckpoint {
   std::string solver_state;  ///< Solver::save_state() bytes.
 };
 
-/// 64-bit FNV-1a (offset basis 14695981039346656037, prime 1099511628211).
-[[nodiscard]] std::uint64_t fnv1a64(std::string_view bytes) noexcept;
-
 /// The bytes of checkpoint.bin for `checkpoint` (layout above).
 [[nodiscard]] std::string encode_run_checkpoint(const RunCheckpoint& checkpoint);
 /// Reads the bytes of a checkpoint. Throws InvalidInput "FILE: ..." naming what is wrong: not a

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "sphns/core/error.hpp"
+#include "sphns/io/checksum.hpp"
 #include "sphns/io/text.hpp"
 
 namespace sphns::study {
@@ -88,15 +89,6 @@ std::vector<MeasurementKey> measurement_order(std::size_t windows, std::size_t c
   return order;
 }
 
-std::uint64_t checksum64(std::string_view bytes) noexcept {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 std::string measurement_plan(const StudySetup& setup) {
   StudySetup plan = setup;
   plan.run.output.directory = "(any)";  // a study may be resumed from a moved directory
@@ -104,7 +96,7 @@ std::string measurement_plan(const StudySetup& setup) {
 }
 
 std::string setup_fingerprint(const StudySetup& setup) {
-  return hex16(checksum64(measurement_plan(setup)));
+  return hex16(fnv1a64(measurement_plan(setup)));
 }
 
 std::string journal_header_text(const JournalHeader& header) {
@@ -135,7 +127,7 @@ std::string journal_line(const Measurement& m, const std::string& label) {
     field(std::to_string(v));
   field(m.missed_pairs ? std::to_string(*m.missed_pairs) : std::string());
   field(m.audited_pairs ? std::to_string(*m.audited_pairs) : std::string());
-  const std::string check = hex16(checksum64(line));
+  const std::string check = hex16(fnv1a64(line));
   field(check);
   line += '\n';
   return line;
@@ -228,7 +220,7 @@ Measurement read_measurement(JournalReader& in, std::string_view line,
   if (f.size() != journal_fields) {
     in.fail(std::to_string(f.size()) + " fields, expected " + std::to_string(journal_fields));
   }
-  if (f.back() != hex16(checksum64(line.substr(0, line.size() - f.back().size() - 1))))
+  if (f.back() != hex16(fnv1a64(line.substr(0, line.size() - f.back().size() - 1))))
     in.fail("checksum mismatch: the line is corrupt");
   Measurement m;
   m.key.repeat = number_field<int>(in, f[0], 0);

@@ -73,6 +73,7 @@ Journal reopen_journal(const StudySetup& setup, const std::vector<StudyConfigura
                        "): resume without changing keys, or start a new study "
                        "in another directory");
   }
+  remove_stale_temporaries(path.parent_path());  // of a study killed while writing
   j.appender = std::make_unique<LineAppender>(path, text.size());
   return j;
 }

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "sphns/core/error.hpp"
+#include "sphns/io/checksum.hpp"
 #include "sphns/study/journal.hpp"
 
 namespace sphns::study {
@@ -74,7 +75,7 @@ std::string encode_windows(const AdvancedFlow& flow, const std::string& fingerpr
     put_bytes(out, w.at_start);
     put_bytes(out, w.at_measure);
   }
-  put_u64(out, checksum64(out));
+  put_u64(out, fnv1a64(out));
   return out;
 }
 
@@ -95,7 +96,7 @@ AdvancedFlow decode_windows(std::string_view bytes, const std::string& name,
   const std::string_view body = bytes.substr(0, bytes.size() - sizeof(std::uint64_t));
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + body.size(), sizeof stored);
-  if (stored != checksum64(body))
+  if (stored != fnv1a64(body))
     head.fail("checksum mismatch: the file is corrupt or truncated");
   Reader in(body, name);
   in.take(sizeof windows_magic + sizeof(std::uint64_t));

@@ -4,6 +4,9 @@
 // privileges; a full tmpfs is tested by the CLI tests where mounting is possible.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
 
 #include <csignal>
 #include <filesystem>
@@ -111,6 +114,24 @@ TEST(AtomicFile, MissingDirectoryOrDirectoryTargetIsAnErrorNamingThePath) {
   } catch (const sphns::OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
   }
+}
+
+TEST(AtomicFile, StaleTemporariesOfDeadWritersAreRemoved) {
+  const fs::path dir = scratch("stale");
+  // PIDs never exceed 2^22 on Linux (pid_max), so 999999999 is a writer that no longer runs;
+  // this process is one that does.
+  const std::string dead = ".checkpoint.bin.tmp.999999999-0";
+  const std::string live = ".summary.json.tmp." + std::to_string(::getpid()) + "-0";
+  for (const auto& name : {dead, live, std::string(".hidden"), std::string("series.csv"),
+                           std::string(".x.tmp.12ab-0")})
+    sphns::write_file_atomically(dir / name, "x");
+  EXPECT_EQ(sphns::remove_stale_temporaries(dir), 1u);
+  auto left = entries(dir);
+  std::sort(left.begin(), left.end());
+  std::vector<std::string> expected{".hidden", live, ".x.tmp.12ab-0", "series.csv"};
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(left, expected);
+  EXPECT_EQ(sphns::remove_stale_temporaries(dir / "missing"), 0u);
 }
 
 TEST(LineAppender, KeepsEveryAppendedLineAndResumesAtARecordedLength) {

@@ -20,7 +20,7 @@ refuse() {
   "$sphns" study --resume "$dir" "$@" >/dev/null 2>"$dir.err"
   local rc=$?
   [ $rc -eq 2 ] || fail "$name: exit $rc, expected 2: $(cat "$dir.err")"
-  grep -Eq "$pattern" "$dir.err" || fail "$name: message '$(cat "$dir.err")' does not match '$pattern'"
+  grep -Eq -e "$pattern" "$dir.err" || fail "$name: message '$(cat "$dir.err")' does not match '$pattern'"
   echo "$name: $(cat "$dir.err")"
 }
 
@@ -32,10 +32,11 @@ refuse truncated "$journal:[0-9]+: the line is incomplete" \
   "head -c -7 $journal > j && mv j $journal"
 refuse not_a_journal "$journal:1: not an sphns study journal" "echo hello > $journal"
 refuse no_journal "$journal: does not exist: no interrupted study" "rm $journal"
-refuse other_seed "$journal: written by a study with another configuration" true \
-  --set study.seed=7
-refuse other_threads "$journal: written by a study with another configuration" true \
-  --set threads=2
+refuse other_seed "--set study.seed: cannot change on --resume" true --set study.seed=7
+refuse other_threads "--set threads: cannot change on --resume" true --set threads=2
+# config.toml edited after the study started: the journal's fingerprint no longer matches.
+refuse edited_config "$journal: written by a study with another configuration" \
+  "sed -i 's/^seed = .*/seed = 7/' config.toml && grep -q '^seed = 7' config.toml"
 refuse corrupt_windows "windows.bin: checksum mismatch" \
   "printf 'X' | dd of=windows.bin bs=1 seek=200 conv=notrunc status=none"
 refuse truncated_windows "windows.bin: (checksum mismatch|truncated)" \

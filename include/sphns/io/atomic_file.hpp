@@ -47,6 +47,12 @@ class AtomicFile {
 /// Replaces `path` by `content` through an AtomicFile. Throws OutputError naming `path`.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+/// Removes from `dir` the temporary files of AtomicFile writers that were killed before they
+/// committed (".NAME.tmp.PID-N" whose process PID no longer exists), as a resumed run does
+/// before it writes again; files of running processes are left alone. Returns how many were
+/// removed. Never throws (a file it cannot remove is left).
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir) noexcept;
+
 /// A text file that grows by whole lines: each append() is handed to the operating system at
 /// once (one write(2) per line, no user-space buffer), so a run that is interrupted or killed
 /// keeps every line it finished; sync() flushes them to the disk (at checkpoints).

@@ -54,15 +54,11 @@ struct Measurement {
   std::optional<std::uint64_t> audited_pairs;  ///< Empty: not audited.
 };
 
-/// FNV-1a, 64 bits: the checksum of journal lines and windows.bin, and the setup fingerprint.
-/// Detects corruption and truncation, not tampering.
-[[nodiscard]] std::uint64_t checksum64(std::string_view bytes) noexcept;
-
 /// The setup's measurement plan as text: StudySetup::to_toml() (every run and study key) with
 /// the output directory left out (a study may be resumed from a moved directory). Two setups
 /// with the same plan measure the same things.
 [[nodiscard]] std::string measurement_plan(const StudySetup& setup);
-/// checksum64(measurement_plan(setup)) as 16 hex digits.
+/// fnv1a64(measurement_plan(setup)) (io/checksum.hpp) as 16 hex digits.
 [[nodiscard]] std::string setup_fingerprint(const StudySetup& setup);
 
 /// The journal's header.
