@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <iomanip>
 #include <limits>
 #include <ostream>
 #include <sstream>
@@ -205,40 +204,53 @@ std::string csv_header() {
 
 std::string csv_line(const StudyRow& r) {
   const auto& c = r.config;
-  std::ostringstream s;
-  s << std::setprecision(9);
-  s << r.window << ",";
-  if (r.window_start)
-    s << *r.window_start;
-  s << "," << r.steps << "," << to_string(c.method) << "," << (c.paper ? "true" : "false") << ",";
-  if (c.cell_size)
-    s << *c.cell_size;
-  s << "," << (c.cell_size ? c.cell_label : "none") << ",";
-  if (c.method == Method::sorted_cells) {
-    s << ",";
-  } else {
-    s << c.alpha << "," << c.skin;
+  // Times and ratios with 9 significant digits, the spread with 4, expected refreshes and the
+  // skin in rc with 6; an empty field where a value does not apply.
+  const auto g9 = [](double v) { return significant(v, 9, shortest(v)); };  // nan, inf as such
+  const auto count = [](auto v) { return std::to_string(v); };
+  const auto maybe = [&](const auto& v) { return v ? count(*v) : std::string(); };
+  const bool sorted = c.method == Method::sorted_cells;
+  const std::vector<std::string> fields = {
+      r.window,
+      r.window_start ? g9(*r.window_start) : "",
+      count(r.steps),
+      std::string(to_string(c.method)),
+      c.paper ? "true" : "false",
+      c.cell_size ? g9(*c.cell_size) : "",
+      c.cell_size ? c.cell_label : "none",
+      sorted ? "" : g9(c.alpha),
+      sorted ? "" : g9(c.skin),
+      sorted ? "" : significant(c.alpha - 1.0, 6),
+      c.refresh ? std::string(to_string(*c.refresh)) : "",
+      g9(r.tau_s),
+      g9(r.tau_tot),
+      g9(r.tau_s_ratio),
+      g9(r.tau_tot_ratio),
+      significant(r.tau_s_spread, 4, shortest(r.tau_s_spread)),
+      count(r.repeats),
+      count(r.searches),
+      count(r.refreshes),
+      count(r.refreshed_particles),
+      count(r.distance_evaluations),
+      count(r.axis_tests),
+      count(r.filled_cells),
+      count(r.grid_cells),
+      count(r.pairs),
+      maybe(r.missed_pairs),
+      maybe(r.audited_pairs),
+      g9(r.build_seconds),
+      significant(r.expected_refreshes, 6, shortest(r.expected_refreshes)),
+      g9(r.tau_s_amortized),
+      g9(r.tau_tot_amortized),
+      g9(r.tau_s_amortized_ratio),
+      g9(r.tau_tot_amortized_ratio)};
+  std::string line;
+  for (const auto& f : fields) {
+    if (!line.empty())
+      line += ',';
+    line += f;
   }
-  s << ",";
-  if (c.method != Method::sorted_cells) {
-    const double rc_skin = c.alpha - 1.0;
-    s << std::setprecision(6) << rc_skin << std::setprecision(9);
-  }
-  s << "," << (c.refresh ? std::string(to_string(*c.refresh)) : std::string()) << ",";
-  s << r.tau_s << "," << r.tau_tot << "," << r.tau_s_ratio << "," << r.tau_tot_ratio << ","
-    << std::setprecision(4) << r.tau_s_spread << std::setprecision(9) << "," << r.repeats << ","
-    << r.searches << "," << r.refreshes << "," << r.refreshed_particles << ","
-    << r.distance_evaluations << "," << r.axis_tests << "," << r.filled_cells << "," << r.grid_cells
-    << "," << r.pairs << ",";
-  if (r.missed_pairs)
-    s << *r.missed_pairs;
-  s << ",";
-  if (r.audited_pairs)
-    s << *r.audited_pairs;
-  s << "," << r.build_seconds << "," << std::setprecision(6) << r.expected_refreshes
-    << std::setprecision(9) << "," << r.tau_s_amortized << "," << r.tau_tot_amortized << ","
-    << r.tau_s_amortized_ratio << "," << r.tau_tot_amortized_ratio;
-  return s.str();
+  return line;
 }
 
 void write_csv(std::ostream& out, std::span<const StudyRow> rows) {
