@@ -98,7 +98,25 @@ void add_sph_physics_keys(KeyTable<RunConfig>& t) {
       "alpha of the artificial viscosity", "0.1"));
   t.push_back(key(
       "sph.eta2_factor", positive(), [](auto& c) -> auto& { return c.sph.eta2_factor; },
-      "eta^2 / h^2 of the artificial viscosity", "0.02"));
+      "eta^2 / h^2 of the viscous terms (artificial and laminar)", "0.02"));
+  t.push_back(key(
+      "sph.viscosity_model",
+      NamedKind<ViscosityModel>{{ViscosityModel::artificial, ViscosityModel::laminar}},
+      [](auto& c) -> auto& { return c.sph.viscosity_model; },
+      "viscous term (laminar: Morris et al. 1997, replaces the artificial one)", "\"laminar\""));
+  t.push_back(key(
+      "sph.kinematic_viscosity", positive(),
+      [](auto& c) -> auto& { return c.sph.kinematic_viscosity; },
+      "nu of the laminar viscosity [m^2/s]", "0.01"));
+  t.push_back(key(
+      "sph.density_diffusion",
+      NamedKind<DensityDiffusion>{
+          {DensityDiffusion::none, DensityDiffusion::molteni, DensityDiffusion::fourtakas}},
+      [](auto& c) -> auto& { return c.sph.density_diffusion; },
+      "density diffusion (delta-SPH) in the continuity equation", "\"fourtakas\""));
+  t.push_back(key(
+      "sph.delta", real_in(0, 1), [](auto& c) -> auto& { return c.sph.delta; },
+      "delta of the density diffusion", "0.05"));
   t.push_back(key(
       "sph.sound_speed_factor", positive(),
       [](auto& c) -> auto& { return c.sph.sound_speed_factor; },
@@ -242,6 +260,10 @@ SphParams RunConfig::sph_params() const {
   p.sound_speed = sound_speed();
   p.viscosity_alpha = sph.viscosity;
   p.viscosity_eta2_factor = sph.eta2_factor;
+  p.viscosity_model = sph.viscosity_model;
+  p.kinematic_viscosity = sph.kinematic_viscosity;
+  p.density_diffusion = sph.density_diffusion;
+  p.diffusion_delta = sph.delta;
   p.xsph_epsilon = sph.xsph;
   p.shepard_every = sph.shepard_every;
   p.repulsion_strength = sph.repulsion_strength.value_or(5.0 * sph.gravity * depth());

@@ -40,6 +40,48 @@ Real int_power(Real x, int n) {
   return r;
 }
 
+// The pair terms of the rates, one small function each. Notation: r_ij = r_i - r_j,
+// v_ij = v_i - v_j, grad_i W_ij = r_ij F with F = W'(r) / r < 0 (the kernels' evaluate()),
+// V_j = m / rho_j. Every term is symmetric in i and j up to the sign of r_ij or v_ij, and
+// computed from bit-identical operands in both rows, so pair contributions cancel exactly.
+
+// Monaghan's (1992) artificial viscosity Pi_ij (Eq. 4.1, beta = 0): only approaching pairs.
+// c_sum = c_i + c_j, inv_rho_mean = 1 / rho_ij.
+template <std::floating_point Real>
+Real artificial_viscosity(Real vdotr, Real mu, Real alpha, Real c_sum, Real inv_rho_mean) {
+  return vdotr < 0 ? -alpha * Real(0.5) * c_sum * mu * inv_rho_mean : Real(0);
+}
+
+// Laminar viscosity of Morris, Fox & Zhu (1997) in the form of Lo & Shao (2002), the one
+// DualSPHysics uses:
+//   (dv_i/dt)_visc = sum_j m 4 nu (r_ij . grad_i W_ij) / ((rho_i + rho_j)(r_ij^2 + eta^2)) v_ij,
+// with r_ij . grad_i W_ij = F r_ij^2. Returns the factor of v_ij (negative: it damps v_ij).
+template <std::floating_point Real>
+Real laminar_viscosity(Real m_four_nu, Real f, Real r2, Real eta2, Real rho_sum) {
+  return m_four_nu * f * r2 / (rho_sum * (r2 + eta2));
+}
+
+// One pair's part of the density diffusion of Molteni & Colagrossi (2009),
+//   D_i = delta h c0 sum_j psi_ij . grad_i W_ij V_j,  psi_ij = 2 (rho_j - rho_i) r_ji / r_ij^2,
+// without the factor delta h c0. Since r_ji . grad_i W_ij = -F r_ij^2, psi_ij . grad_i W_ij =
+// -2 (rho_j - rho_i) F exactly: no division and no eta^2 (F is finite at r = 0 for both
+// kernels). `difference` is rho_j - rho_i (Molteni) or its dynamic part rho_j - rho_i - rho^H_ji
+// (Fourtakas et al. 2019). Antisymmetric in i, j: sum_i V_i D_i = 0.
+template <std::floating_point Real>
+Real density_diffusion(Real difference, Real f, Real volume_j) {
+  return Real(-2) * difference * f * volume_j;
+}
+
+// The hydrostatic density difference of Fourtakas et al. (2019), rho^H_ji = rho^H_j - rho^H_i,
+// from the Tait equation: rho0 ((1 + rho0 g z_ij / B)^(1/7) - 1), z_ij = z_i - z_j, g > 0
+// along -z (j below i: positive, as rho_j - rho_i of a fluid at rest). expm1(log1p(x) / 7)
+// keeps the digits that pow(1 + x, 1/7) - 1 loses for x ~ 1e-4 in float.
+// rho0_g_over_b = rho0 g / B = 7 g / c0^2.
+template <std::floating_point Real>
+Real hydrostatic_difference(Real rho0, Real rho0_g_over_b, Real z_ij) {
+  return rho0 * std::expm1(std::log1p(rho0_g_over_b * z_ij) / Real(7));
+}
+
 // Insertion sort of one short neighbour row (~20 entries): faster than std::sort there.
 void sort_row(Index* first, Index* last) {
   for (Index* i = first + 1; i < last; ++i) {
@@ -240,7 +282,17 @@ template <int Dim, std::floating_point Real>
 double Solver<Dim, Real>::stability_bound() const noexcept {
   const double h = sph_.smoothing_length;
   const double cfl = time_params_.cfl;
-  return cfl * std::min(h / sph_.sound_speed, std::sqrt(h / sph_.gravity));
+  return std::min(cfl * std::min(h / sph_.sound_speed, std::sqrt(h / sph_.gravity)),
+                  viscous_step_bound());
+}
+
+template <int Dim, std::floating_point Real>
+double Solver<Dim, Real>::viscous_step_bound() const noexcept {
+  // Morris, Fox & Zhu (1997): dt <= 0.125 h^2 / nu for the laminar viscosity (no bound with
+  // the artificial one, whose limit is in the h / (c + max mu) term).
+  if (sph_.viscosity_model != ViscosityModel::laminar)
+    return std::numeric_limits<double>::infinity();
+  return 0.125 * sph_.smoothing_length * sph_.smoothing_length / sph_.kinematic_viscosity;
 }
 
 template <int Dim, std::floating_point Real>
@@ -340,6 +392,14 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
   const int p1 = sph_.repulsion_p1;
   const int p2 = sph_.repulsion_p2;
+  const bool laminar = sph_.viscosity_model == ViscosityModel::laminar;
+  const Real m_four_nu = static_cast<Real>(4.0 * sph_.particle_mass * sph_.kinematic_viscosity);
+  const DensityDiffusion diffusion = sph_.density_diffusion;
+  const Real diffusion_coef =
+      static_cast<Real>(sph_.diffusion_delta * sph_.smoothing_length * sph_.sound_speed);
+  const Real rho0 = static_cast<Real>(sph_.reference_density);
+  const Real rho0_g_over_b =
+      static_cast<Real>(7.0 * sph_.gravity / (sph_.sound_speed * sph_.sound_speed));
   const Index* indices = list_.indices.data();
   const std::size_t* offsets = list_.offsets.data();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
@@ -360,6 +420,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     const Real p_rho2_i = p_rho2[i];
     const Real ci = sound[i];
     Real drho = 0;
+    Real diffusion_sum = 0;  // sum_j psi_ij . grad_i W_ij V_j (fluid neighbours only)
     Real max_mu = 0;
     auto fluid_pair = [&](Index j) {
       std::array<Real, Dim> dx, dv;
@@ -377,11 +438,11 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       Real w, f;  // W_ij and grad_i W_ij = dx * f
       kernel.evaluate(std::sqrt(r2), w, f);
       const Real inv_rho_mean = Real(2) / (rhoi + rho[j]);  // 1 / rho_ij
-      // Monaghan's artificial viscosity (Monaghan 1992, beta = 0): only approaching pairs.
+      // mu_ij also sets the variable step (max_mu), whichever viscous term is used.
       const Real mu = h * vdotr / (r2 + eta2);
       max_mu = std::max(max_mu, std::abs(mu));
       const Real visc =
-          vdotr < 0 ? -alpha * Real(0.5) * (ci + sound[j]) * mu * inv_rho_mean : Real(0);
+          laminar ? Real(0) : artificial_viscosity(vdotr, mu, alpha, ci + sound[j], inv_rho_mean);
       // Symmetric pressure gradient (Monaghan 1992, Eq. 3.3).
       const Real coef = -m * (p_rho2_i + p_rho2[j] + visc) * f;
       const Real xsph = m * inv_rho_mean * w;
@@ -389,7 +450,18 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         acc[k] += coef * dx[k];
         xs[k] -= xsph * dv[k];  // (v_j - v_i) m / rho_ij W_ij
       }
+      if (laminar) {
+        const Real lam = laminar_viscosity(m_four_nu, f, r2, eta2, rhoi + rho[j]);
+        for (int k = 0; k < Dim; ++k)
+          acc[k] += lam * dv[k];
+      }
       drho += m * vdotr * f;  // continuity: m v_ij . grad_i W_ij
+      if (diffusion != DensityDiffusion::none) {
+        Real difference = rho[j] - rhoi;
+        if (diffusion == DensityDiffusion::fourtakas)
+          difference -= hydrostatic_difference(rho0, rho0_g_over_b, dx[Dim - 1]);
+        diffusion_sum += density_diffusion(difference, f, m / rho[j]);
+      }
     };
     auto boundary_pair = [&](Index j) {
       std::array<Real, Dim> dx;
@@ -429,7 +501,10 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       accel_[k][i] = acc[k];
       drift_[k][i] = vi[k] + eps * xs[k];
     }
-    drho_[i] = drho;
+    // Density diffusion over fluid pairs only: the repulsive boundary particles carry no SPH
+    // density (rho0, never integrated), and diffusing towards it would pull the wall rows of
+    // a hydrostatic column to p = 0 (DualSPHysics' "DDT2" also leaves boundary pairs out).
+    drho_[i] = diffusion == DensityDiffusion::none ? drho : drho + diffusion_coef * diffusion_sum;
     max_mu_[i] = max_mu;
   }
 }
@@ -490,6 +565,14 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
 }
 
 template <int Dim, std::floating_point Real>
+typename Solver<Dim, Real>::Rates Solver<Dim, Real>::rates() {
+  find_neighbours(particles_.position);
+  update_pressure(particles_.density, particles_.pressure, sound_, p_rho2_);
+  evaluate_rates(false);
+  return Rates{accel_, drho_};
+}
+
+template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::step(double max_dt) {
   const Stopwatch step_time;
   observer_seconds_ = 0;
@@ -535,7 +618,7 @@ void Solver<Dim, Real>::step(double max_dt) {
       const double dt_cv = hd / (double(sound_[i]) + double(max_mu_[i]));
       dt_min = std::min(dt_min, std::min(dt_f, dt_cv));
     }
-    dt = time_params_.cfl * dt_min;
+    dt = std::min(time_params_.cfl * dt_min, viscous_step_bound());
     if (time_params_.max_step > 0)
       dt = std::min(dt, time_params_.max_step);
     if (!std::isfinite(dt))

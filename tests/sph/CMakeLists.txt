@@ -1,5 +1,5 @@
 # Physics and solver tests (issue 3): kernels, still tank, search equivalence, checkpoints,
-# run configuration and the run driver's outputs.
+# run configuration and the run driver's outputs, the physics options of issue 12.
 add_executable(sph_tests
   kernel_test.cpp
   solver_test.cpp
@@ -7,6 +7,7 @@ add_executable(sph_tests
   run_config_test.cpp
   run_test.cpp
   resume_test.cpp
+  physics_options_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 # The key-table test reads docs/cli.md.

@@ -10,11 +10,36 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "sphns/search/spatial_order.hpp"
 #include "sphns/sph/kernel.hpp"
 
 namespace sphns {
+
+/// The density diffusion (delta-SPH) term added to the continuity equation
+/// (`sph.density_diffusion`; equations and sources: docs/physics.md, "Density diffusion").
+enum class DensityDiffusion {
+  none,       ///< The paper's scheme: plain continuity (default).
+  molteni,    ///< Molteni & Colagrossi (2009): diffuses rho_j - rho_i.
+  fourtakas,  ///< Fourtakas et al. (2019): diffuses the dynamic part, rho_j - rho_i - rho^H_ji.
+};
+/// "none" / "molteni" / "fourtakas".
+[[nodiscard]] constexpr std::string_view to_string(DensityDiffusion d) noexcept {
+  return d == DensityDiffusion::none      ? "none"
+         : d == DensityDiffusion::molteni ? "molteni"
+                                          : "fourtakas";
+}
+
+/// The viscous term of the momentum equation (`sph.viscosity_model`).
+enum class ViscosityModel {
+  artificial,  ///< Monaghan's (1992) artificial viscosity, alpha = viscosity_alpha (default).
+  laminar,     ///< Morris et al. (1997) in the form of Lo & Shao (2002), nu = kinematic_viscosity.
+};
+/// "artificial" / "laminar".
+[[nodiscard]] constexpr std::string_view to_string(ViscosityModel v) noexcept {
+  return v == ViscosityModel::artificial ? "artificial" : "laminar";
+}
 
 /// Parameters of the WCSPH equations and of the time integration.
 struct SphParams {
@@ -30,6 +55,17 @@ struct SphParams {
   double viscosity_alpha = 0.1;
   /// eta^2 / h^2 in mu_ij = h v_ij.r_ij / (r_ij^2 + eta^2): 0.01 (Monaghan 1992).
   double viscosity_eta2_factor = 0.01;
+  /// The viscous term. `laminar` replaces the artificial viscosity (viscosity_alpha is then
+  /// unused), as DualSPHysics' "laminar" option does: the physical term alone, so that flows
+  /// with an analytic solution (Poiseuille, Taylor-Green) see exactly the viscosity nu.
+  ViscosityModel viscosity_model = ViscosityModel::artificial;
+  /// nu [m^2/s] of the laminar viscosity (water at 20 C: 1e-6). Used only with `laminar`.
+  double kinematic_viscosity = 1e-6;
+  /// The density diffusion term of the continuity equation (none: the paper's scheme).
+  DensityDiffusion density_diffusion = DensityDiffusion::none;
+  /// delta of the density diffusion, D_i = delta h c0 sum_j psi_ij . grad_i W_ij V_j
+  /// (Molteni & Colagrossi 2009 and DualSPHysics recommend 0.1). Used unless `none`.
+  double diffusion_delta = 0.1;
   /// epsilon of XSPH (Monaghan 1989): particles move with v + epsilon * smoothed velocity
   /// difference. 0 disables it.
   double xsph_epsilon = 0.5;

@@ -31,6 +31,10 @@ struct SphConfig {
   double gravity = 9.81;
   double viscosity = 0.05;  ///< alpha of the artificial viscosity.
   double eta2_factor = 0.01;
+  ViscosityModel viscosity_model = ViscosityModel::artificial;  ///< laminar: Morris et al. 1997.
+  double kinematic_viscosity = 1e-6;  ///< nu [m^2/s] of the laminar viscosity (water).
+  DensityDiffusion density_diffusion = DensityDiffusion::none;  ///< delta-SPH; none: the paper's.
+  double delta = 0.1;              ///< delta of the density diffusion (Molteni & Colagrossi 2009).
   double sound_speed_factor = 10;  ///< c0 = factor sqrt(g H): Mach <= 0.1 (Monaghan 1994).
   double xsph = 0.5;
   int shepard_every = 0;

@@ -120,6 +120,9 @@ struct SolverDomain {
 ///  - Tait: p = B((rho / rho0)^7 - 1), B = c0^2 rho0 / 7, c = c0 (rho / rho0)^3;
 ///  - XSPH: dr_i/dt = v_i + epsilon sum_j (m / rho_ij) (v_j - v_i) W_ij.
 /// Boundary particles take part only through the repulsive force (Monaghan 1994).
+/// Options beyond the paper (SphParams): the laminar viscosity of Morris et al. (1997) in
+/// place of Pi_ij, and the density diffusion of Molteni & Colagrossi (2009) or Fourtakas et al.
+/// (2019) in the continuity equation, over fluid pairs (docs/physics.md).
 ///
 /// Time stepping (Monaghan 1989, the predictor-corrector of SPHysics): with rates F(state),
 ///   predictor: y* = y^n + dt/2 F(y^n); corrector: y^{n+1} = y^n + dt F(y*)
@@ -152,7 +155,20 @@ class Solver {
   [[nodiscard]] double next_step() const noexcept { return dt_next_; }
   /// The stability bound for a fluid at rest under gravity: cfl * min(h / c0, sqrt(h / g))
   /// (Monaghan & Kos 1999 with cfl = 0.3). A fixed step above it is likely to blow up.
+  /// With the laminar viscosity also at most 0.125 h^2 / nu (Morris et al. 1997), which the
+  /// variable step obeys too.
   [[nodiscard]] double stability_bound() const noexcept;
+
+  /// The rates of the current state, F(y^n), per fluid particle in the working order.
+  struct Rates {
+    std::array<std::vector<Real>, Dim> acceleration;  ///< dv_i/dt, gravity included.
+    std::vector<Real> density_rate;                   ///< d rho_i/dt, diffusion included.
+  };
+  /// Evaluates the rates of the state as it is (what the first stage of the next step()
+  /// computes, before a Shepard filter that step would apply): for tests and diagnostics of
+  /// the individual terms. Runs a neighbour search (counted in tau_s); the particles do not
+  /// change, and the next step() gives the same result as without this call (sorted rows).
+  [[nodiscard]] Rates rates();
 
   /// The particles in the solver's working order (reordered every SphParams::reorder_every
   /// steps; `id` gives each one's input number). Use it for order-free quantities.
@@ -222,6 +238,7 @@ class Solver {
   void reorder_particles(std::size_t first, std::size_t last);
   bool buffered() const noexcept;
   void resize_work();
+  double viscous_step_bound() const noexcept;  // 0.125 h^2 / nu, or infinity
 
   ParticleSet<Dim, Real> particles_;
   SphParams sph_;
