@@ -28,18 +28,10 @@ using sphns::test::run_steps;
 using Solver2 = sphns::test::Solver2;
 using Rates = Solver2::Rates;
 
-// The still tank of solver_test.cpp: hydrostatic densities at rest, repulsive walls.
+// The still tank of solver_cases.hpp with the diffusion `diffusion`.
 RunConfig still_tank(DensityDiffusion diffusion) {
-  RunConfig c;
-  c.geometry.channel_length = 0.8;
-  c.geometry.column_width = 0.78;
-  c.geometry.column_height = 0.4;
-  c.geometry.wall_height = 0.5;
-  c.geometry.spacing = 0.02;
-  c.time.step = 2e-4;
-  c.sph.viscosity = 0.1;
+  RunConfig c = sphns::test::still_tank();
   c.sph.density_diffusion = diffusion;
-  c.output.interval = 0.1;
   c.validate();
   return c;
 }

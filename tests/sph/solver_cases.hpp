@@ -23,6 +23,22 @@ inline RunConfig small_dam_break() {
   return c;
 }
 
+/// A still tank: the column fills the channel (one spacing left to the far wall), 780 fluid
+/// particles at d0 = 0.02 m in hydrostatic balance.
+inline RunConfig still_tank() {
+  RunConfig c;
+  c.geometry.channel_length = 0.8;
+  c.geometry.column_width = 0.78;
+  c.geometry.column_height = 0.4;
+  c.geometry.wall_height = 0.5;
+  c.geometry.spacing = 0.02;
+  c.time.step = 2e-4;
+  c.sph.viscosity = 0.1;
+  c.output.interval = 0.1;
+  c.validate();
+  return c;
+}
+
 inline void run_steps(Solver2& s, int n) {
   for (int i = 0; i < n; ++i)
     s.step();

@@ -23,23 +23,9 @@ using sphns::Method;
 using sphns::RefreshPolicy;
 using sphns::RunConfig;
 using sphns::test::run_steps;
+using sphns::test::still_tank;
 using sphns::test::small_dam_break;
 using Solver2 = sphns::test::Solver2;
-
-// A still tank: the column fills the channel (one spacing left to the far wall).
-RunConfig still_tank() {
-  RunConfig c;
-  c.geometry.channel_length = 0.8;
-  c.geometry.column_width = 0.78;
-  c.geometry.column_height = 0.4;
-  c.geometry.wall_height = 0.5;
-  c.geometry.spacing = 0.02;
-  c.time.step = 2e-4;
-  c.sph.viscosity = 0.1;
-  c.output.interval = 0.1;
-  c.validate();
-  return c;
-}
 
 TEST(StillTank, StaysStillWithHydrostaticPressure) {
   const RunConfig c = still_tank();
