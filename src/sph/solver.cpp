@@ -367,7 +367,7 @@ void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vecto
 }
 
 template <int Dim, std::floating_point Real>
-template <class Kernel>
+template <bool Extended, class Kernel>
 void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
                                   const std::array<std::vector<Real>, Dim>& pos,
                                   const std::array<std::vector<Real>, Dim>& vel,
@@ -392,9 +392,11 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
   const int p1 = sph_.repulsion_p1;
   const int p2 = sph_.repulsion_p2;
-  const bool laminar = sph_.viscosity_model == ViscosityModel::laminar;
+  // Extended = false is the paper's scheme (artificial viscosity, no diffusion): the options'
+  // code is compiled out of it, so the default loop is as fast as before they existed.
+  const bool laminar = Extended && sph_.viscosity_model == ViscosityModel::laminar;
   const Real m_four_nu = static_cast<Real>(4.0 * sph_.particle_mass * sph_.kinematic_viscosity);
-  const DensityDiffusion diffusion = sph_.density_diffusion;
+  const DensityDiffusion diffusion = Extended ? sph_.density_diffusion : DensityDiffusion::none;
   const Real diffusion_coef =
       static_cast<Real>(sph_.diffusion_delta * sph_.smoothing_length * sph_.sound_speed);
   const Real rho0 = static_cast<Real>(sph_.reference_density);
@@ -441,8 +443,9 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       // mu_ij also sets the variable step (max_mu), whichever viscous term is used.
       const Real mu = h * vdotr / (r2 + eta2);
       max_mu = std::max(max_mu, std::abs(mu));
-      const Real visc =
-          laminar ? Real(0) : artificial_viscosity(vdotr, mu, alpha, ci + sound[j], inv_rho_mean);
+      const Real visc = Extended && laminar
+                            ? Real(0)
+                            : artificial_viscosity(vdotr, mu, alpha, ci + sound[j], inv_rho_mean);
       // Symmetric pressure gradient (Monaghan 1992, Eq. 3.3).
       const Real coef = -m * (p_rho2_i + p_rho2[j] + visc) * f;
       const Real xsph = m * inv_rho_mean * w;
@@ -450,17 +453,21 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         acc[k] += coef * dx[k];
         xs[k] -= xsph * dv[k];  // (v_j - v_i) m / rho_ij W_ij
       }
-      if (laminar) {
-        const Real lam = laminar_viscosity(m_four_nu, f, r2, eta2, rhoi + rho[j]);
-        for (int k = 0; k < Dim; ++k)
-          acc[k] += lam * dv[k];
+      if constexpr (Extended) {
+        if (laminar) {
+          const Real lam = laminar_viscosity(m_four_nu, f, r2, eta2, rhoi + rho[j]);
+          for (int k = 0; k < Dim; ++k)
+            acc[k] += lam * dv[k];
+        }
       }
       drho += m * vdotr * f;  // continuity: m v_ij . grad_i W_ij
-      if (diffusion != DensityDiffusion::none) {
-        Real difference = rho[j] - rhoi;
-        if (diffusion == DensityDiffusion::fourtakas)
-          difference -= hydrostatic_difference(rho0, rho0_g_over_b, dx[Dim - 1]);
-        diffusion_sum += density_diffusion(difference, f, m / rho[j]);
+      if constexpr (Extended) {
+        if (diffusion != DensityDiffusion::none) {
+          Real difference = rho[j] - rhoi;
+          if (diffusion == DensityDiffusion::fourtakas)
+            difference -= hydrostatic_difference(rho0, rho0_g_over_b, dx[Dim - 1]);
+          diffusion_sum += density_diffusion(difference, f, m / rho[j]);
+        }
       }
     };
     auto boundary_pair = [&](Index j) {
@@ -557,10 +564,19 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   const auto& snd = at_predictor ? sound_half_ : sound_;
   const auto& pr2 = at_predictor ? p_rho2_half_ : p_rho2_;
   const Real h = static_cast<Real>(sph_.smoothing_length);
+  const bool extended = sph_.viscosity_model != ViscosityModel::artificial ||
+                        sph_.density_diffusion != DensityDiffusion::none;
+  const auto run = [&](const auto& kernel) {
+    if (extended) {
+      pair_loop<true>(kernel, pos, vel, rho, snd, pr2);
+    } else {
+      pair_loop<false>(kernel, pos, vel, rho, snd, pr2);
+    }
+  };
   if (sph_.kernel == KernelKind::cubic_spline) {
-    pair_loop(CubicSplineKernel<Dim, Real>(h), pos, vel, rho, snd, pr2);
+    run(CubicSplineKernel<Dim, Real>(h));
   } else {
-    pair_loop(WendlandC2Kernel<Dim, Real>(h), pos, vel, rho, snd, pr2);
+    run(WendlandC2Kernel<Dim, Real>(h));
   }
 }
 

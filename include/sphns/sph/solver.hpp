@@ -223,7 +223,9 @@ class Solver {
 
  private:
   void evaluate_rates(bool at_predictor);
-  template <class Kernel>
+  // Extended: with the options beyond the paper's scheme (laminar viscosity, density
+  // diffusion); false compiles them out of the default loop.
+  template <bool Extended, class Kernel>
   void pair_loop(const Kernel& kernel, const std::array<std::vector<Real>, Dim>& pos,
                  const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
                  const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2);
