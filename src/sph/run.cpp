@@ -284,9 +284,11 @@ void RunDriver<Dim>::announce() const {
   }
   if (!c_.time.variable && c_.time.step > solver_->stability_bound()) {
     log_ << "sphns: warning: time.step = " << shortest(c_.time.step)
-         << " s exceeds the stability bound cfl min(h/c0, sqrt(h/g)) = "
+         << " s exceeds the stability bound cfl min(h/c0, sqrt(h/g))"
+         << (c_.sph.viscosity_model == ViscosityModel::laminar ? ", 0.125 h^2/nu" : "") << " = "
          << significant(solver_->stability_bound(), 6)
          << " s (Monaghan & Kos 1999, cfl = " << shortest(c_.time.cfl)
+         << (c_.sph.viscosity_model == ViscosityModel::laminar ? "; Morris et al. 1997" : "")
          << "); the run may blow up: lower time.step or set time.variable = true\n";
   }
 }
