@@ -23,8 +23,8 @@ using sphns::Method;
 using sphns::RefreshPolicy;
 using sphns::RunConfig;
 using sphns::test::run_steps;
-using sphns::test::still_tank;
 using sphns::test::small_dam_break;
+using sphns::test::still_tank;
 using Solver2 = sphns::test::Solver2;
 
 TEST(StillTank, StaysStillWithHydrostaticPressure) {
