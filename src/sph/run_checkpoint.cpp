@@ -6,8 +6,8 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <type_traits>
 
+#include "../io/binary_codec.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/atomic_file.hpp"
 #include "sphns/io/checksum.hpp"
@@ -21,56 +21,13 @@ static_assert(std::endian::native == std::endian::little, "checkpoints are littl
 constexpr std::string_view magic = "SPHNSRUN";
 constexpr std::size_t checksum_bytes = sizeof(std::uint64_t);
 
-class ByteWriter {
- public:
-  template <class T>
-  void put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void put_string(std::string_view s) {
-    put(std::uint64_t{s.size()});
-    bytes_.append(s);
-  }
-  [[nodiscard]] std::string& bytes() noexcept { return bytes_; }
+// A field past the end of the body: the file was cut short.
+BinaryReader body_reader(std::string_view body, const std::string& file) {
+  return BinaryReader(body, file, body.size() + checksum_bytes,
+                      " (a partial copy? resume from a complete checkpoint)");
+}
 
- private:
-  std::string bytes_;
-};
-
-// Reads fields in order; running past the end is a truncated file.
-class ByteReader {
- public:
-  ByteReader(std::string_view bytes, const std::string& file) : bytes_(bytes), file_(file) {}
-  template <class T>
-  T get(const char* what) {
-    T v{};
-    std::memcpy(&v, take(sizeof v, what).data(), sizeof v);
-    return v;
-  }
-  std::string get_string(const char* what) {
-    return std::string(take(get<std::uint64_t>(what), what));
-  }
-  [[nodiscard]] std::size_t position() const noexcept { return at_; }
-  void skip(std::size_t n) { at_ += n; }
-
- private:
-  std::string_view take(std::uint64_t n, const char* what) {
-    if (n > bytes_.size() - at_) {
-      throw InvalidInput(file_ + ": truncated: the file ends at byte " +
-                         std::to_string(bytes_.size() + checksum_bytes) + " while reading the " +
-                         what + " (a partial copy? resume from a complete checkpoint)");
-    }
-    const std::string_view piece = bytes_.substr(at_, n);
-    at_ += n;
-    return piece;
-  }
-  std::string_view bytes_;
-  const std::string& file_;
-  std::size_t at_ = 0;
-};
-
-RunCheckpoint read_sections(ByteReader& in) {
+RunCheckpoint read_sections(BinaryReader& in) {
   RunCheckpoint c;
   c.sphns_version = in.get_string("sphns version");
   c.config_toml = in.get_string("configuration");
@@ -104,7 +61,7 @@ void check_header(std::string_view bytes, const std::string& file) {
 }  // namespace
 
 std::string encode_run_checkpoint(const RunCheckpoint& c) {
-  ByteWriter out;
+  BinaryWriter out;
   out.bytes().append(magic);
   out.put(run_checkpoint_version);
   out.put_string(c.sphns_version);
@@ -131,15 +88,15 @@ RunCheckpoint decode_run_checkpoint(std::string_view bytes, const std::string& f
   const std::size_t header = magic.size() + sizeof(std::uint32_t);
   if (fnv1a64(body) != stored) {
     // A truncated file fails the checksum too; walking the sections tells the two apart.
-    ByteReader walk(body, file);
-    walk.skip(header);
+    BinaryReader walk = body_reader(body, file);
+    walk.take(header, "header");
     (void)read_sections(walk);
     throw InvalidInput(file + ": corrupt: the checksum does not match the contents (" +
                        std::to_string(bytes.size()) + " bytes; the file was changed after it " +
                        "was written)");
   }
-  ByteReader in(body, file);
-  in.skip(header);
+  BinaryReader in = body_reader(body, file);
+  in.take(header, "header");
   RunCheckpoint c = read_sections(in);
   if (in.position() != body.size())
     throw InvalidInput(file + ": corrupt: bytes after the solver state");
