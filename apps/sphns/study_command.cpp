@@ -67,12 +67,12 @@ study::StudySetup resumed_setup(const fs::path& dir, const std::vector<std::stri
   header = study::parse_journal_header(
       study::read_study_file(journal, ": no interrupted study to resume in this directory"),
       journal.string());
-  const std::string moved = "output.directory=" + dir.string();
   const std::string config = (dir / "config.toml").string();
-  const study::StudySetup stored = study::load_study_setup(config, {{moved}}, false);
-  std::vector<std::string> keys = overrides;
-  keys.push_back(moved);
-  study::StudySetup setup = study::load_study_setup(config, keys, false);
+  study::StudySetup stored = study::load_study_setup(config, {}, false);
+  study::StudySetup setup = study::load_study_setup(config, overrides, false);
+  // The directory is where the study is now, whatever it was when it started (no --set text:
+  // a path need not be valid TOML).
+  stored.run.output.directory = setup.run.output.directory = dir.string();
   if (const auto changed = study::differing_keys(stored, setup); !changed.empty()) {
     throw InvalidParameter("--set " + changed.front() + ": cannot change on --resume (the study " +
                            "continues with " + config + " and the measurements in its journal)");

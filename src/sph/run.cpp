@@ -113,18 +113,6 @@ constexpr std::array<std::string_view, resumable_keys.size() + 1> free_on_resume
   return keys;
 }
 
-std::string quoted_toml(const std::string& s) {
-  std::string q = "\"";
-  for (const char ch : s) {
-    if (ch == '"' || ch == '\\')
-      q += '\\';
-    q += ch;
-  }
-  return q + "\"";
-}
-
-/// One run of the driver: from the initial state or a checkpoint to the end, an interruption
-/// or a blow-up. The stages are the member functions, in the order run() calls them.
 // The configuration a checkpoint records: the run's, with the keys that cannot change its
 // results (output.directory, output.progress, threads) at their defaults, so that a run made
 // in another directory, or resumed with another thread count, ends with the same bytes.
@@ -137,6 +125,8 @@ std::string results_config_toml(const RunConfig& c) {
   return neutral.to_toml();
 }
 
+/// One run of the driver: from the initial state or a checkpoint to the end, an interruption
+/// or a blow-up. The stages are the member functions, in the order run() calls them.
 template <int Dim>
 class RunDriver {
  public:
@@ -502,9 +492,10 @@ RunConfig load_resume_config(const fs::path& directory, std::span<const std::str
     throw InvalidInput(directory.string() +
                        ": not the output directory of a run (it has no config.toml)");
   }
-  std::vector<std::string> sets(overrides.begin(), overrides.end());
-  sets.push_back("output.directory=" + quoted_toml(directory.string()));
-  return load_run_config(file, sets);
+  RunConfig c = load_run_config(file, overrides);
+  // The run continues where it is now, whatever its directory was when it started.
+  c.output.directory = directory.string();
+  return c;
 }
 
 template <int Dim>
