@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "sphns/io/atomic_file.hpp"
 #include "sphns/search/auto_tuned.hpp"
@@ -15,14 +16,22 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+// The cumulative counters of SearchStats (the gauges filled_cells, grid_cells and bytes aside):
+// one list for writing, reading and adding them.
+constexpr std::pair<const char*, std::uint64_t SearchStats::*> search_counters[] = {
+    {"searches", &SearchStats::searches},
+    {"distance_evaluations", &SearchStats::distance_evaluations},
+    {"axis_tests", &SearchStats::axis_tests},
+    {"full_rebuilds", &SearchStats::full_rebuilds},
+    {"refreshed_particles", &SearchStats::refreshed_particles},
+    {"cell_migrations", &SearchStats::cell_migrations},
+    {"grid_rebuilds", &SearchStats::grid_rebuilds}};
+
 Json counters_json(const SearchStats& s) {
-  return Json{{"searches", s.searches},
-              {"distance_evaluations", s.distance_evaluations},
-              {"axis_tests", s.axis_tests},
-              {"full_rebuilds", s.full_rebuilds},
-              {"refreshed_particles", s.refreshed_particles},
-              {"cell_migrations", s.cell_migrations},
-              {"grid_rebuilds", s.grid_rebuilds}};
+  Json j = Json::object();
+  for (const auto& [name, field] : search_counters)
+    j[name] = s.*field;
+  return j;
 }
 
 std::string signal_name(int signal) {
@@ -80,8 +89,8 @@ Json search_json(const RunConfig& c, const Solver<Dim, double>& solver, const Se
   return s;
 }
 
-// How the run ended and, for a resumable one, how to go on.
-Json status_json(const RunConfig& c, const SummaryInputs& in, Json& j) {
+// How the run ended and, for a resumable one, how to go on: into `j`.
+void add_status(const RunConfig& c, const SummaryInputs& in, Json& j) {
   const RunReport& r = *in.report;
   j["status"] = std::string(to_string(r.status));
   j["message"] = r.message;
@@ -93,19 +102,13 @@ Json status_json(const RunConfig& c, const SummaryInputs& in, Json& j) {
   j["checkpoint"] = in.checkpoint_written ? Json("checkpoint.bin") : Json(nullptr);
   if (in.checkpoint_written && r.status == RunStatus::interrupted)
     j["resume_with"] = "sphns run --resume " + c.output.directory;
-  return j;
 }
 
 }  // namespace
 
 SearchStats add_counters(SearchStats a, const SearchStats& b) noexcept {
-  a.searches += b.searches;
-  a.distance_evaluations += b.distance_evaluations;
-  a.axis_tests += b.axis_tests;
-  a.full_rebuilds += b.full_rebuilds;
-  a.refreshed_particles += b.refreshed_particles;
-  a.cell_migrations += b.cell_migrations;
-  a.grid_rebuilds += b.grid_rebuilds;
+  for (const auto& [name, field] : search_counters)
+    a.*field += b.*field;
   return a;
 }
 
@@ -142,13 +145,8 @@ std::optional<RunTimers> read_run_timers(const std::filesystem::path& file, std:
     t.wall_seconds = j.at("wall_seconds").get<double>();
     t.sessions = j.at("sessions").get<std::uint64_t>();
     const Json& s = j.at("search");
-    t.search.searches = s.at("searches").get<std::uint64_t>();
-    t.search.distance_evaluations = s.at("distance_evaluations").get<std::uint64_t>();
-    t.search.axis_tests = s.at("axis_tests").get<std::uint64_t>();
-    t.search.full_rebuilds = s.at("full_rebuilds").get<std::uint64_t>();
-    t.search.refreshed_particles = s.at("refreshed_particles").get<std::uint64_t>();
-    t.search.cell_migrations = s.at("cell_migrations").get<std::uint64_t>();
-    t.search.grid_rebuilds = s.at("grid_rebuilds").get<std::uint64_t>();
+    for (const auto& [name, field] : search_counters)
+      t.search.*field = s.at(name).get<std::uint64_t>();
     return t;
   } catch (const Json::exception& e) {
     return skip(std::string("is unreadable (") + e.what() + ")");
@@ -161,7 +159,7 @@ void write_summary(const std::filesystem::path& file, const RunConfig& c,
   const RunReport& r = *in.report;
   const RunTimers& tm = *in.timers;
   Json j{{"case", c.case_name}, {"dimension", Dim}};
-  status_json(c, in, j);
+  add_status(c, in, j);
   j["particles"] = {{"fluid", solver.initial_fluid()},
                     {"boundary", solver.particles().n_boundary()},
                     {"fluid_remaining", solver.particles().n_fluid},
