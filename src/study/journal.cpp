@@ -2,6 +2,8 @@
 // (measurements.csv) and the window states (windows.bin).
 #include "sphns/study/journal.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cstring>
@@ -29,11 +31,7 @@ constexpr std::string_view journal_columns =
 constexpr std::size_t journal_fields = 21;
 
 std::string hex16(std::uint64_t v) {
-  static constexpr char digits[] = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int k = 15; k >= 0; --k, v >>= 4)
-    s[static_cast<std::size_t>(k)] = digits[v & 0xf];
-  return s;
+  return fmt::format("{:016x}", v);
 }
 
 // A header value on one line.
@@ -45,18 +43,6 @@ std::string one_line(std::string s) {
 std::string one_field(std::string s) {
   std::replace(s.begin(), s.end(), ',', ';');
   return one_line(s);
-}
-
-template <class T>
-std::string joined(const std::vector<T>& items, auto text) {
-  std::string s = "[";
-  for (std::size_t k = 0; k < items.size(); ++k) {
-    if (k > 0)
-      s += ',';
-    s += text(items[k]);
-  }
-  s += ']';
-  return s;
 }
 
 std::vector<std::string_view> split_fields(std::string_view line) {
