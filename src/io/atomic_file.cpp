@@ -98,6 +98,14 @@ void AtomicFile::commit() {
     fail(path_, "written, but its directory cannot be flushed", e);
 }
 
+void create_output_directory(const fs::path& dir, std::string_view key) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw OutputError(std::string(key) + ": cannot create '" + dir.string() + "': " + ec.message());
+  }
+}
+
 void write_file_atomically(const fs::path& path, std::string_view content) {
   AtomicFile file(path);
   file.write(content);

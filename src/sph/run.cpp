@@ -468,11 +468,7 @@ std::string_view to_string(RunStatus status) noexcept {
 
 void prepare_output_directory(const RunConfig& config) {
   const fs::path dir = config.output.directory;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    throw OutputError("output.directory: cannot create '" + dir.string() + "': " + ec.message());
-  }
+  create_output_directory(dir, "output.directory");
   write_file_atomically(dir / "config.toml", config.to_toml());
 }
 

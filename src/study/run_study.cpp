@@ -24,13 +24,6 @@ const std::string journal_name = journal_file_name;
 const std::string windows_name = windows_file_name;
 const std::string nothing_to_resume = ": no interrupted study to resume in this directory";
 
-void create_output_directory(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw OutputError("output.directory: cannot create '" + dir.string() + "': " + ec.message());
-}
-
 std::vector<std::string> labels_of(const std::vector<StudyConfiguration>& grid) {
   std::vector<std::string> labels;
   for (const auto& c : grid)
@@ -172,7 +165,7 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const StudyConte
   detail::ReportFacts facts;
   facts.load_before = context.machine.load_average ? context.machine.load_average() : "unknown";
   if (!context.resume) {
-    create_output_directory(dir);
+    create_output_directory(dir, "output.directory");
     write_file_atomically(dir / "config.toml", setup.to_toml());
   }
   Journal journal = context.resume ? reopen_journal(setup, grid, fingerprint)

@@ -44,6 +44,11 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// Creates the directory `dir` and its parents (nothing to do when it exists). Throws
+/// OutputError "`key`: cannot create 'DIR': REASON" (`key`: the setting that named it, e.g.
+/// "output.directory").
+void create_output_directory(const std::filesystem::path& dir, std::string_view key);
+
 /// Replaces `path` by `content` through an AtomicFile. Throws OutputError naming `path`.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
