@@ -5,16 +5,15 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "interrupt.hpp"
+#include "machine.hpp"
 #include "plots.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/text.hpp"
@@ -26,20 +25,6 @@ namespace sphns::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The process's peak resident set size (VmHWM of /proc/self/status, Linux); 0 where missing.
-std::size_t peak_rss_bytes() {
-  std::ifstream in("/proc/self/status");
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("VmHWM:", 0) == 0) {
-      std::istringstream s(line.substr(6));
-      std::size_t kb = 0;
-      s >> kb;
-      return kb * 1024;
-    }
-  }
-  return 0;
-}
 
 // The surge-front plot of a finished dam break: DIR/front.png and its dimensionless curve
 // DIR/front.csv from DIR/series.csv (scripts/plot_dam_break_front.py). One line either way.

@@ -3,7 +3,6 @@
 // `sphns run` and the [study] keys (study_config_keys(), docs/cli.md) in one file.
 // The program's share: the machine description (/proc), the signals, the figures.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,6 +12,7 @@
 
 #include "commands.hpp"
 #include "interrupt.hpp"
+#include "machine.hpp"
 #include "plots.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/text.hpp"
@@ -24,28 +24,6 @@ namespace sphns::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The value of the first "KEY : value" line of a /proc file, or "unknown".
-std::string proc_value(const char* path, const std::string& key) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto colon = line.find(':');
-    if (line.rfind(key, 0) == 0 && colon != std::string::npos) {
-      const auto value = line.find_first_not_of(' ', colon + 1);
-      return value == std::string::npos ? std::string("unknown") : line.substr(value);
-    }
-  }
-  return "unknown";
-}
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  double a = 0, b = 0, c = 0;
-  if (!(in >> a >> b >> c))
-    return "unknown";
-  return significant(a, 3) + ", " + significant(b, 3) + ", " + significant(c, 3);
-}
 
 study::MachineDescription this_machine() {
   return {proc_value("/proc/cpuinfo", "model name"), std::thread::hardware_concurrency(),
