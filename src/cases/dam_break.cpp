@@ -21,8 +21,20 @@ void DamBreakGeometry::validate() const {
   positive(wall_height, "wall_height");
   positive(channel_width, "channel_width");
   positive(spacing, "spacing");
-  if (column_width > channel_length) {
+  if (column_width > channel_length * (1 + 1e-12)) {
     throw InvalidParameter("dam break: column_width exceeds channel_length");
+  }
+  if (wall_layout == WallLayout::lattice) {
+    const auto whole = [&](double length, const char* name) {
+      const double n = length / spacing;
+      if (std::abs(n - std::round(n)) > 1e-6 * n) {
+        throw InvalidParameter(std::string("dam break: ") + name +
+                               " / spacing = " + std::to_string(n) +
+                               " must be a whole number for the lattice wall layout");
+      }
+    };
+    whole(channel_length, "channel_length");
+    whole(channel_width, "channel_width");
   }
   if (column_height > wall_height) {
     throw InvalidParameter("dam break: column_height exceeds wall_height");
@@ -43,9 +55,62 @@ long steps(double length, double d) {
 }
 }  // namespace
 
+namespace {
+
+// WallLayout::lattice: fluid and walls on one lattice of spacing d, points at (k + 1/2) d.
+template <int Dim, std::floating_point Real>
+PointCloud<Dim, Real> make_lattice_dam_break(const DamBreakGeometry& g) {
+  const double d = g.spacing;
+  const long nx = std::lround(g.column_width / d), nv = std::lround(g.column_height / d);
+  const long nl = std::lround(g.channel_length / d), ns = std::lround(g.channel_width / d);
+  const long nh = steps(g.wall_height, d), b = g.boundary_layers;
+  PointCloud<Dim, Real> cloud;
+  // Lattice site (i, s, j) -> ((i + 1/2) d, (s + 1/2) d, (j + 1/2) d), span s in 3D only.
+  auto put = [&](long i, [[maybe_unused]] long s, long j) {
+    std::array<Real, Dim> p{};
+    p[0] = static_cast<Real>((double(i) + 0.5) * d);
+    if constexpr (Dim == 3)
+      p[1] = static_cast<Real>((double(s) + 0.5) * d);
+    p[Dim - 1] = static_cast<Real>((double(j) + 0.5) * d);
+    cloud.push_back(p);
+  };
+  const long s_lo = Dim == 3 ? -b : 0, s_hi = Dim == 3 ? ns + b : 1;  // span with side walls
+  const long s_in = Dim == 3 ? ns : 1;
+  for (long i = 0; i < nx; ++i)
+    for (long s = 0; s < s_in; ++s)
+      for (long j = 0; j < nv; ++j)
+        put(i, s, j);
+  cloud.n_moving = cloud.size();
+  for (long i = -b; i < nl + b; ++i)  // floor, corners included
+    for (long s = s_lo; s < s_hi; ++s)
+      for (long j = -b; j < 0; ++j)
+        put(i, s, j);
+  for (long j = 0; j < nh; ++j) {
+    for (long s = s_lo; s < s_hi; ++s) {  // end walls, over the span and the side walls
+      for (long l = 1; l <= b; ++l) {
+        put(-l, s, j);
+        put(nl - 1 + l, s, j);
+      }
+    }
+    if constexpr (Dim == 3) {
+      for (long i = 0; i < nl; ++i) {  // side walls
+        for (long l = 1; l <= b; ++l) {
+          put(i, -l, j);
+          put(i, ns - 1 + l, j);
+        }
+      }
+    }
+  }
+  return cloud;
+}
+
+}  // namespace
+
 template <int Dim, std::floating_point Real>
 PointCloud<Dim, Real> make_dam_break(const DamBreakGeometry& g) {
   g.validate();
+  if (g.wall_layout == WallLayout::lattice)
+    return make_lattice_dam_break<Dim, Real>(g);
   const double d = g.spacing;
   PointCloud<Dim, Real> cloud;
   const long nx = std::lround(g.column_width / d);

@@ -220,6 +220,8 @@ struct KeyDef {
   std::string accepted;
   std::string description;
   std::string example;  ///< A valid non-default value as TOML text (empty: only one accepted).
+  /// Overrides ("key=value") the example needs beside it to validate (ConfigKey).
+  std::vector<std::string> example_context;
   std::function<void(Config&, const toml::node&, const Where&)> set;  ///< Type and range.
   std::function<void(const Config&, const Where&)> check;             ///< Range of the value.
   std::function<std::optional<std::string>(const Config&)> get;       ///< nullopt: unset.
@@ -403,6 +405,7 @@ std::vector<ConfigKey> public_keys(const KeyTable<Config>& table, const Config& 
     k.accepted = d.accepted;
     k.description = d.description;
     k.example = d.example;
+    k.example_context = d.example_context;
     out.push_back(std::move(k));
   }
   return out;

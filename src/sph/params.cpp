@@ -30,6 +30,14 @@ void SphParams::validate(const std::string& prefix) const {
   positive(prefix, "density", reference_density);
   non_negative(prefix, "gravity", gravity);
   positive(prefix, "sound_speed", sound_speed);
+  if (!std::isfinite(shifting) || shifting < 0 || shifting > 100)
+    bad(prefix, "shifting", "must be in [0, 100]", shifting);
+  if (!std::isfinite(background_pressure))
+    bad(prefix, "background_pressure", "must be finite", background_pressure);
+  for (const double a : body_acceleration) {
+    if (!std::isfinite(a))
+      bad(prefix, "body_acceleration", "must be finite", a);
+  }
   non_negative(prefix, "viscosity", viscosity_alpha);
   non_negative(prefix, "eta2_factor", viscosity_eta2_factor);
   positive(prefix, "kinematic_viscosity", kinematic_viscosity);

@@ -14,8 +14,10 @@
 #include <vector>
 
 #include "run_checkpoint.hpp"
+#include "run_probes.hpp"
 #include "run_summary.hpp"
 #include "sphns/cases/dam_break.hpp"
+#include "sphns/cases/periodic_flows.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/io/atomic_file.hpp"
@@ -136,7 +138,8 @@ class RunDriver {
         terminal_(terminal),
         control_(control),
         dir_(c.output.directory),
-        solver_(make_case_solver<Dim>(c)) {}
+        solver_(make_case_solver<Dim>(c)),
+        probes_(c, *solver_) {}
 
   RunReport run() {
     if (control_.resume)
@@ -156,7 +159,12 @@ class RunDriver {
     series_.emplace(dir_ / "series.csv");
     series_->append(series_header);
     pvd_.emplace(dir_ / "particles.pvd");
+    if (probes_.active()) {
+      probe_file_.emplace(dir_ / "probes.csv");
+      probe_file_->append(probes_.header());
+    }
     write_output();
+    write_probes();
   }
 
   void start_from_checkpoint();
@@ -167,6 +175,7 @@ class RunDriver {
   bool at_end() const;
   void after_step();
   void write_output();
+  void write_probes();
   void write_checkpoint();
   detail::RunTimers timers_now() const;
   RunReport finish(RunStatus status, const std::string& message);
@@ -178,9 +187,13 @@ class RunDriver {
   const RunControl& control_;
   const fs::path dir_;
   std::unique_ptr<Solver<Dim, Real>> solver_;
+  detail::RunProbes<Dim> probes_;
   std::optional<LineAppender> series_;
+  std::optional<LineAppender> probe_file_;  // probes.csv, when the case has probes
   std::optional<PvdCollection> pvd_;
   std::uint64_t series_rows_ = 0;  // rows of series.csv, header excluded
+  std::uint64_t probe_rows_ = 0;   // rows of probes.csv, header excluded
+  std::uint64_t next_probe_ = 1;
   std::uint64_t next_output_ = 1;
   std::uint64_t next_checkpoint_ = 1;
   double last_output_time_ = -1;
@@ -224,12 +237,18 @@ void RunDriver<Dim>::start_from_checkpoint() {
   check_same_configuration(ck, file);
   restore(ck, file.string());
   const std::uint64_t series_bytes = series_length(dir_ / "series.csv", ck.series_rows);
+  if (probes_.active())  // checked before anything is written
+    (void)series_length(dir_ / "probes.csv", ck.probe_rows);
   // Everything checked: from here on the directory is written, first cleared of the temporary
   // files a killed run may have left.
   remove_stale_temporaries(dir_);
   prepare_output_directory(c_);
   series_.emplace(dir_ / "series.csv", series_bytes);
   series_rows_ = ck.series_rows;
+  if (probes_.active()) {
+    probe_file_.emplace(dir_ / "probes.csv", series_length(dir_ / "probes.csv", ck.probe_rows));
+    probe_rows_ = ck.probe_rows;
+  }
   pvd_.emplace(dir_ / "particles.pvd", ck.snapshots);
   before_ = detail::read_run_timers(dir_ / "checkpoint_timers.json", solver_->steps(), log_)
                 .value_or(detail::RunTimers{});
@@ -255,6 +274,7 @@ void RunDriver<Dim>::restore(const detail::RunCheckpoint& ck, const std::string&
   next_output_ = ck.next_output;
   next_checkpoint_ = ck.next_checkpoint;
   last_output_time_ = ck.last_output_time;
+  next_probe_ = ck.next_probe;
   first_step_ = solver_->steps();
   checkpoint_step_ = solver_->steps();
 }
@@ -332,6 +352,12 @@ void RunDriver<Dim>::after_step() {
     while (t + half >= double(next_output_) * interval)
       ++next_output_;
   }
+  const double probe_every = c_.probe_interval();
+  if (probes_.active() && t + half >= double(next_probe_) * probe_every) {
+    write_probes();
+    while (t + half >= double(next_probe_) * probe_every)
+      ++next_probe_;
+  }
   const double every = c_.output.checkpoint_interval;
   if (c_.output.checkpoint && every > 0 && t + half >= double(next_checkpoint_) * every) {
     while (t + half >= double(next_checkpoint_) * every)
@@ -364,6 +390,16 @@ void RunDriver<Dim>::write_output() {
   output_seconds_ += clock.seconds();
 }
 
+template <int Dim>
+void RunDriver<Dim>::write_probes() {
+  if (!probes_.active())
+    return;
+  const Stopwatch clock;
+  probe_file_->append(probes_.row(*solver_));
+  ++probe_rows_;
+  output_seconds_ += clock.seconds();
+}
+
 // checkpoint.bin (state only), then checkpoint_timers.json. The search is invalidated here in
 // every run, so that the run that wrote the checkpoint and a run resumed from it (whose search
 // starts empty) continue from the same search state.
@@ -371,6 +407,8 @@ template <int Dim>
 void RunDriver<Dim>::write_checkpoint() {
   const Stopwatch clock;
   series_->sync();  // the rows the checkpoint counts are on the disk before it
+  if (probe_file_)
+    probe_file_->sync();
   detail::RunCheckpoint ck;
   ck.sphns_version = SPHNS_VERSION;
   ck.config_toml = results_config_toml(c_);
@@ -378,6 +416,8 @@ void RunDriver<Dim>::write_checkpoint() {
   ck.next_output = next_output_;
   ck.next_checkpoint = next_checkpoint_;
   ck.last_output_time = last_output_time_;
+  ck.probe_rows = probe_rows_;
+  ck.next_probe = next_probe_;
   ck.snapshots = pvd_->entries();
   std::ostringstream state;
   solver_->save_state(state);
@@ -494,22 +534,21 @@ RunConfig load_resume_config(const fs::path& directory, std::span<const std::str
   return c;
 }
 
+namespace {
+
+// The dam break (Fig. 11), fluid at rest in hydrostatic balance. The domain: the boundary's
+// bounding box grown by rc (and by a wall height upwards, room for the splash). A fluid
+// particle outside it has left the channel and is taken out.
 template <int Dim>
-std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& c) {
-  using Real = double;
-  c.validate();
-  // The initial state: the paper's dam break (Fig. 11), fluid at rest in hydrostatic balance.
-  const PointCloud<Dim, Real> cloud = make_dam_break<Dim, Real>(c.geometry);
-  const SphParams sp = c.sph_params();
+std::unique_ptr<Solver<Dim, double>> make_dam_break_solver(const RunConfig& c,
+                                                           const SphParams& sp) {
+  const PointCloud<Dim, double> cloud = make_dam_break<Dim, double>(c.dam_break_geometry());
   const double d0 = c.geometry.spacing;
   double top = 0;
   for (std::size_t i = 0; i < cloud.n_moving; ++i)
     top = std::max(top, cloud.coord[Dim - 1][i]);
-  ParticleSet<Dim, Real> particles = make_hydrostatic_particles(cloud, sp, top + 0.5 * d0);
-
-  // The domain: the boundary's bounding box grown by rc (and by a wall height upwards, room for
-  // the splash). A fluid particle outside it has left the channel and is taken out.
-  SolverDomain<Dim, Real> domain;
+  ParticleSet<Dim, double> particles = make_hydrostatic_particles(cloud, sp, top + 0.5 * d0);
+  SolverDomain<Dim, double> domain;
   const double rc = 2 * sp.smoothing_length;
   for (int k = 0; k < Dim; ++k) {
     const auto& x = cloud.coord[k];
@@ -519,9 +558,60 @@ std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& c) {
   }
   domain.box.upper[Dim - 1] += std::max(c.geometry.wall_height, c.geometry.column_height);
   domain.max_lost_fraction = c.sph.max_lost_fraction;
+  return std::make_unique<Solver<Dim, double>>(std::move(particles), sp, c.time,
+                                               c.search_params<Dim>(), domain);
+}
 
-  return std::make_unique<Solver<Dim, Real>>(std::move(particles), sp, c.time,
-                                             c.search_params<Dim>(), domain);
+// The periodic validation flows (2D): the Taylor-Green box, periodic on both axes, started
+// from the exact field (velocity, and density from the exact pressure by the inverse Tait
+// equation); the Poiseuille channel, periodic along x, from rest.
+std::unique_ptr<Solver<2, double>> make_periodic_solver(const RunConfig& c, const SphParams& sp) {
+  PeriodicCellGeometry cell;
+  cell.length = c.cell_length;
+  cell.spacing = c.geometry.spacing;
+  cell.wall_layers = c.dummy_wall_layers();
+  const bool vortex = c.case_name == "taylor-green";
+  const PointCloud<2, double> cloud =
+      vortex ? make_taylor_green_box<double>(cell) : make_poiseuille_channel<double>(cell);
+  ParticleSet<2, double> particles = make_hydrostatic_particles(cloud, sp, 0.0);
+  SolverDomain<2, double> domain;
+  domain.box.lower = {0.0, 0.0};
+  domain.box.upper = {c.cell_length, c.cell_length};
+  domain.periodic = {true, vortex};
+  if (vortex) {
+    const TaylorGreenFlow flow{c.flow_velocity, c.cell_length, c.sph.kinematic_viscosity};
+    const double rho0 = sp.reference_density, b = sp.sound_speed * sp.sound_speed * rho0 / 7;
+    for (std::size_t i = 0; i < particles.n_fluid; ++i) {
+      const double x = particles.position[0][i], y = particles.position[1][i];
+      const auto v = flow.velocity_at(x, y, 0);
+      particles.velocity[0][i] = v[0];
+      particles.velocity[1][i] = v[1];
+      const double p = rho0 * flow.kinematic_pressure_at(x, y, 0);
+      particles.density[i] = rho0 * std::pow(1 + p / b, 1.0 / 7.0);
+      particles.pressure[i] = p + sp.background_pressure;
+    }
+  } else {
+    // The walls' rows lie beyond the plates: the open axis spans them and rc more.
+    const double reach = (cell.wall_layers + 1) * c.geometry.spacing + 2 * sp.smoothing_length;
+    domain.box.lower[1] = -reach;
+    domain.box.upper[1] = c.cell_length + reach;
+  }
+  domain.max_lost_fraction = c.sph.max_lost_fraction;
+  return std::make_unique<Solver<2, double>>(std::move(particles), sp, c.time, c.search_params<2>(),
+                                             domain);
+}
+
+}  // namespace
+
+template <int Dim>
+std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& c) {
+  c.validate();
+  const SphParams sp = c.sph_params();
+  if constexpr (Dim == 2) {
+    if (c.case_name != "dam-break")
+      return make_periodic_solver(c, sp);
+  }
+  return make_dam_break_solver<Dim>(c, sp);
 }
 template std::unique_ptr<Solver<2, double>> make_case_solver<2>(const RunConfig&);
 template std::unique_ptr<Solver<3, double>> make_case_solver<3>(const RunConfig&);

@@ -35,6 +35,8 @@ RunCheckpoint read_sections(BinaryReader& in) {
   c.next_output = in.get<std::uint64_t>("output index");
   c.next_checkpoint = in.get<std::uint64_t>("checkpoint index");
   c.last_output_time = in.get<double>("last output time");
+  c.probe_rows = in.get<std::uint64_t>("probe row count");
+  c.next_probe = in.get<std::uint64_t>("probe index");
   const auto snapshots = in.get<std::uint64_t>("snapshot count");
   for (std::uint64_t s = 0; s < snapshots; ++s) {
     const double t = in.get<double>("snapshot time");
@@ -70,6 +72,8 @@ std::string encode_run_checkpoint(const RunCheckpoint& c) {
   out.put(c.next_output);
   out.put(c.next_checkpoint);
   out.put(c.last_output_time);
+  out.put(c.probe_rows);
+  out.put(c.next_probe);
   out.put(std::uint64_t{c.snapshots.size()});
   for (const auto& [t, name] : c.snapshots) {
     out.put(t);

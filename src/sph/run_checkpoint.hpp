@@ -12,8 +12,9 @@
 //                               that cannot change results (output.directory, output.progress,
 //                               threads) at their defaults
 //   driver state                u64 series.csv rows, u64 next output index, u64 next
-//                               checkpoint index, f64 time of the last output, u64 snapshot
-//                               count, then per snapshot f64 time and string file name
+//                               checkpoint index, f64 time of the last output, u64 probes.csv
+//                               rows, u64 next probe index, u64 snapshot count, then per
+//                               snapshot f64 time and string file name
 //   blob solver state           Solver::save_state()
 //   u64 checksum                64-bit FNV-1a of every byte before it
 // The magic and version are read first (another format's checksum may differ), then the
@@ -30,7 +31,8 @@
 
 namespace sphns::detail {
 
-inline constexpr std::uint32_t run_checkpoint_version = 1;
+// Version 2 adds the probes.csv rows and the next probe index.
+inline constexpr std::uint32_t run_checkpoint_version = 2;
 
 /// The state of a run at a checkpoint, besides the solver's.
 struct RunCheckpoint {
@@ -42,6 +44,8 @@ struct RunCheckpoint {
   std::uint64_t next_output = 1;      ///< Index of the next output time (k * output.interval).
   std::uint64_t next_checkpoint = 1;  ///< Index of the next periodic checkpoint.
   double last_output_time = -1;       ///< Simulated time of the last series row.
+  std::uint64_t probe_rows = 0;       ///< Rows of probes.csv (0 when the case has none).
+  std::uint64_t next_probe = 1;       ///< Index of the next probe time (k * probe interval).
   /// The .pvd entries so far: (simulated time, snapshot file name), in order.
   std::vector<std::pair<double, std::string>> snapshots;
   std::string solver_state;  ///< Solver::save_state() bytes.

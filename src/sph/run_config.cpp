@@ -1,10 +1,13 @@
 #include "sphns/sph/run_config.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
 #include "../io/config_keys.hpp"
+#include "sphns/cases/periodic_flows.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/text.hpp"
 
@@ -14,6 +17,35 @@ namespace detail {
 namespace {
 
 using RunKey = KeyDef<RunConfig>;
+
+// "NAME x z" / "NAME x y z" -> the sensor; nullopt when malformed.
+std::optional<PressureSensorSpec> parse_sensor(const std::string& text) {
+  std::istringstream in(text);
+  PressureSensorSpec s;
+  if (!(in >> s.name))
+    return std::nullopt;
+  for (std::string word; in >> word;) {
+    char* end = nullptr;
+    const double v = std::strtod(word.c_str(), &end);
+    if (end != word.c_str() + word.size() || !std::isfinite(v))
+      return std::nullopt;
+    s.position.push_back(v);
+  }
+  if (s.position.size() < 2 || s.position.size() > 3)
+    return std::nullopt;
+  return s;
+}
+
+// A wall pressure sensor, "NAME x z" (3D "NAME x y z"): a name without blanks and 2 or 3
+// finite coordinates [m]; the dimension is checked against case.dimension in validate().
+struct SensorKind : TextKind {
+  void check(const std::string& v, const Where& where) const {
+    if (!parse_sensor(v))
+      config_fail(where,
+                  "expected \"NAME x z\" or \"NAME x y z\" (finite numbers), got '" + v + "'");
+  }
+  [[nodiscard]] std::string accepted() const { return "\"NAME x z\" (3D: \"NAME x y z\")"; }
+};
 using Note = std::function<std::string(const RunConfig&)>;
 
 template <class Kind, class Access>
@@ -23,14 +55,24 @@ RunKey key(std::string_view name, Kind kind, Access access, std::string descript
                              std::move(example), std::move(note));
 }
 
+// `k` whose example needs `context` ("key=value" overrides) to validate.
+RunKey with_context(RunKey k, std::vector<std::string> context) {
+  k.example_context = std::move(context);
+  return k;
+}
+
 // The top-level key and [case].
 void add_case_keys(KeyTable<RunConfig>& t) {
   t.push_back(key(
       "threads", int_in(0, 1024), [](auto& c) -> auto& { return c.threads; },
       "OpenMP threads of the solver's loops and the search (0: OpenMP's default)", "2"));
-  t.push_back(key(
-      "case.name", TextKind{{"dam-break"}}, [](auto& c) -> auto& { return c.case_name; },
-      "the case (the paper's dam break is the only one)", ""));
+  t.push_back(with_context(
+      key(
+          "case.name", TextKind{{"dam-break", "taylor-green", "poiseuille"}},
+          [](auto& c) -> auto& { return c.case_name; },
+          "the case: the paper's dam break (also a still tank), or a periodic validation flow",
+          "\"taylor-green\""),
+      {"sph.gravity=0"}));
   t.push_back(key(
       "case.dimension", int_in(2, 3), [](auto& c) -> auto& { return c.dimension; },
       "2 (x, y) or 3 (x, y, z); the vertical axis is the last", "3"));
@@ -55,7 +97,14 @@ void add_case_keys(KeyTable<RunConfig>& t) {
   t.push_back(key(
       "case.boundary_layers", int_in(1, 8),
       [](auto& c) -> auto& { return c.geometry.boundary_layers; },
-      "layers of fixed boundary particles, each staggered by d0 / 2", "3"));
+      "layers of repulsive boundary particles, each staggered by d0 / 2 (dummy walls: derived)",
+      "3"));
+  t.push_back(key(
+      "case.length", positive(), [](auto& c) -> auto& { return c.cell_length; },
+      "taylor-green: box side L; poiseuille: plate gap L (and period) [m]", "0.001"));
+  t.push_back(key(
+      "case.velocity", positive(), [](auto& c) -> auto& { return c.flow_velocity; },
+      "taylor-green: velocity amplitude U [m/s] (Re = U L / sph.kinematic_viscosity)", "2.0"));
 }
 
 void add_time_keys(KeyTable<RunConfig>& t) {
@@ -91,8 +140,12 @@ void add_sph_physics_keys(KeyTable<RunConfig>& t) {
       "sph.density", positive(), [](auto& c) -> auto& { return c.sph.density; },
       "reference density rho0 [kg/m^3]", "998.0"));
   t.push_back(key(
-      "sph.gravity", positive(), [](auto& c) -> auto& { return c.sph.gravity; },
-      "gravity g [m/s^2], along minus the last axis", "9.8"));
+      "sph.gravity", at_least(0), [](auto& c) -> auto& { return c.sph.gravity; },
+      "gravity g [m/s^2], along minus the last axis (0 for the periodic cases)", "9.8"));
+  t.push_back(key(
+      "sph.body_acceleration_x", RealKind{},
+      [](auto& c) -> auto& { return c.sph.body_acceleration_x; },
+      "a body acceleration along +x [m/s^2], beside gravity (poiseuille: the drive F)", "0.0001"));
   t.push_back(key(
       "sph.viscosity", at_least(0), [](auto& c) -> auto& { return c.sph.viscosity; },
       "alpha of the artificial viscosity", "0.1"));
@@ -120,17 +173,34 @@ void add_sph_physics_keys(KeyTable<RunConfig>& t) {
   t.push_back(key(
       "sph.sound_speed_factor", positive(),
       [](auto& c) -> auto& { return c.sph.sound_speed_factor; },
-      "sound speed over sqrt(g H), c0 / sqrt(g H)", "12.0",
+      "c0 over the case's speed: sqrt(g H), Taylor-Green U, Poiseuille's u_max", "12.0",
       [](const RunConfig& c) { return "c0 = " + significant(c.sound_speed(), 6) + " m/s"; }));
+  t.push_back(key(
+      "sph.background_pressure", RealKind{},
+      [](auto& c) -> auto& { return c.sph.background_pressure; },
+      "p_b [Pa] added to the Tait pressure (keeps p > 0 in periodic flows; 0 with a free surface)",
+      "1000.0"));
   t.push_back(key(
       "sph.xsph", real_in(0, 1), [](auto& c) -> auto& { return c.sph.xsph; },
       "epsilon of XSPH (0: off)", "0.3"));
+  t.push_back(key(
+      "sph.shifting", real_in(0, 100), [](auto& c) -> auto& { return c.sph.shifting; },
+      "A of the particle shifting, dr = -A h U_max dt grad C (0: off)", "2.0"));
   t.push_back(key(
       "sph.shepard_every", int_in(0, 1000000), [](auto& c) -> auto& { return c.sph.shepard_every; },
       "steps between Shepard density filters (0: off)", "30"));
 }
 
 void add_sph_boundary_keys(KeyTable<RunConfig>& t) {
+  t.push_back(key(
+      "sph.boundary", NamedKind<BoundaryModel>{{BoundaryModel::repulsive, BoundaryModel::dummy}},
+      [](auto& c) -> auto& { return c.sph.boundary; },
+      "walls: repulsive (Monaghan 1994, the paper's) or dummy particles (Adami et al. 2012)",
+      "\"dummy\""));
+  t.push_back(key(
+      "sph.wall", NamedKind<WallCondition>{{WallCondition::free_slip, WallCondition::no_slip}},
+      [](auto& c) -> auto& { return c.sph.wall; }, "tangential condition of dummy walls",
+      "\"no-slip\""));
   // Unset: the derived defaults of sph_params(), written as commented-out lines.
   t.push_back(key(
       "sph.repulsion_strength", OptionalKind<RealKind>{at_least(0)},
@@ -222,6 +292,24 @@ void add_output_keys(KeyTable<RunConfig>& t) {
       "output.checkpoint_interval", at_least(0),
       [](auto& c) -> auto& { return c.output.checkpoint_interval; },
       "simulated seconds between checkpoints (0: only when interrupted and at the end)", "0.5"));
+  t.push_back(key(
+      "output.probe_interval", at_least(0),
+      [](auto& c) -> auto& { return c.output.probe_interval; },
+      "simulated seconds between probes.csv rows (0: output.interval)", "0.001"));
+  t.push_back(with_context(
+      key(
+          "output.sensors", OptionalKind<ListKind<SensorKind>>{},
+          [](auto& c) -> auto& { return c.output.sensors; },
+          "dam break, dummy walls: wall pressure sensors \"NAME x z\" on wall faces, in probes.csv",
+          "[\"P1 5.0 0.1\"]"),
+      {"sph.boundary=\"dummy\""}));
+  t.push_back(key(
+      "output.sensor_radius", OptionalKind<RealKind>{positive()},
+      [](auto& c) -> auto& { return c.output.sensor_radius; },
+      "sensor patch: the wall particles within this distance are averaged [m]; unset: d0", "0.03",
+      [](const RunConfig& c) {
+        return c.output.sensor_radius ? "" : toml_float(c.geometry.spacing) + "  # unset: d0";
+      }));
 }
 
 }  // namespace
@@ -245,8 +333,39 @@ void apply_entries(const ConfigInput& input, RunConfig& run, study::StudyOptions
 
 }  // namespace detail
 
+double RunConfig::reference_speed() const noexcept {
+  if (case_name == "taylor-green")
+    return flow_velocity;
+  if (case_name == "poiseuille")
+    return sph.body_acceleration_x * cell_length * cell_length / (8 * sph.kinematic_viscosity);
+  return std::sqrt(sph.gravity * depth());
+}
+
 double RunConfig::sound_speed() const noexcept {
-  return sph.sound_speed_factor * std::sqrt(sph.gravity * depth());
+  return sph.sound_speed_factor * reference_speed();
+}
+
+int RunConfig::dummy_wall_layers() const noexcept {
+  const double support = 2 * sph.h_factor;  // 2h / d0
+  return std::max(1, static_cast<int>(std::ceil(support - 0.5 - 1e-9)));
+}
+
+DamBreakGeometry RunConfig::dam_break_geometry() const {
+  DamBreakGeometry g = geometry;
+  if (sph.boundary == BoundaryModel::dummy) {
+    g.wall_layout = WallLayout::lattice;
+    g.boundary_layers = dummy_wall_layers();
+  }
+  return g;
+}
+
+std::vector<PressureSensorSpec> RunConfig::pressure_sensors() const {
+  std::vector<PressureSensorSpec> out;
+  for (const std::string& text : output.sensors.value_or(std::vector<std::string>{})) {
+    if (auto s = detail::parse_sensor(text))
+      out.push_back(std::move(*s));
+  }
+  return out;
 }
 
 SphParams RunConfig::sph_params() const {
@@ -257,7 +376,11 @@ SphParams RunConfig::sph_params() const {
   p.reference_density = sph.density;
   p.particle_mass = sph.density * std::pow(d0, dimension);
   p.gravity = sph.gravity;
+  p.body_acceleration = {sph.body_acceleration_x, 0, 0};
+  p.boundary = sph.boundary;
+  p.wall = sph.wall;
   p.sound_speed = sound_speed();
+  p.background_pressure = sph.background_pressure;
   p.viscosity_alpha = sph.viscosity;
   p.viscosity_eta2_factor = sph.eta2_factor;
   p.viscosity_model = sph.viscosity_model;
@@ -265,6 +388,7 @@ SphParams RunConfig::sph_params() const {
   p.density_diffusion = sph.density_diffusion;
   p.diffusion_delta = sph.delta;
   p.xsph_epsilon = sph.xsph;
+  p.shifting = sph.shifting;
   p.shepard_every = sph.shepard_every;
   p.repulsion_strength = sph.repulsion_strength.value_or(5.0 * sph.gravity * depth());
   p.repulsion_radius = sph.repulsion_radius.value_or(d0);
@@ -296,10 +420,84 @@ template SearchParams<3, double> RunConfig::search_params<3>() const;
 
 namespace {
 
+// The periodic cases' checks: 2D, no gravity, the cell's lattice; Poiseuille's drive and
+// dummy plates.
+void check_periodic_case(const RunConfig& c) {
+  if (c.dimension != 2)
+    detail::fail_key(c.origin, "case.dimension", "must be 2 for case.name = " + c.case_name);
+  if (c.sph.gravity != 0) {
+    detail::fail_key(
+        c.origin, "sph.gravity",
+        "must be 0 for case.name = " + c.case_name + " (a periodic flow has no floor)");
+  }
+  PeriodicCellGeometry cell;
+  cell.length = c.cell_length;
+  cell.spacing = c.geometry.spacing;
+  cell.wall_layers = c.dummy_wall_layers();
+  if (2 * c.smoothing_length() * c.search.alpha >= 0.5 * c.cell_length) {
+    detail::fail_key(c.origin, "case.length",
+                     "must exceed twice the search reach 2 alpha rc = " +
+                         shortest(2 * c.search.alpha * 2 * c.smoothing_length()) +
+                         " m (one minimum image per pair across the period)");
+  }
+  try {
+    cell.validate();
+  } catch (const InvalidParameter& e) {
+    detail::config_fail(detail::Where{detail::origin_of(c.origin, "case.spacing"), "case"},
+                        e.what());
+  }
+  if (c.case_name == "poiseuille") {
+    if (!(c.sph.body_acceleration_x > 0)) {
+      detail::fail_key(c.origin, "sph.body_acceleration_x",
+                       "must be > 0 for poiseuille (the drive F of the flow)");
+    }
+    if (c.sph.boundary != BoundaryModel::dummy || c.sph.wall != WallCondition::no_slip) {
+      detail::fail_key(c.origin, "sph.boundary",
+                       "poiseuille needs sph.boundary = \"dummy\" and sph.wall = \"no-slip\"");
+    }
+    if (c.sph.viscosity_model != ViscosityModel::laminar) {
+      detail::fail_key(c.origin, "sph.viscosity_model",
+                       "poiseuille needs \"laminar\" (the analytic flow has viscosity nu)");
+    }
+  }
+}
+
+// The wall pressure sensors: dam break, dummy walls, case.dimension coordinates.
+void check_sensors(const RunConfig& c) {
+  if (!c.output.sensors)
+    return;
+  if (c.case_name != "dam-break" || c.sph.boundary != BoundaryModel::dummy) {
+    detail::fail_key(c.origin, "output.sensors",
+                     "needs case.name = \"dam-break\" with sph.boundary = \"dummy\" (repulsive "
+                     "walls carry no pressure)");
+  }
+  for (const auto& s : c.pressure_sensors()) {
+    if (s.position.size() != static_cast<std::size_t>(c.dimension)) {
+      detail::fail_key(c.origin, "output.sensors",
+                       "sensor " + s.name + " has " + std::to_string(s.position.size()) +
+                           " coordinates, case.dimension is " + std::to_string(c.dimension));
+    }
+  }
+}
+
 // The case's cross-field checks.
 void check_case(const RunConfig& c) {
+  check_sensors(c);
+  if (c.case_name != "dam-break") {
+    check_periodic_case(c);
+    return;
+  }
+  if (!(c.sph.gravity > 0))
+    detail::fail_key(c.origin, "sph.gravity", "must be > 0 for the dam break");
   const auto& g = c.geometry;
-  if (g.column_width + g.spacing > g.channel_length * (1 + 1e-12)) {
+  const bool lattice = c.sph.boundary == BoundaryModel::dummy;
+  if (lattice && g.column_width > g.channel_length * (1 + 1e-12)) {
+    detail::fail_key(c.origin, "case.column_width",
+                     "the column (" + shortest(g.column_width) +
+                         " m) is longer than the channel (case.channel_length = " +
+                         shortest(g.channel_length) + " m)");
+  }
+  if (!lattice && g.column_width + g.spacing > g.channel_length * (1 + 1e-12)) {
     detail::fail_key(
         c.origin, "case.column_width",
         "the column (" + shortest(g.column_width) +
@@ -322,7 +520,7 @@ void check_case(const RunConfig& c) {
   }
   // The library's own checks, with the key names of this file.
   try {
-    g.validate();
+    c.dam_break_geometry().validate();
   } catch (const InvalidParameter& e) {
     detail::config_fail(detail::Where{detail::origin_of(c.origin, "case.spacing"), "case"},
                         e.what());

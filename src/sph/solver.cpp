@@ -160,7 +160,8 @@ ParticleSet<Dim, Real> make_hydrostatic_particles(const PointCloud<Dim, Real>& c
     set.density[i] = static_cast<Real>(rho);
     const Real ratio = set.density[i] / static_cast<Real>(rho0);
     const Real r3 = ratio * ratio * ratio;
-    set.pressure[i] = static_cast<Real>(b) * (r3 * r3 * ratio - Real(1));
+    set.pressure[i] = static_cast<Real>(b) * (r3 * r3 * ratio - Real(1)) +
+                      static_cast<Real>(params.background_pressure);
   }
   return set;
 }
@@ -196,10 +197,11 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   }
   search.radius = static_cast<Real>(2.0 * sph_.smoothing_length);
   search.list_kind = ListKind::full;
+  set_periodic_axes(search);
   sets_ = std::make_unique<PointSets<Dim, Real>>(search);
   sets_->add_set({});  // fluid_set; the blocks are lent before every search
-  sets_->add_set({});  // boundary_set: a source only
-  sets_->set_active(boundary_set, fluid_set, false);
+  sets_->add_set({});  // boundary_set: a source only, or the dummy walls' own fluid rows
+  sets_->set_active(boundary_set, fluid_set, sph_.boundary == BoundaryModel::dummy);
   sets_->set_active(boundary_set, boundary_set, false);
   initial_fluid_ = particles_.n_fluid;
   dt_next_ = time_params_.variable ? 0.0 : time_params_.step;
@@ -208,6 +210,75 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   if (sph_.reorder_every > 0)
     reorder_particles(particles_.n_fluid, n);
   resize_work();
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::set_periodic_axes(SearchParams<Dim, Real>& search) {
+  bool any = false;
+  for (int k = 0; k < Dim; ++k) {
+    if (domain_.periodic[k]) {
+      // The search's minimum-image length, L = upper - lower in Real (search/params.hpp).
+      image_.set_length(k, domain_.box.upper[k] - domain_.box.lower[k]);
+      any = true;
+    }
+  }
+  if (!any)
+    return;
+  // The search sees the same box and periodic axes: one minimum image for pairs and sums.
+  search.domain.box = domain_.box;
+  search.domain.periodic = domain_.periodic;
+  wrap_positions(particles_.position, particles_.n_fluid);
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::shift_particles(Real dt) {
+  // Fickian particle shifting (Lind et al. 2012): dr_i = -A h U dt grad C_i, grad C_i of the
+  // corrector stage (shift_, zero near a free surface), U the largest fluid speed (the velocity
+  // scale of Xu et al. 2009). Skillen et al.'s local |v_i| (DualSPHysics') vanishes at the
+  // stagnation points, where a strained lattice needs it most: with it the Taylor-Green vortex
+  // still broke up at t = 0.15 s (docs/validation.md). Positions only: velocities and
+  // densities are not re-interpolated.
+  const Real coef = static_cast<Real>(sph_.shifting * sph_.smoothing_length) * dt;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles_.n_fluid);
+  auto& part = particles_;
+  const int team = team_size(sph_.threads);
+  Real max_v2 = 0;  // an exact reduction: the same for every thread count
+#pragma omp parallel for schedule(static) num_threads(team) reduction(max : max_v2)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    Real v2 = 0;
+    for (int k = 0; k < Dim; ++k)
+      v2 += part.velocity[k][i] * part.velocity[k][i];
+    max_v2 = std::max(max_v2, v2);
+  }
+  const Real d = coef * std::sqrt(max_v2);
+#pragma omp parallel for schedule(static) num_threads(team)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    for (int k = 0; k < Dim; ++k)
+      part.position[k][i] -= d * shift_[k][i];
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::wrap_positions(std::array<std::vector<Real>, Dim>& pos,
+                                       std::size_t count) const {
+  if (!image_.any)
+    return;
+  for (int k = 0; k < Dim; ++k) {
+    if (!domain_.periodic[k])
+      continue;
+    const Real lo = domain_.box.lower[k], hi = domain_.box.upper[k], length = image_.length[k];
+    Real* x = pos[k].data();
+    for (std::size_t i = 0; i < count; ++i) {
+      // A step moves a particle far less than L: one wrap, then a guard for x + L rounding
+      // up to `hi` (the search wants [lower, upper)).
+      if (x[i] >= hi)
+        x[i] -= length;
+      else if (x[i] < lo)
+        x[i] += length;
+      if (x[i] >= hi || x[i] < lo)
+        x[i] = lo;
+    }
+  }
 }
 
 template <int Dim, std::floating_point Real>
@@ -276,6 +347,14 @@ void Solver<Dim, Real>::resize_work() {
   sound_half_.resize(nf);
   p_rho2_.resize(nf);
   p_rho2_half_.resize(nf);
+  const std::size_t walls = sph_.boundary == BoundaryModel::dummy ? particles_.n_boundary() : 0;
+  wall_rho_.resize(walls);
+  wall_sound_.resize(walls);
+  wall_p_rho2_.resize(walls);
+  for (int k = 0; k < Dim; ++k) {
+    wall_vel_[k].assign(walls, Real(0));
+    shift_[k].assign(sph_.shifting > 0 ? nf : 0, Real(0));
+  }
 }
 
 template <int Dim, std::floating_point Real>
@@ -354,13 +433,14 @@ void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vecto
   const Real inv_rho0 = Real(1) / rho0;
   const Real c0 = static_cast<Real>(sph_.sound_speed);
   const Real b = c0 * c0 * rho0 / Real(7);
+  const Real background = static_cast<Real>(sph_.background_pressure);
   const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(particles_.n_fluid);
   const int team = team_size(sph_.threads);
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t i = 0; i < nf; ++i) {
     const Real ratio = rho[i] * inv_rho0;
     const Real r3 = ratio * ratio * ratio;
-    prs[i] = b * (r3 * r3 * ratio - Real(1));
+    prs[i] = b * (r3 * r3 * ratio - Real(1)) + background;
     sound[i] = c0 * r3;
     p_rho2[i] = prs[i] / (rho[i] * rho[i]);  // per particle, not per pair
   }
@@ -409,6 +489,21 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const Real* p_rho2 = p_over_rho2.data();
   const bool sorted = sph_.sort_neighbours;
   const int team = team_size(sph_.threads);
+  // Options beyond the paper's walls and domain (Extended only).
+  const auto& image = image_;
+  const bool dummy = Extended && sph_.boundary == BoundaryModel::dummy;
+  const bool shifting = Extended && sph_.shifting > 0;
+  const Real surface_div_r = static_cast<Real>(Dim) - Real(0.5);
+  const bool no_slip = dummy && sph_.wall == WallCondition::no_slip;
+  const Real* wall_rho = wall_rho_.data();
+  const Real* wall_sound = wall_sound_.data();
+  const Real* wall_p_rho2 = wall_p_rho2_.data();
+  std::array<const Real*, Dim> wall_vel;
+  std::array<Real, Dim> body;
+  for (int k = 0; k < Dim; ++k) {
+    wall_vel[k] = wall_vel_[k].data();
+    body[k] = static_cast<Real>(sph_.body_acceleration[static_cast<std::size_t>(k)]);
+  }
 
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -422,13 +517,23 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     const Real p_rho2_i = p_rho2[i];
     const Real ci = sound[i];
     Real drho = 0;
-    Real diffusion_sum = 0;  // sum_j psi_ij . grad_i W_ij V_j (fluid neighbours only)
+    Real diffusion_sum = 0;          // sum_j psi_ij . grad_i W_ij V_j (fluid neighbours only)
+    std::array<Real, Dim> grad_c{};  // shifting: grad C_i = sum_j V_j grad_i W_ij
+    Real div_r = 0;                  // shifting: div r_i = -sum_j V_j F r_ij^2 (~Dim inside)
+    // The shifting sums over fluid and dummy wall neighbours, V_j = m / rho_j.
+    auto shifting_sums = [&](Real volume_j, Real f, Real r2, const std::array<Real, Dim>& dx) {
+      for (int k = 0; k < Dim; ++k)
+        grad_c[k] += volume_j * f * dx[k];
+      div_r -= volume_j * f * r2;
+    };
     Real max_mu = 0;
     auto fluid_pair = [&](Index j) {
       std::array<Real, Dim> dx, dv;
       Real r2 = 0, vdotr = 0;
       for (int k = 0; k < Dim; ++k) {
         dx[k] = xi[k] - pos[k][j];
+        if constexpr (Extended)
+          dx[k] = image.wrap(k, dx[k]);  // the search's minimum image, same operations
         r2 += dx[k] * dx[k];
       }
       if (r2 >= support2)
@@ -462,6 +567,10 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       }
       drho += m * vdotr * f;  // continuity: m v_ij . grad_i W_ij
       if constexpr (Extended) {
+        if (shifting)
+          shifting_sums(m / rho[j], f, r2, dx);
+      }
+      if constexpr (Extended) {
         if (diffusion != DensityDiffusion::none) {
           Real difference = rho[j] - rhoi;
           if (diffusion == DensityDiffusion::fourtakas)
@@ -470,11 +579,71 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         }
       }
     };
+    // Adami et al. (2012): a dummy wall particle w is a neighbour with its extrapolated
+    // pressure and density; continuity sees its true velocity (0), the viscous term (no-slip
+    // only) its extrapolated v_w = -v~_w; no XSPH and no density diffusion towards walls.
+    auto dummy_pair = [&](Index j) {
+      std::array<Real, Dim> dx, dv;
+      Real r2 = 0, vdotr = 0, vdotr_wall = 0;
+      const std::size_t b = j - nf;
+      for (int k = 0; k < Dim; ++k) {
+        dx[k] = image.wrap(k, xi[k] - pos[k][j]);
+        r2 += dx[k] * dx[k];
+      }
+      if (r2 >= support2)
+        return;
+      for (int k = 0; k < Dim; ++k) {
+        dv[k] = vi[k] - wall_vel[k][b];
+        vdotr += dv[k] * dx[k];
+        vdotr_wall += vi[k] * dx[k];
+      }
+      Real w, f;
+      kernel.evaluate(std::sqrt(r2), w, f);
+      const Real rho_w = wall_rho[b];
+      const Real mu = h * (no_slip ? vdotr : vdotr_wall) / (r2 + eta2);
+      max_mu = std::max(max_mu, std::abs(mu));
+      const Real visc =
+          no_slip && !laminar
+              ? artificial_viscosity(vdotr, mu, alpha, ci + wall_sound[b], Real(2) / (rhoi + rho_w))
+              : Real(0);
+      // The wall pushes and never pulls: under tension (p_i + p_w < 0, a splash leaving the
+      // wall) the pressure term is dropped, or the fluid is drawn into the wall (5% of the
+      // Buchner case's fluid went through it by t = 1.5 s; docs/physics.md).
+      const Real pressure = std::max(p_rho2_i + wall_p_rho2[b], Real(0));
+      const Real coef = -m * (pressure + visc) * f;
+      for (int k = 0; k < Dim; ++k)
+        acc[k] += coef * dx[k];
+      if (no_slip && laminar) {
+        const Real lam = laminar_viscosity(m_four_nu, f, r2, eta2, rhoi + rho_w);
+        for (int k = 0; k < Dim; ++k)
+          acc[k] += lam * dv[k];
+      }
+      drho += m * vdotr_wall * f;
+      if (diffusion != DensityDiffusion::none) {
+        // Dummy walls carry an SPH density (extrapolated, hydrostatic through g . r_wf): the
+        // diffusion runs across them too, else it drains the density rise that keeps a fluid
+        // particle out of the wall (DualSPHysics' full Fourtakas term with mDBC does the same).
+        Real difference = rho_w - rhoi;
+        if (diffusion == DensityDiffusion::fourtakas)
+          difference -= hydrostatic_difference(rho0, rho0_g_over_b, dx[Dim - 1]);
+        diffusion_sum += density_diffusion(difference, f, m / rho_w);
+      }
+      if (shifting)
+        shifting_sums(m / rho_w, f, r2, dx);
+    };
     auto boundary_pair = [&](Index j) {
+      if constexpr (Extended) {
+        if (dummy) {
+          dummy_pair(j);
+          return;
+        }
+      }
       std::array<Real, Dim> dx;
       Real r2 = 0;
       for (int k = 0; k < Dim; ++k) {
         dx[k] = xi[k] - pos[k][j];
+        if constexpr (Extended)
+          dx[k] = image.wrap(k, dx[k]);
         r2 += dx[k] * dx[k];
       }
       if (r2 >= r0_2 || r2 >= support2)
@@ -504,6 +673,10 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       }
     }
     acc[Dim - 1] -= g;
+    if constexpr (Extended) {
+      for (int k = 0; k < Dim; ++k)
+        acc[k] += body[k];
+    }
     for (int k = 0; k < Dim; ++k) {
       accel_[k][i] = acc[k];
       drift_[k][i] = vi[k] + eps * xs[k];
@@ -513,6 +686,14 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     // a hydrostatic column to p = 0 (DualSPHysics' "DDT2" also leaves boundary pairs out).
     drho_[i] = diffusion == DensityDiffusion::none ? drho : drho + diffusion_coef * diffusion_sum;
     max_mu_[i] = max_mu;
+    if constexpr (Extended) {
+      if (shifting) {
+        // Off at and near a free surface, where C is truncated (Lind et al. 2012).
+        const bool inside = div_r >= surface_div_r;
+        for (int k = 0; k < Dim; ++k)
+          shift_[k][i] = inside ? grad_c[k] : Real(0);
+      }
+    }
   }
 }
 
@@ -542,7 +723,7 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
         continue;
       Real r2 = 0;
       for (int k = 0; k < Dim; ++k) {
-        const Real d = pos[k][i] - pos[k][j];
+        const Real d = image_.wrap(k, pos[k][i] - pos[k][j]);
         r2 += d * d;
       }
       if (r2 >= support2)
@@ -557,16 +738,92 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
 }
 
 template <int Dim, std::floating_point Real>
+template <class Kernel>
+void Solver<Dim, Real>::extrapolate_walls(const Kernel& kernel,
+                                          const std::array<std::vector<Real>, Dim>& pos,
+                                          const std::array<std::vector<Real>, Dim>& vel,
+                                          const std::vector<Real>& rho,
+                                          const std::vector<Real>& prs) {
+  const std::size_t nf = particles_.n_fluid;
+  const std::ptrdiff_t walls = static_cast<std::ptrdiff_t>(particles_.n_boundary());
+  const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
+  const Real rho0 = static_cast<Real>(sph_.reference_density);
+  const Real c0 = static_cast<Real>(sph_.sound_speed);
+  const Real inv_b = Real(7) / (c0 * c0 * rho0);  // 1 / B of the Tait equation
+  const bool no_slip = sph_.wall == WallCondition::no_slip;
+  const Real background = static_cast<Real>(sph_.background_pressure);
+  // g - a_w: the body force per unit mass, walls at rest (a_w = 0).
+  std::array<Real, Dim> body;
+  for (int k = 0; k < Dim; ++k)
+    body[k] = static_cast<Real>(sph_.body_acceleration[static_cast<std::size_t>(k)]);
+  body[Dim - 1] -= static_cast<Real>(sph_.gravity);
+  const Index* indices = list_.indices.data();
+  const std::size_t* offsets = list_.offsets.data();
+#pragma omp parallel for schedule(static) num_threads(team_size(sph_.threads))
+  for (std::ptrdiff_t bb = 0; bb < walls; ++bb) {
+    const std::size_t b = static_cast<std::size_t>(bb), w = nf + b;
+    Real sum_w = 0, sum_p = 0;
+    std::array<Real, Dim> rho_r{}, v{};
+    for (std::size_t e = offsets[w]; e < offsets[w + 1]; ++e) {
+      const Index f = indices[e];
+      if (f >= nf)
+        continue;                // wall-wall pairs of buffered lists
+      std::array<Real, Dim> dx;  // r_wf = r_w - r_f
+      Real r2 = 0;
+      for (int k = 0; k < Dim; ++k) {
+        dx[k] = image_.wrap(k, pos[k][w] - pos[k][f]);
+        r2 += dx[k] * dx[k];
+      }
+      if (r2 >= support2)
+        continue;
+      const Real wf = kernel.value(std::sqrt(r2));
+      sum_w += wf;
+      sum_p += prs[f] * wf;
+      for (int k = 0; k < Dim; ++k) {
+        rho_r[k] += rho[f] * dx[k] * wf;
+        v[k] += vel[k][f] * wf;
+      }
+    }
+    Real p = background;  // no fluid within 2h: the wall is at rest at p = p_b
+    if (sum_w > 0) {
+      for (int k = 0; k < Dim; ++k)
+        sum_p += body[k] * rho_r[k];
+      p = sum_p / sum_w;
+    }
+    // The inverse Tait equation (of p - p_b); a tension beyond -B (no density) is held just
+    // above it.
+    const Real base = std::max(Real(1) + (p - background) * inv_b, Real(1e-3));
+    const Real rho_w = rho0 * std::pow(base, Real(1) / Real(7));
+    const Real ratio = rho_w / rho0;
+    wall_rho_[b] = rho_w;
+    wall_sound_[b] = c0 * ratio * ratio * ratio;
+    wall_p_rho2_[b] = p / (rho_w * rho_w);
+    particles_.pressure[w] = p;  // readable wall pressure (sensors, snapshots)
+    particles_.density[w] = rho_w;
+    for (int k = 0; k < Dim; ++k)
+      wall_vel_[k][b] = no_slip && sum_w > 0 ? -v[k] / sum_w : Real(0);
+  }
+}
+
+template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   const auto& pos = at_predictor ? pos_half_ : particles_.position;
   const auto& vel = at_predictor ? vel_half_ : particles_.velocity;
   const auto& rho = at_predictor ? rho_half_ : particles_.density;
   const auto& snd = at_predictor ? sound_half_ : sound_;
   const auto& pr2 = at_predictor ? p_rho2_half_ : p_rho2_;
+  const auto& prs = at_predictor ? prs_half_ : particles_.pressure;
   const Real h = static_cast<Real>(sph_.smoothing_length);
+  bool body = false;
+  for (const double a : sph_.body_acceleration)
+    body = body || a != 0;
+  const bool dummy = sph_.boundary == BoundaryModel::dummy;
   const bool extended = sph_.viscosity_model != ViscosityModel::artificial ||
-                        sph_.density_diffusion != DensityDiffusion::none;
+                        sph_.density_diffusion != DensityDiffusion::none || dummy || image_.any ||
+                        body || sph_.shifting > 0;
   const auto run = [&](const auto& kernel) {
+    if (dummy)
+      extrapolate_walls(kernel, pos, vel, rho, prs);
     if (extended) {
       pair_loop<true>(kernel, pos, vel, rho, snd, pr2);
     } else {
@@ -654,6 +911,7 @@ void Solver<Dim, Real>::step(double max_dt) {
     }
     rho_half_[i] = part.density[i] + half * drho_[i];
   }
+  wrap_positions(pos_half_, nf);
   update_pressure(rho_half_, prs_half_, sound_half_, p_rho2_half_);
 
   // Stage 2: rates at y*; corrector y^{n+1} = y^n + dt F(y*).
@@ -667,6 +925,9 @@ void Solver<Dim, Real>::step(double max_dt) {
     }
     part.density[i] += full * drho_[i];
   }
+  if (sph_.shifting > 0)
+    shift_particles(full);
+  wrap_positions(part.position, nf);
   update_pressure(part.density, part.pressure, sound_, p_rho2_);
 
   ++steps_;

@@ -156,7 +156,7 @@ bad_checkpoints() {
   expect_error "truncated/checkpoint\\.bin: truncated: the file ends at byte $((size / 2))" \
     "$sphns" run --resume truncated
   cp -r done version && printf '\x07' | dd of=version/checkpoint.bin bs=1 seek=8 conv=notrunc status=none
-  expect_error 'version/checkpoint\.bin: checkpoint format version 7, but this sphns reads version 1' \
+  expect_error 'version/checkpoint\.bin: checkpoint format version 7, but this sphns reads version 2' \
     "$sphns" run --resume version
   cp -r done config && sed -i 's/^viscosity = 0.05$/viscosity = 0.08/' config/config.toml
   expect_error 'config/checkpoint\.bin: made with another configuration: sph\.viscosity = 0\.05 in the checkpoint, 0\.08 in' \

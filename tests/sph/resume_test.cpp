@@ -51,6 +51,11 @@ void expect_same_results(const fs::path& a, const fs::path& b) {
   for (const auto& name : names)
     EXPECT_TRUE(read(a / name) == read(b / name)) << name;
   EXPECT_EQ(read(a / "particles.pvd"), read(b / "particles.pvd"));
+  // The case's probes (wall pressure sensors, analytic errors) where it has them.
+  EXPECT_EQ(fs::exists(a / "probes.csv"), fs::exists(b / "probes.csv"));
+  if (fs::exists(a / "probes.csv")) {
+    EXPECT_EQ(read(a / "probes.csv"), read(b / "probes.csv"));
+  }
   const std::string checkpoint = read(a / "checkpoint.bin");
   EXPECT_FALSE(checkpoint.empty());
   EXPECT_TRUE(checkpoint == read(b / "checkpoint.bin")) << "checkpoint.bin differs";
@@ -140,6 +145,20 @@ INSTANTIATE_TEST_SUITE_P(Searches, Extension,
                                          std::vector<std::string>{"search.method=cell-list",
                                                                   "sph.sort_neighbours=false"}));
 
+// The same for the options beyond the paper and their probes.csv: dummy walls with a wall
+// pressure sensor, and the periodic Taylor-Green box with its analytic errors.
+INSTANTIATE_TEST_SUITE_P(
+    Cases, Extension,
+    testing::Values(std::vector<std::string>{"sph.boundary=dummy", "sph.wall=no-slip",
+                                             "sph.density_diffusion=fourtakas",
+                                             "output.probe_interval=0.002",
+                                             "output.sensors=[\"S 1.6 0.02\"]"},
+                    std::vector<std::string>{"case.name=taylor-green", "case.length=1.0",
+                                             "sph.gravity=0", "sph.viscosity_model=laminar",
+                                             "sph.kinematic_viscosity=0.01", "sph.shifting=2",
+                                             "sph.background_pressure=100",
+                                             "output.probe_interval=0.002"}));
+
 // The message of the InvalidInput a resume of `dir` throws ("" and a failure if none).
 std::string resume_error(const fs::path& dir, const std::vector<std::string>& sets = {}) {
   sphns::RunControl control;
@@ -201,7 +220,7 @@ TEST_F(BadCheckpoint, AnotherFormatVersionIsNamed) {
   bytes[8] = 7;  // the u32 after the magic
   rewrite(dir / "checkpoint.bin", bytes);
   const std::string e = resume_error(dir);
-  EXPECT_NE(e.find("checkpoint format version 7, but this sphns reads version 1"),
+  EXPECT_NE(e.find("checkpoint format version 7, but this sphns reads version 2"),
             std::string::npos)
       << e;
 }

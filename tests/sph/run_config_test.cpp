@@ -1,6 +1,7 @@
 // The run configuration: every error path names the key and where it was set.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -248,12 +249,25 @@ TEST(RunConfigKeys, EveryKeySetAloneRoundTripsThroughTheWrittenConfig) {
     if (k.example.empty())
       continue;
     SCOPED_TRACE(k.key + " = " + k.example);
-    const std::vector<std::string> sets = {k.key + "=" + k.example};
+    // The example with the keys it needs (example_context), which are set first.
+    std::vector<std::string> sets = k.example_context;
+    std::string file_text;
+    std::vector<std::string> changed;
+    for (const std::string& c : k.example_context) {
+      const auto eq = c.find('=');
+      changed.push_back(c.substr(0, eq));
+      file_text += toml_line(c.substr(0, eq), c.substr(eq + 1));
+    }
+    sets.push_back(k.key + "=" + k.example);
+    changed.push_back(k.key);
     const RunConfig by_set = load_run_config(std::nullopt, sets);
     EXPECT_EQ(config_value(by_set, k.key), k.example);
-    EXPECT_EQ(sphns::differing_keys(RunConfig{}, by_set), std::vector<std::string>{k.key});
+    auto differing = sphns::differing_keys(RunConfig{}, by_set);
+    std::sort(differing.begin(), differing.end());
+    std::sort(changed.begin(), changed.end());
+    EXPECT_EQ(differing, changed);
     const RunConfig by_file =
-        load_run_config(write_file("key.toml", toml_line(k.key, k.example)), {});
+        load_run_config(write_file("key.toml", file_text + toml_line(k.key, k.example)), {});
     EXPECT_EQ(by_file.to_toml(), by_set.to_toml());
     expect_round_trip(by_set, "key_written.toml");
   }
@@ -263,7 +277,8 @@ TEST(RunConfigKeys, AllExamplesTogetherRoundTrip) {
   std::vector<std::string> sets;
   std::vector<std::string> changed;
   for (const ConfigKey& k : sphns::run_config_keys()) {
-    if (k.example.empty())
+    // An example that needs other keys set (another case, dummy walls) is tested alone.
+    if (k.example.empty() || !k.example_context.empty())
       continue;
     sets.push_back(k.key + "=" + k.example);
     changed.push_back(k.key);

@@ -95,12 +95,12 @@ TEST(StudyConfigKeys, EveryStudyKeyRoundTripsBySetAndByFile) {
 
 TEST(StudyConfigKeys, EveryRunKeyRoundTripsThroughTheStudysConfig) {
   for (const ConfigKey& k : run_config_keys()) {
-    // time.variable: the study refuses a variable step (tested below); case.name has no
-    // other value.
+    // time.variable: the study refuses a variable step (tested below).
     if (k.example.empty() || k.key == "time.variable")
       continue;
     SCOPED_TRACE(k.key + " = " + k.example);
-    const std::vector<std::string> sets = {k.key + "=" + k.example};
+    std::vector<std::string> sets = k.example_context;  // what the example needs beside it
+    sets.push_back(k.key + "=" + k.example);
     const StudySetup s = load_study_setup(std::nullopt, sets, false);
     EXPECT_EQ(config_value(s, k.key), k.example);
     expect_round_trip(s, "study_run_key_written.toml");

@@ -41,6 +41,31 @@ enum class ViscosityModel {
   return v == ViscosityModel::artificial ? "artificial" : "laminar";
 }
 
+/// How the fixed wall particles act on the fluid (`sph.boundary`; docs/physics.md, "Walls").
+enum class BoundaryModel {
+  /// The paper's walls: Monaghan's (1994) Lennard-Jones repulsion from staggered boundary
+  /// particles, free-slip, no wall pressure (default).
+  repulsive,
+  /// Dummy particles of Adami, Hu & Adams (2012): full SPH neighbours whose pressure and
+  /// velocity are extrapolated from the fluid at every evaluation, on a lattice of as many
+  /// layers as the kernel support needs.
+  dummy,
+};
+/// "repulsive" / "dummy".
+[[nodiscard]] constexpr std::string_view to_string(BoundaryModel b) noexcept {
+  return b == BoundaryModel::repulsive ? "repulsive" : "dummy";
+}
+
+/// The tangential condition of dummy walls (`sph.wall`).
+enum class WallCondition {
+  free_slip,  ///< No viscous force between fluid and wall (default).
+  no_slip,    ///< The viscous term sees the wall velocity v_w = -v~_w (Adami et al. 2012).
+};
+/// "free-slip" / "no-slip".
+[[nodiscard]] constexpr std::string_view to_string(WallCondition w) noexcept {
+  return w == WallCondition::free_slip ? "free-slip" : "no-slip";
+}
+
 /// Parameters of the WCSPH equations and of the time integration.
 struct SphParams {
   KernelKind kernel = KernelKind::cubic_spline;
@@ -48,9 +73,21 @@ struct SphParams {
   double particle_mass = 1.6;       ///< m [kg per particle in 3D, kg/m per particle in 2D].
   double reference_density = 1000;  ///< rho0 [kg/m^3] of the Tait equation.
   double gravity = 9.81;            ///< g [m/s^2], acting along -(last axis).
+  /// A body acceleration [m/s^2] added to gravity, per axis (only the first Dim components are
+  /// used): the pressure gradient that drives a periodic channel flow (Poiseuille).
+  std::array<double, 3> body_acceleration{};
+  /// The wall particles' model; the repulsion_* fields below belong to `repulsive` only.
+  BoundaryModel boundary = BoundaryModel::repulsive;
+  /// The tangential condition of dummy walls (ignored by the repulsive ones, always free-slip).
+  WallCondition wall = WallCondition::free_slip;
   /// c0 [m/s]: the Tait equation p = B((rho/rho0)^7 - 1) with B = c0^2 rho0 / 7 (Monaghan 1994;
   /// Batchelor 1967 for the exponent 7).
   double sound_speed = 82.8;
+  /// p_b [Pa] added to the Tait pressure, p = B((rho/rho0)^7 - 1) + p_b: a background pressure
+  /// that keeps p > 0 in flows without a free surface (the Taylor-Green vortex's negative
+  /// pressures are otherwise tensile-unstable: Swegle et al. 1995; Morris et al. 1997 use one
+  /// for their periodic flows). 0 (the paper's) wherever the fluid has a free surface.
+  double background_pressure = 0;
   /// alpha of Monaghan's artificial viscosity (Monaghan 1992, Eq. 4.1 with beta = 0).
   double viscosity_alpha = 0.1;
   /// eta^2 / h^2 in mu_ij = h v_ij.r_ij / (r_ij^2 + eta^2): 0.01 (Monaghan 1992).
@@ -66,6 +103,11 @@ struct SphParams {
   /// delta of the density diffusion, D_i = delta h c0 sum_j psi_ij . grad_i W_ij V_j
   /// (Molteni & Colagrossi 2009 and DualSPHysics recommend 0.1). Used unless `none`.
   double diffusion_delta = 0.1;
+  /// A of the particle shifting (Lind et al. 2012, velocity scale of Xu et al. 2009): after
+  /// each step r_i -= A h U dt grad C_i, U the largest fluid speed, off where
+  /// div r < Dim - 1/2 (a free surface). It keeps the particles evenly spread where the flow
+  /// strains them (the Taylor-Green vortex's stagnation points). 0: off (the paper's).
+  double shifting = 0;
   /// epsilon of XSPH (Monaghan 1989): particles move with v + epsilon * smoothed velocity
   /// difference. 0 disables it.
   double xsph_epsilon = 0.5;

@@ -29,14 +29,20 @@ struct SphConfig {
   double h_factor = 1.3;  ///< h = h_factor d0: rc = 2h = 2.6 d0, the paper's cut-off.
   double density = 1000;
   double gravity = 9.81;
-  double viscosity = 0.05;  ///< alpha of the artificial viscosity.
+  double body_acceleration_x = 0;  ///< A body acceleration along +x [m/s^2] (Poiseuille's drive).
+  BoundaryModel boundary = BoundaryModel::repulsive;  ///< dummy: Adami et al. (2012).
+  WallCondition wall = WallCondition::free_slip;      ///< Dummy walls only.
+  double viscosity = 0.05;                            ///< alpha of the artificial viscosity.
   double eta2_factor = 0.01;
   ViscosityModel viscosity_model = ViscosityModel::artificial;  ///< laminar: Morris et al. 1997.
   double kinematic_viscosity = 1e-6;  ///< nu [m^2/s] of the laminar viscosity (water).
   DensityDiffusion density_diffusion = DensityDiffusion::none;  ///< delta-SPH; none: the paper's.
-  double delta = 0.1;              ///< delta of the density diffusion (Molteni & Colagrossi 2009).
-  double sound_speed_factor = 10;  ///< c0 = factor sqrt(g H): Mach <= 0.1 (Monaghan 1994).
+  double delta = 0.1;  ///< delta of the density diffusion (Molteni & Colagrossi 2009).
+  double sound_speed_factor = 10;
+  double background_pressure = 0;  ///< p_b [Pa] added to the Tait pressure (periodic flows).  ///<
+                                   ///< c0 = factor sqrt(g H): Mach <= 0.1 (Monaghan 1994).
   double xsph = 0.5;
+  double shifting = 0;  ///< A of the particle shifting (0: off).
   int shepard_every = 0;
   std::optional<double> repulsion_strength;  ///< D; unset: 5 g H (Monaghan 1994).
   std::optional<double> repulsion_radius;    ///< r0; unset: d0.
@@ -76,13 +82,31 @@ struct OutputConfig {
   /// 0.25 s is 2,500 steps of the paper's run: 25-45 s of work at risk at the 10-18 ms per
   /// step measured on 2 threads (docs/performance.md).
   double checkpoint_interval = 0.25;
+  /// Simulated seconds between rows of probes.csv (the case's own measures: wall pressure
+  /// sensors, analytic errors); 0: output.interval.
+  double probe_interval = 0;
+  /// Wall pressure sensors of a dam break with dummy walls, "NAME x z" (3D: "NAME x y z"),
+  /// each a point on a wall face: probes.csv gets the mean wall-particle pressure within
+  /// sensor_radius of it.
+  std::optional<std::vector<std::string>> sensors;
+  std::optional<double> sensor_radius;  ///< Unset: d0.
+};
+
+/// A wall pressure sensor parsed from output.sensors.
+struct PressureSensorSpec {
+  std::string name;
+  std::vector<double> position;  ///< Dim coordinates.
 };
 
 /// The whole configuration of a run.
 struct RunConfig {
+  /// "dam-break" (the paper's, and the experiments'), "taylor-green", "poiseuille"
+  /// (docs/validation.md).
   std::string case_name = "dam-break";
   int dimension = 2;
-  DamBreakGeometry geometry;
+  DamBreakGeometry geometry;   ///< The dam break's; spacing is every case's d0.
+  double cell_length = 1.0;    ///< L [m]: Taylor-Green box side, Poiseuille plate gap.
+  double flow_velocity = 1.0;  ///< U [m/s]: the Taylor-Green amplitude.
   TimeParams time;
   SphConfig sph;
   SearchConfig search;
@@ -102,6 +126,20 @@ struct RunConfig {
 
   /// The fluid depth H used by the defaults (the column height).
   [[nodiscard]] double depth() const noexcept { return geometry.column_height; }
+  /// The speed c0 is scaled by: sqrt(g H) (dam break), U (Taylor-Green), the steady maximum
+  /// F L^2 / (8 nu) (Poiseuille).
+  [[nodiscard]] double reference_speed() const noexcept;
+  /// The dam break's geometry as the case generator gets it: with dummy walls the lattice
+  /// layout and as many layers as the kernel support needs, ceil(2h / d0 - 1/2).
+  [[nodiscard]] DamBreakGeometry dam_break_geometry() const;
+  /// Layers of dummy wall particles: the last at (l + 1/2) d0 < 2h behind the face.
+  [[nodiscard]] int dummy_wall_layers() const noexcept;
+  /// output.sensors parsed (empty when unset).
+  [[nodiscard]] std::vector<PressureSensorSpec> pressure_sensors() const;
+  /// output.probe_interval, or output.interval when 0.
+  [[nodiscard]] double probe_interval() const noexcept {
+    return output.probe_interval > 0 ? output.probe_interval : output.interval;
+  }
   [[nodiscard]] double smoothing_length() const noexcept { return sph.h_factor * geometry.spacing; }
   [[nodiscard]] double sound_speed() const noexcept;
   /// The solver's parameters: h = h_factor d0, m = rho0 d0^dim, c0, D, r0.
@@ -121,6 +159,10 @@ struct ConfigKey {
   /// A valid value other than the default, as TOML text (validate() passes with it alone);
   /// empty when the key accepts only its default (case.name).
   std::string example;
+  /// The other keys the example needs to validate, as "key=value" overrides: output.sensors
+  /// needs sph.boundary = "dummy", case.name = "taylor-green" needs sph.gravity = 0. Empty for
+  /// most keys.
+  std::vector<std::string> example_context;
 };
 /// Every key of RunConfig, in the order to_toml() writes them.
 [[nodiscard]] std::vector<ConfigKey> run_config_keys();

@@ -99,12 +99,18 @@ struct SolverTimers {
 
 /// The limits of the computation: a fluid particle outside this box is taken out (a splash
 /// over a wall), as SPHysics and DualSPHysics do with particles leaving their domain.
+///
+/// Periodic axes (Poiseuille, Taylor-Green): a particle leaving through one face comes back
+/// through the other (positions are kept in [lower, upper) on those axes), every pair term
+/// uses the minimum-image displacement, and the search gets the same box and periodic axes
+/// (the search library's contract, search/params.hpp), so rc must be below half the box there.
 template <int Dim, std::floating_point Real>
 struct SolverDomain {
   Box<Dim, Real> box;
   /// The run stops (SimulationDiverged) once more than this fraction of the initial fluid
   /// particles has been lost.
   double max_lost_fraction = 0.05;
+  std::array<bool, Dim> periodic{};  ///< periodic[k]: axis k wraps around.
 };
 
 /// The WCSPH solver. One object owns the particles and a neighbour search (held as two point
@@ -119,7 +125,14 @@ struct SolverDomain {
 ///    mu_ij = h v_ij . r_ij / (r_ij^2 + eta^2), c_ij and rho_ij the pair means;
 ///  - Tait: p = B((rho / rho0)^7 - 1), B = c0^2 rho0 / 7, c = c0 (rho / rho0)^3;
 ///  - XSPH: dr_i/dt = v_i + epsilon sum_j (m / rho_ij) (v_j - v_i) W_ij.
-/// Boundary particles take part only through the repulsive force (Monaghan 1994).
+/// Boundary particles take part only through the repulsive force (Monaghan 1994), or, with
+/// SphParams::boundary = dummy, as the dummy particles of Adami, Hu & Adams (2012): before each
+/// evaluation every wall particle w gets
+///   p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf,
+///   rho_w from p_w by the inverse Tait equation, v~_w = sum_f v_f W_wf / sum_f W_wf
+/// over the fluid f within 2h (a_w = 0: the walls are at rest; p_w = 0 with no fluid near), and
+/// enters the fluid's continuity (with its true velocity, 0) and momentum (pressure term, and
+/// the viscous term with v_w = -v~_w for no-slip walls, none for free-slip) as a neighbour.
 /// Options beyond the paper (SphParams): the laminar viscosity of Morris et al. (1997) in
 /// place of Pi_ij, and the density diffusion of Molteni & Colagrossi (2009) or Fourtakas et al.
 /// (2019) in the continuity equation, over fluid pairs (docs/physics.md).
@@ -232,11 +245,21 @@ class Solver {
   // The pressures enter the momentum equation through p / rho^2 (p_over_rho2), per particle.
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
+  // Adami et al. (2012): the wall particles' pressure, density, sound speed and (no-slip)
+  // velocity from the fluid state of this stage (pressures prs).
+  template <class Kernel>
+  void extrapolate_walls(const Kernel& kernel, const std::array<std::vector<Real>, Dim>& pos,
+                         const std::array<std::vector<Real>, Dim>& vel,
+                         const std::vector<Real>& rho, const std::vector<Real>& prs);
+  // Periodic axes: brings positions [0, count) back into [lower, upper).
+  void wrap_positions(std::array<std::vector<Real>, Dim>& pos, std::size_t count) const;
   void find_neighbours(const std::array<std::vector<Real>, Dim>& pos);
   void lend_positions(const std::array<std::vector<Real>, Dim>& pos);
   void update_pressure(const std::vector<Real>& rho, std::vector<Real>& prs,
                        std::vector<Real>& sound, std::vector<Real>& p_rho2) const;
   void remove_lost_and_check();
+  void set_periodic_axes(SearchParams<Dim, Real>& search);
+  void shift_particles(Real dt);
   void reorder_particles(std::size_t first, std::size_t last);
   bool buffered() const noexcept;
   void resize_work();
@@ -264,6 +287,14 @@ class Solver {
   std::vector<Real> sound_half_;
   std::vector<Real> p_rho2_;       // p / rho^2 of y^n
   std::vector<Real> p_rho2_half_;  // p / rho^2 of y*
+  // Dummy walls (size n_boundary, wall b is particle n_fluid + b): the extrapolated state of
+  // the current evaluation.
+  std::vector<Real> wall_rho_;
+  std::vector<Real> wall_sound_;
+  std::vector<Real> wall_p_rho2_;
+  std::array<std::vector<Real>, Dim> wall_vel_{};  // v_w = -v~_w (no-slip)
+  MinimumImage<Dim, Real> image_;                  // periodic axes of the domain
+  std::array<std::vector<Real>, Dim> shift_{};     // grad C_i of the last evaluation (shifting)
 
   double time_ = 0;
   double dt_next_ = 0;
