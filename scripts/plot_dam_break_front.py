@@ -1,34 +1,41 @@
 #!/usr/bin/env python3
 """Dam-break surge front of `sphns run` against Martin & Moyce (1952) and Koshizuka & Oka (1996).
 
-Reads a run's series.csv (columns time, front, ...) for a column of width a (and height 2a),
-converts it to the experiments' variables Z = front / a, T = t sqrt(2 g / a), writes the
-dimensionless curve as CSV, plots it over the experimental data and prints the deviation table
-(markdown) for docs/validation.md.
+  plot_dam_break_front.py RUN [RUN ...] [--width A] [--gravity G] [--csv FILE] [--png FILE]
+      [--markdown FILE] [--label TEXT] [--zmax Z] [--shift DT] [--quiet]
+  plot_dam_break_front.py --from-csv FILE [--png FILE] [--markdown FILE] ...
+
+Reads each run's series.csv (columns time, front, ...) for a column of width a (and height 2a),
+converts it to the experiments' variables Z = front / a, T = t sqrt(2 g / a), plots it over the
+experimental data and prints the deviation table (markdown) for docs/validation.md: per run and
+data set the mean, mean absolute and worst relative deviation (Z_sim - Z_exp) / Z_exp at the
+experimental points with Z <= --zmax (4), raw and with the simulation delayed by --shift
+(dT = 0.175, the gate-opening delay Lethe uses), and the target: mean absolute deviation within
+5% without a time shift (met / missed).
+
+A RUN is a series.csv, a run's output directory, or LABEL=PATH (a resolution study: several
+runs, one figure, one table). --csv (the dimensionless curve T, Z) takes one run.
 
   python3 scripts/plot_dam_break_front.py out/validation_2x1/series.csv --width 5 \
       --csv docs/validation/front_2x1.csv --png docs/validation/front_2x1.png
+  python3 scripts/plot_dam_break_front.py a/d0=31=out/f31 a/d0=62=out/f62 --width 5 \
+      --png front_study.png --markdown front_study.md
 
-With --from-csv the committed dimensionless CSV is re-plotted without a run.
-Needs matplotlib (Debian: python3-matplotlib).
+With --from-csv the committed dimensionless CSV is re-plotted without a run. Missing or
+malformed inputs: one line on stderr, exit status 2. --png needs matplotlib
+(Debian: python3-matplotlib).
 """
 import argparse
-import csv
 import math
 import os
-import sys
+
+from validation_common import (UserError, emit, markdown_table, parse_runs, percent, pyplot,
+                               read_columns, read_table, run_main, save_figure, verdict,
+                               write_text)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 EXPERIMENTS = os.path.join(HERE, "..", "docs", "validation", "experiments")
-
-
-def read_table(path):
-    """Rows of floats from a CSV with '#' comment lines and one header line."""
-    with open(path) as f:
-        lines = [l for l in f if not l.startswith("#") and l.strip()]
-    reader = csv.reader(lines)
-    header = next(reader)
-    return header, [[float(x) for x in row] for row in reader]
+TARGET = 0.05  # mean |deviation| for Z <= zmax, no time shift
 
 
 def experiments():
@@ -76,15 +83,94 @@ def deviation_table(T, Z, zmax, shift=0.0):
     return rows
 
 
+def load_runs(args):
+    """([(label, T, Z)], [source file]) of the runs in args.series, or of --from-csv."""
+    if args.from_csv:
+        cols = read_columns(args.from_csv, ["T", "Z"])
+        return [(args.label, cols["T"], cols["Z"])], [args.from_csv]
+    if not args.series:
+        raise UserError("give a run (series.csv, its directory or LABEL=PATH) or --from-csv")
+    runs = []
+    for item in args.series:
+        if os.path.exists(item) or "=" not in item:
+            label, path = (args.label, item)
+        else:
+            ((label, path),) = parse_runs([item], need_directory=False)
+        if os.path.isdir(path):
+            path = os.path.join(path, "series.csv")
+        cols = read_columns(path, ["time", "front"])
+        a, g = args.width, args.gravity
+        runs.append((label, [t * math.sqrt(2 * g / a) for t in cols["time"]],
+                     [x / a for x in cols["front"]], path))
+    if len({r[0] for r in runs}) != len(runs):
+        raise UserError("give several runs as LABEL=PATH with different labels")
+    return [r[:3] for r in runs], [r[3] for r in runs]
+
+
+def write_front_csv(path, source, T, Z, args):
+    lines = ["# sphns run: dam-break surge front, column width a = %g m (height 2a)" % args.width,
+             "# source: %s" % source,
+             "# T = t sqrt(2 g / a), Z = front / a (front: largest fluid x from the inner"
+             " face of the upstream wall)", "T,Z"]
+    lines += ["%.6f,%.6f" % (t, z) for t, z in zip(T, Z)]
+    write_text(path, "\n".join(lines) + "\n")
+
+
+def study_table(runs, args):
+    """The deviation table of every run and data set, raw and delayed, with the target."""
+    rows = []
+    for label, T, Z in runs:
+        raw = deviation_table(T, Z, args.zmax)
+        delayed = {r[0]: r for r in deviation_table(T, Z, args.zmax, args.shift)}
+        for name, n, mean, mean_abs, worst in raw:
+            d = delayed.get(name)
+            rows.append([label, name, n, percent(mean), percent(mean_abs, signed=False),
+                         percent(worst)] +
+                        ([percent(d[2]), percent(d[3], signed=False), percent(d[4])] if d
+                         else ["n/a"] * 3) + [verdict(mean_abs <= TARGET)])
+    head = ["run", "data set", "points (Z <= %g)" % args.zmax, "mean (raw)", "mean abs (raw)",
+            "worst (raw)", "mean (dT = %g)" % args.shift, "mean abs (dT = %g)" % args.shift,
+            "worst (dT = %g)" % args.shift, "target: mean abs <= 5%, raw"]
+    return ("\nDeviation of the front (Z_sim - Z_exp) / Z_exp; raw, and with the simulation "
+            "delayed by dT = %g (gate opening):\n\n" % args.shift) + markdown_table(head, rows)
+
+
+def plot(path, runs, args):
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    markers = ["o", "s", "^", "v"]
+    for (label, te, ze), m in zip(experiments(), markers):
+        ax.plot(te, ze, m, mfc="none", label=label)
+    colors = ["k"] if len(runs) == 1 else ["C%d" % (i % 10 + 4) for i in range(len(runs))]
+    for (label, T, Z), color in zip(runs, colors):
+        ax.plot(T, Z, "-", color=color, lw=1.8, label=label)
+        if args.shift:
+            ax.plot([t + args.shift for t in T], Z, "--", lw=1.2,
+                    color="0.4" if len(runs) == 1 else color,
+                    label="%s, delayed by T = %g (gate opening)" % (label, args.shift))
+    T_end = max(max(T) for _, T, _ in runs)
+    Z_end = max(max(Z) for _, _, Z in runs)
+    ax.set_xlabel(r"$T = t\,\sqrt{2g/a}$")
+    ax.set_ylabel(r"$Z = x_{front}/a$")
+    ax.set_xlim(0, max(4.5, min(T_end, 10)))
+    ax.set_ylim(1, max(5, min(Z_end, 12)))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title("Dam break, column a x 2a: surge front")
+    save_figure(fig, path)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("series", nargs="?", help="series.csv of the run")
+    ap.add_argument("series", nargs="*", metavar="RUN",
+                    help="series.csv, a run directory, or LABEL=PATH (several: a study)")
     ap.add_argument("--width", type=float, default=5.0, help="column width a [m]")
     ap.add_argument("--gravity", type=float, default=9.81)
-    ap.add_argument("--csv", help="write the dimensionless front (T, Z) here")
+    ap.add_argument("--csv", help="write the dimensionless front (T, Z) here (one run)")
     ap.add_argument("--from-csv", help="read the dimensionless front (T, Z) from here instead")
     ap.add_argument("--png", help="write the plot here")
-    ap.add_argument("--label", default="sphns WCSPH")
+    ap.add_argument("--markdown", help="write the deviation table here as well")
+    ap.add_argument("--label", default="sphns WCSPH", help="the label of a run given without one")
     ap.add_argument("--quiet", action="store_true",
                     help="do not print the deviation tables (sphns run calls it so)")
     ap.add_argument("--zmax", type=float, default=4.0, help="compare up to this Z")
@@ -92,62 +178,24 @@ def main():
                     help="also compare with the simulation delayed by this T (the gate-opening "
                          "delay; Lethe uses 0.175)")
     args = ap.parse_args()
-
-    if args.from_csv:
-        _, rows = read_table(args.from_csv)
-        T = [r[0] for r in rows]
-        Z = [r[1] for r in rows]
-    else:
-        if not args.series:
-            ap.error("give series.csv or --from-csv")
-        header, rows = read_table(args.series)
-        it, ifr = header.index("time"), header.index("front")
-        a, g = args.width, args.gravity
-        T = [r[it] * math.sqrt(2 * g / a) for r in rows]
-        Z = [r[ifr] / a for r in rows]
-        if args.csv:
-            with open(args.csv, "w") as f:
-                f.write("# sphns run: dam-break surge front, column width a = %g m (height 2a)\n" % a)
-                f.write("# source: %s\n" % args.series)
-                f.write("# T = t sqrt(2 g / a), Z = front / a (front: largest fluid x from the inner"
-                        " face of the upstream wall)\n")
-                f.write("T,Z\n")
-                for t, z in zip(T, Z):
-                    f.write("%.6f,%.6f\n" % (t, z))
-
-    for shift in () if args.quiet else (0.0, args.shift):
-        table = deviation_table(T, Z, args.zmax, shift)
-        print("\nDeviation of the front, simulation delayed by dT = %g:\n" % shift)
-        print("| data set | points (Z <= %g) | mean deviation | mean abs deviation | worst |"
-              % args.zmax)
-        print("| --- | --- | --- | --- | --- |")
-        for label, n, mean, mean_abs, worst in table:
-            print("| %s | %d | %+.1f%% | %.1f%% | %+.1f%% |" % (label, n, 100 * mean,
-                                                            100 * mean_abs, 100 * worst))
-
+    if not (args.width > 0 and args.gravity > 0):
+        ap.error("--width and --gravity must be positive")
+    if args.from_csv and args.series:
+        ap.error("give runs or --from-csv, not both")
+    runs, sources = load_runs(args)
+    if args.csv:
+        if len(runs) != 1 or args.from_csv:  # (a --from-csv curve is that file already)
+            ap.error("--csv writes the curve of one run (not with several or --from-csv)")
+        write_front_csv(args.csv, sources[0], runs[0][1], runs[0][2], args)
+    table = study_table(runs, args)
+    if args.markdown:
+        write_text(args.markdown, table)
+    if not args.quiet:
+        emit(table)
     if args.png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        markers = ["o", "s", "^", "v"]
-        for (label, te, ze), m in zip(experiments(), markers):
-            ax.plot(te, ze, m, mfc="none", label=label)
-        ax.plot(T, Z, "-", color="k", lw=1.8, label=args.label)
-        if args.shift:
-            ax.plot([t + args.shift for t in T], Z, "--", color="0.4", lw=1.2,
-                    label="%s, delayed by T = %g (gate opening)" % (args.label, args.shift))
-        ax.set_xlabel(r"$T = t\,\sqrt{2g/a}$")
-        ax.set_ylabel(r"$Z = x_{front}/a$")
-        ax.set_xlim(0, max(4.5, min(max(T), 10)))
-        ax.set_ylim(1, max(5, min(max(Z), 12)))
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper left")
-        ax.set_title("Dam break, column a x 2a: surge front")
-        fig.tight_layout()
-        fig.savefig(args.png, dpi=120)
+        plot(args.png, runs, args)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main)

@@ -13,6 +13,9 @@ install(TARGETS sphns_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
                  ${PROJECT_SOURCE_DIR}/scripts/plot_dam_break_front.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sphns/scripts)
+# The module plot_dam_break_front.py imports, beside it.
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/validation_common.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/sphns/scripts)
 # The experiments the surge-front plot compares with, where the script looks for them
 # (scripts/../docs/validation/experiments).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/validation/experiments
