@@ -77,6 +77,13 @@ sphns_add_library(sphns_sph sph ${SPHNS_SPH_PARTS})
 target_link_libraries(sphns_sph PUBLIC sphns_search PRIVATE tomlplusplus::tomlplusplus
                       $<BUILD_INTERFACE:fmt::fmt-header-only>
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# The SIMD pair loop (src/sph/pair_loop_simd.cpp) is a Highway foreach_target file, like the
+# search's cell_scan.cpp, and must round as the plain loop does: -ffp-contract=off (inherited
+# from sphns_search too; stated here for that file, whose tests compare bits).
+target_link_libraries(sphns_sph PRIVATE hwy::hwy)
+target_include_directories(sphns_sph PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(sphns_sph PRIVATE HWY_WANT_AVX3_DL)
+set_source_files_properties(src/sph/pair_loop_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The version recorded in `sphns run`'s checkpoints (src/sph/run.cpp).
 target_compile_definitions(sphns_sph PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
 

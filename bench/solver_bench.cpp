@@ -14,6 +14,9 @@
 // of one. Reported per configuration: the median over rounds of ms/step, of tau_s ms/step and of
 // tau_s / tau_tot, and the neighbour rebuilds. The trajectories are compared at the end: every
 // exact configuration must give the same positions (in the input numbering) to 1e-9 m.
+// Besides the keys of `sphns run --set`, "pair_loop=plain" runs the plain (reference) pair loop
+// instead of the SIMD one (SphParams::simd_pair_loop), and the per-part split of a step is
+// printed: search (tau_s), pair loop (SolverTimers::pair_loop) and the rest (the update).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +37,7 @@
 #endif
 
 #include "sphns/core/statistics.hpp"
+#include "sphns/search/simd.hpp"
 #include "sphns/sph/run.hpp"
 #include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
@@ -45,9 +49,22 @@ using Solver2 = sphns::Solver<2, double>;
 struct Entry {
   std::string label;
   std::vector<std::string> overrides;
+  bool plain_pair_loop = false;
   std::unique_ptr<Solver2> solver;
-  std::vector<double> ms_per_step, search_ms_per_step, share;
+  std::vector<double> ms_per_step, search_ms_per_step, pair_ms_per_step, share;
 };
+
+// The configuration's solver; with pair_loop=plain, the same one on the plain pair loop.
+std::unique_ptr<Solver2> make_entry_solver(const Entry& e) {
+  const auto cfg = sphns::load_run_config(std::nullopt, e.overrides);
+  auto solver = sphns::make_case_solver<2>(cfg);
+  if (!e.plain_pair_loop)
+    return solver;
+  sphns::SphParams sp = solver->sph_params();
+  sp.simd_pair_loop = false;
+  return std::make_unique<Solver2>(solver->particles(), sp, solver->time_params(),
+                                   cfg.search_params<2>(), solver->domain());
+}
 
 std::vector<std::string> split_words(const std::string& s) {
   std::istringstream in(s);
@@ -91,7 +108,12 @@ int main(int argc, char** argv) try {
     } else {
       Entry e;
       e.label = arg;
-      e.overrides = split_words(next());
+      for (const auto& word : split_words(next())) {
+        if (word == "pair_loop=plain")
+          e.plain_pair_loop = true;
+        else
+          e.overrides.push_back(word);
+      }
       entries.push_back(std::move(e));
     }
   }
@@ -136,8 +158,7 @@ int main(int argc, char** argv) try {
             << solver->particles().n_fluid << " fluid particles"
             << (cached ? " (from " + cache + ")" : "") << "\n";
   for (auto& e : entries) {
-    auto cfg = sphns::load_run_config(std::nullopt, e.overrides);
-    e.solver = sphns::make_case_solver<2>(cfg);
+    e.solver = make_entry_solver(e);
     std::istringstream in(checkpoint, std::ios::binary);
     e.solver->restore_state(in);
     e.solver->step();  // first step: grids laid, buffers sized (not timed)
@@ -157,24 +178,32 @@ int main(int argc, char** argv) try {
       const double search = after.search - before.search;
       e.ms_per_step.push_back(1e3 * total / steps);
       e.search_ms_per_step.push_back(1e3 * search / steps);
+      e.pair_ms_per_step.push_back(1e3 * (after.pair_loop - before.pair_loop) / steps);
       e.share.push_back(total > 0 ? search / total : 0);
     }
   }
   const double reference = sphns::median(entries.front().ms_per_step);
-  std::printf("%d threads, %d rounds x %d steps from t = %g s; medians over rounds\n", threads,
-              rounds, steps, start);
-  std::printf("%-18s %10s %10s %8s %9s %10s %10s %s\n", "label", "ms/step", "tau_s ms", "tau_s %",
-              "vs first", "rebuilds", "pairs", "overrides");
+  std::printf(
+      "%d threads, %d rounds x %d steps from t = %g s; medians over rounds; SIMD target %s\n",
+      threads, rounds, steps, start, sphns::simd_target().c_str());
+  std::printf("%-18s %10s %10s %8s %9s %10s %10s %8s %8s %s\n", "label", "ms/step", "tau_s ms",
+              "tau_s %", "vs first", "rebuilds", "pairs", "pair ms", "rest ms", "overrides");
   for (const auto& e : entries) {
     const auto& st = e.solver->search().stats();
     std::string sets;
     for (const auto& o : e.overrides)
       sets += o + " ";
-    std::printf("%-18s %10.3f %10.3f %8.1f %9.3f %10llu %10zu %s\n", e.label.c_str(),
+    if (e.plain_pair_loop)
+      sets += "pair_loop=plain";
+    // The rest of a step: the per-particle update (predictor, corrector, pressures, checks).
+    std::vector<double> rest(e.ms_per_step.size());
+    for (std::size_t r = 0; r < rest.size(); ++r)
+      rest[r] = e.ms_per_step[r] - e.search_ms_per_step[r] - e.pair_ms_per_step[r];
+    std::printf("%-18s %10.3f %10.3f %8.1f %9.3f %10llu %10zu %8.3f %8.3f %s\n", e.label.c_str(),
                 sphns::median(e.ms_per_step), sphns::median(e.search_ms_per_step),
                 100 * sphns::median(e.share), reference / sphns::median(e.ms_per_step),
                 static_cast<unsigned long long>(st.full_rebuilds), e.solver->last_pair_count(),
-                sets.c_str());
+                sphns::median(e.pair_ms_per_step), sphns::median(rest), sets.c_str());
   }
   // Same physics whatever the configuration: positions in the input numbering.
   const auto first = entries.front().solver->particles_in_input_order();

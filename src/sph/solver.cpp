@@ -16,6 +16,7 @@
 #endif
 
 #include "../search/instantiate.hpp"
+#include "pair_loop_simd.hpp"
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/search/spatial_order.hpp"
 
@@ -566,10 +567,12 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   const Real h = static_cast<Real>(sph_.smoothing_length);
   const bool extended = sph_.viscosity_model != ViscosityModel::artificial ||
                         sph_.density_diffusion != DensityDiffusion::none;
+  const Stopwatch pair_loop_time;
   const auto run = [&](const auto& kernel) {
     if (extended) {
       pair_loop<true>(kernel, pos, vel, rho, snd, pr2);
-    } else {
+    } else if (!sph_.simd_pair_loop ||
+               !simd_pair_loop(pos, vel, rho, snd, pr2, team_size(sph_.threads))) {
       pair_loop<false>(kernel, pos, vel, rho, snd, pr2);
     }
   };
@@ -578,6 +581,7 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   } else {
     run(WendlandC2Kernel<Dim, Real>(h));
   }
+  timers_.pair_loop += pair_loop_time.seconds();
 }
 
 template <int Dim, std::floating_point Real>

@@ -8,6 +8,7 @@ add_executable(sph_tests
   run_test.cpp
   resume_test.cpp
   physics_options_test.cpp
+  pair_loop_simd_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 # The key-table test reads docs/cli.md.

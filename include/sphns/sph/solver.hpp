@@ -25,6 +25,10 @@
 
 namespace sphns {
 
+namespace detail {
+struct PairLoopLanes;  // the SIMD pair loop's layout of the rows (src/sph/pair_loop_simd.hpp)
+}
+
 /// The run cannot go on: a field became NaN/infinite or too many particles left the domain.
 /// Thrown by Solver::step() after the offending step; the state is that of the failed step.
 class SimulationDiverged : public Error {
@@ -93,6 +97,9 @@ struct SolverTimers {
   double search = 0;
   /// tau_tot: all time inside Solver::step() (search included).
   double total = 0;
+  /// The part of the integration spent in the pair loops (the rates' sums over the neighbour
+  /// rows, both stages of step() and rates()); the rest of tau_int is the per-particle update.
+  double pair_loop = 0;
   /// tau_int = tau_tot - tau_s: the integration proper (the paper's split, Section 1).
   [[nodiscard]] double integration() const noexcept { return total - search; }
 };
@@ -192,6 +199,7 @@ class Solver {
   [[nodiscard]] const PointSets<Dim, Real>& point_sets() const noexcept { return *sets_; }
   [[nodiscard]] const SphParams& sph_params() const noexcept { return sph_; }
   [[nodiscard]] const TimeParams& time_params() const noexcept { return time_params_; }
+  [[nodiscard]] const SolverDomain<Dim, Real>& domain() const noexcept { return domain_; }
   /// Neighbour pairs (full list entries) of the last search.
   [[nodiscard]] std::size_t last_pair_count() const noexcept { return list_.pair_count(); }
   /// Bytes held by particles, rates, neighbour list and search structures.
@@ -230,6 +238,12 @@ class Solver {
                  const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
                  const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2);
   // The pressures enter the momentum equation through p / rho^2 (p_over_rho2), per particle.
+  // The SIMD form of pair_loop<false> (src/sph/pair_loop_simd.cpp), bit-identical to it, on
+  // `team` threads; false (nothing done) where it does not apply (2^31 particles or more).
+  bool simd_pair_loop(const std::array<std::vector<Real>, Dim>& pos,
+                      const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
+                      const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2,
+                      int team);
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
   void find_neighbours(const std::array<std::vector<Real>, Dim>& pos);
@@ -272,8 +286,9 @@ class Solver {
   std::size_t initial_fluid_ = 0;
   SolverTimers timers_;
   SearchObserver observer_;
-  double observer_seconds_ = 0;  // observer time within the current step
-  std::vector<Index> order_;     // scratch of reorder_particles
+  double observer_seconds_ = 0;                   // observer time within the current step
+  std::vector<Index> order_;                      // scratch of reorder_particles
+  std::unique_ptr<detail::PairLoopLanes> lanes_;  // scratch of simd_pair_loop
 };
 
 }  // namespace sphns

@@ -1,0 +1,500 @@
+// The SIMD pair loop of the paper's scheme, once per SIMD target (contract:
+// src/sph/pair_loop_simd.hpp; the reference: Solver::pair_loop<false> in src/sph/solver.cpp).
+//
+// Google Highway's foreach_target re-includes this file for every compiled target, as
+// src/search/cell_scan.cpp does; HWY_DYNAMIC_DISPATCH picks the best one the CPU runs, and
+// force_simd_target (sphns/search/simd.hpp) picks one for the tests. Every operation below is
+// the reference's, in its order: a change to the reference's arithmetic must be made here too
+// (the tests compare the two bit for bit on every target).
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "sph/pair_loop_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+// foreach_target must come before highway.h.
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "sph/pair_loop_simd.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace sphns::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+template <class Real>
+constexpr std::size_t max_lanes() {
+  return HWY_MAX_BYTES / sizeof(Real);
+}
+
+/// Lanes [0, count) from p, the others 0; nothing past p + count is read.
+template <class D>
+HWY_INLINE hn::Vec<D> load_lanes(D d, const hn::TFromD<D>* HWY_RESTRICT p, std::size_t count) {
+  if (count == hn::Lanes(d))
+    return hn::LoadU(d, p);
+  HWY_ALIGN hn::TFromD<D> buffer[max_lanes<hn::TFromD<D>>()] = {};
+  std::copy(p, p + count, buffer);
+  return hn::Load(d, buffer);
+}
+
+/// Stores lanes [0, count) of v to p; nothing past p + count is written.
+template <class D>
+HWY_INLINE void store_lanes(D d, hn::Vec<D> v, hn::TFromD<D>* HWY_RESTRICT p, std::size_t count) {
+  if (count == hn::Lanes(d)) {
+    hn::StoreU(v, d, p);
+    return;
+  }
+  HWY_ALIGN hn::TFromD<D> buffer[max_lanes<hn::TFromD<D>>()];
+  hn::Store(v, d, buffer);
+  std::copy(buffer, buffer + count, p);
+}
+
+/// int32 values of the layout as the signed integers of Real's lane width.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> load_indices(D d, const std::int32_t* HWY_RESTRICT p) {
+  const hn::RebindToSigned<D> di;
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    const hn::Rebind<std::int32_t, D> di32;
+    return hn::PromoteTo(di, hn::LoadU(di32, p));
+  } else {
+    (void)d;
+    return hn::LoadU(di, p);
+  }
+}
+
+/// CubicSplineKernel::evaluate, lane by lane: both branches computed, the reference's selected.
+template <int Dim, class D>
+struct CubicSplineLanes {
+  using Real = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  V inv_h, norm, s, norm_sixth, neg_half_s, two_thirds, half, minus_two, three_halves, one, two;
+  CubicSplineLanes(D d, Real h) {
+    // The kernel's members, as its constructor and evaluate() compute them.
+    const Real ih = Real(1) / h;
+    const Real nm = CubicSplineKernel<Dim, Real>::normalisation(h);
+    const Real sv = nm * ih * ih;
+    inv_h = hn::Set(d, ih);
+    norm = hn::Set(d, nm);
+    s = hn::Set(d, sv);
+    norm_sixth = hn::Set(d, nm * (Real(1) / Real(6)));
+    neg_half_s = hn::Set(d, -sv * Real(0.5));
+    two_thirds = hn::Set(d, Real(2) / Real(3));
+    half = hn::Set(d, Real(0.5));
+    minus_two = hn::Set(d, Real(-2));
+    three_halves = hn::Set(d, Real(1.5));
+    one = hn::Set(d, Real(1));
+    two = hn::Set(d, Real(2));
+  }
+  HWY_INLINE void evaluate(V r, V& w, V& f) const {
+    const V q = hn::Mul(r, inv_h);
+    // q < 1: norm (2/3 - q^2 + 0.5 q^3), s (-2 + 1.5 q).
+    const V w1 = hn::Mul(norm, hn::Add(hn::Sub(two_thirds, hn::Mul(q, q)),
+                                       hn::Mul(hn::Mul(hn::Mul(half, q), q), q)));
+    const V f1 = hn::Mul(s, hn::Add(minus_two, hn::Mul(three_halves, q)));
+    // 1 <= q < 2: norm / 6 t^3, -s 0.5 t^2 / q with t = 2 - q.
+    const V t = hn::Sub(two, q);
+    const V w2 = hn::Mul(hn::Mul(hn::Mul(norm_sixth, t), t), t);
+    const V f2 = hn::Div(hn::Mul(hn::Mul(neg_half_s, t), t), q);
+    const auto inner = hn::Lt(q, one);
+    const auto support = hn::Lt(q, two);
+    w = hn::IfThenElse(inner, w1, hn::IfThenElseZero(support, w2));
+    f = hn::IfThenElse(inner, f1, hn::IfThenElseZero(support, f2));
+  }
+};
+
+/// WendlandC2Kernel::evaluate, lane by lane.
+template <int Dim, class D>
+struct WendlandC2Lanes {
+  using Real = hn::TFromD<D>;
+  using V = hn::Vec<D>;
+  V inv_h, norm, f_factor, one, half, two;
+  WendlandC2Lanes(D d, Real h) {
+    const Real ih = Real(1) / h;
+    const Real nm = WendlandC2Kernel<Dim, Real>::normalisation(h);
+    inv_h = hn::Set(d, ih);
+    norm = hn::Set(d, nm);
+    f_factor = hn::Set(d, Real(-5) * nm * ih * ih);
+    one = hn::Set(d, Real(1));
+    half = hn::Set(d, Real(0.5));
+    two = hn::Set(d, Real(2));
+  }
+  HWY_INLINE void evaluate(V r, V& w, V& f) const {
+    const V q = hn::Mul(r, inv_h);
+    const V t = hn::Sub(one, hn::Mul(half, q));
+    const V t3 = hn::Mul(hn::Mul(t, t), t);
+    // q >= 2 gives 0 (the reference's test, so that a NaN q is computed as it is there).
+    const auto outside = hn::Ge(q, two);
+    w = hn::IfThenZeroElse(outside,
+                           hn::Mul(hn::Mul(hn::Mul(norm, t3), t), hn::Add(hn::Mul(two, q), one)));
+    f = hn::IfThenZeroElse(outside, hn::Mul(f_factor, t3));
+  }
+};
+
+/// The pair loop's constants as vectors.
+template <class D>
+struct Constants {
+  using V = hn::Vec<D>;
+  V h, m, neg_m, eta2, two, neg_alpha_half, r0, r0_2, support2, d_rep, one;
+  template <int Dim>
+  Constants(D d, const PairLoopData<Dim, hn::TFromD<D>>& a)
+      : h(hn::Set(d, a.h)),
+        m(hn::Set(d, a.m)),
+        neg_m(hn::Set(d, -a.m)),
+        eta2(hn::Set(d, a.eta2)),
+        two(hn::Set(d, hn::TFromD<D>(2))),
+        neg_alpha_half(hn::Set(d, a.neg_alpha_half)),
+        r0(hn::Set(d, a.r0)),
+        r0_2(hn::Set(d, a.r0_2)),
+        support2(hn::Set(d, a.support2)),
+        d_rep(hn::Set(d, a.d_rep)),
+        one(hn::Set(d, hn::TFromD<D>(1))) {}
+};
+
+/// One block's particles i (a lane each) and their running sums.
+template <int Dim, class D>
+struct LaneState {
+  using V = hn::Vec<D>;
+  V x[Dim], v[Dim], acc[Dim], xs[Dim];
+  V rho, p_rho2, sound, drho, max_mu;
+};
+
+/// r_ij components and r_ij^2 = 0 + dx_0^2 + ... (the reference's sum, from 0).
+template <int Dim, class D, class VI>
+HWY_INLINE hn::Vec<D> displacement(D d, const LaneState<Dim, D>& s,
+                                   const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
+                                   hn::Vec<D>* dx) {
+  auto r2 = hn::Zero(d);
+  for (int k = 0; k < Dim; ++k) {
+    dx[k] = hn::Sub(s.x[k], hn::GatherIndex(d, a.x[k], j));
+    r2 = hn::Add(r2, hn::Mul(dx[k], dx[k]));
+  }
+  return r2;
+}
+
+/// The reference's fluid_pair for the lanes of `pair` (j the fluid neighbours; other lanes 0).
+template <int Dim, class D, class Kernel, class VI, class M>
+HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
+                            const Kernel& kernel, LaneState<Dim, D>& s, VI j, M pair) {
+  using V = hn::Vec<D>;
+  V dx[Dim], dv[Dim];
+  const V r2 = displacement(d, s, a, j, dx);
+  const auto active = hn::AndNot(hn::Ge(r2, c.support2), pair);
+  V vdotr = hn::Zero(d);
+  for (int k = 0; k < Dim; ++k) {
+    dv[k] = hn::Sub(s.v[k], hn::GatherIndex(d, a.v[k], j));
+    vdotr = hn::Add(vdotr, hn::Mul(dv[k], dx[k]));
+  }
+  V w, f;
+  kernel.evaluate(hn::Sqrt(r2), w, f);
+  const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, hn::GatherIndex(d, a.rho, j)));
+  const V mu = hn::Div(hn::Mul(c.h, vdotr), hn::Add(r2, c.eta2));
+  const V abs_mu = hn::Abs(mu);
+  // std::max(max_mu, |mu|) is max_mu < |mu| ? |mu| : max_mu.
+  s.max_mu = hn::IfThenElse(hn::And(active, hn::Lt(s.max_mu, abs_mu)), abs_mu, s.max_mu);
+  const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, a.sound, j));
+  const V visc =
+      hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
+                         hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
+  const V pressure = hn::Add(hn::Add(s.p_rho2, hn::GatherIndex(d, a.p_rho2, j)), visc);
+  const V coef = hn::Mul(hn::Mul(c.neg_m, pressure), f);
+  const V xsph = hn::Mul(hn::Mul(c.m, inv_rho_mean), w);
+  for (int k = 0; k < Dim; ++k) {
+    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(coef, dx[k])), s.acc[k]);
+    s.xs[k] = hn::IfThenElse(active, hn::Sub(s.xs[k], hn::Mul(xsph, dv[k])), s.xs[k]);
+  }
+  s.drho = hn::IfThenElse(active, hn::Add(s.drho, hn::Mul(hn::Mul(c.m, vdotr), f)), s.drho);
+}
+
+/// x^n as the reference's int_power: 1 times x, n times.
+template <class V>
+HWY_INLINE V power(V one, V x, int n) {
+  V r = one;
+  for (int i = 0; i < n; ++i)
+    r = hn::Mul(r, x);
+  return r;
+}
+
+/// The reference's boundary_pair (Monaghan's repulsion) for the lanes of `pair`.
+template <int Dim, class D, class VI, class M>
+HWY_INLINE void boundary_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a,
+                               const Constants<D>& c, LaneState<Dim, D>& s, VI j, M pair) {
+  using V = hn::Vec<D>;
+  V dx[Dim];
+  const V r2 = displacement(d, s, a, j, dx);
+  const auto active = hn::AndNot(hn::Or(hn::Ge(r2, c.r0_2), hn::Ge(r2, c.support2)), pair);
+  const V ratio = hn::Div(c.r0, hn::Sqrt(r2));
+  const V fr =
+      hn::Div(hn::Mul(c.d_rep, hn::Sub(power(c.one, ratio, a.p1), power(c.one, ratio, a.p2))), r2);
+  for (int k = 0; k < Dim; ++k)
+    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(fr, dx[k])), s.acc[k]);
+}
+
+/// One phase of a block: `steps` vectors of entries, lane l valid while t < its length.
+template <int Dim, class D, class Kernel>
+HWY_INLINE void run_phase(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
+                          const Kernel& kernel, LaneState<Dim, D>& s,
+                          const std::int32_t* HWY_RESTRICT entries, std::int32_t steps,
+                          const std::int32_t* HWY_RESTRICT lengths) {
+  const hn::RebindToSigned<D> di;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto length = load_indices(d, lengths);
+  const auto n_fluid = hn::Set(di, static_cast<hn::TFromD<decltype(di)>>(a.n_fluid));
+  for (std::int32_t t = 0; t < steps; ++t) {
+    const auto j = load_indices(d, entries + static_cast<std::size_t>(t) * lanes);
+    const auto valid = hn::Lt(hn::Set(di, t), length);
+    const auto fluid = hn::And(valid, hn::Lt(j, n_fluid));
+    const auto boundary = hn::AndNot(fluid, valid);
+    // Fluid-only arrays are read at 0 in the other lanes (their results are not used).
+    if (!hn::AllFalse(di, fluid))
+      fluid_pairs(d, a, c, kernel, s, hn::IfThenElseZero(fluid, j), hn::RebindMask(d, fluid));
+    if (!hn::AllFalse(di, boundary))
+      boundary_pairs(d, a, c, s, j, hn::RebindMask(d, boundary));
+  }
+}
+
+template <int Dim, class D, class Kernel>
+void run_blocks(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Kernel& kernel,
+                std::size_t first, std::size_t last) {
+  using Real = hn::TFromD<D>;
+  const Constants<D> c(d, a);
+  const PairLoopLanes& layout = *a.lanes;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto eps = hn::Set(d, a.eps);
+  const auto g = hn::Set(d, a.g);
+  for (std::size_t b = first; b < last; ++b) {
+    const std::size_t i0 = b * lanes;
+    const std::size_t count = std::min(lanes, a.n_fluid - i0);
+    LaneState<Dim, D> s;
+    for (int k = 0; k < Dim; ++k) {
+      s.x[k] = load_lanes(d, a.x[k] + i0, count);
+      s.v[k] = load_lanes(d, a.v[k] + i0, count);
+      s.acc[k] = hn::Zero(d);
+      s.xs[k] = hn::Zero(d);
+    }
+    s.rho = load_lanes(d, a.rho + i0, count);
+    s.p_rho2 = load_lanes(d, a.p_rho2 + i0, count);
+    s.sound = load_lanes(d, a.sound + i0, count);
+    s.drho = hn::Zero(d);
+    s.max_mu = hn::Zero(d);
+    const std::int32_t* entries = layout.entries.data() + layout.block_start[b];
+    const std::int32_t* lengths = layout.lengths.data() + 2 * b * lanes;
+    const std::int32_t fluid_steps = layout.steps[2 * b];
+    run_phase(d, a, c, kernel, s, entries, fluid_steps, lengths);
+    run_phase(d, a, c, kernel, s, entries + static_cast<std::size_t>(fluid_steps) * lanes,
+              layout.steps[2 * b + 1], lengths + lanes);
+    s.acc[Dim - 1] = hn::Sub(s.acc[Dim - 1], g);
+    for (int k = 0; k < Dim; ++k) {
+      store_lanes(d, s.acc[k], a.accel[k] + i0, count);
+      store_lanes(d, hn::Add(s.v[k], hn::Mul(eps, s.xs[k])), a.drift[k] + i0, count);
+    }
+    store_lanes(d, s.drho, a.drho + i0, count);
+    store_lanes(d, s.max_mu, a.max_mu + i0, count);
+    (void)sizeof(Real);
+  }
+}
+
+template <int Dim, class Real>
+void blocks_any(const PairLoopData<Dim, Real>& a, std::size_t first, std::size_t last) {
+  const hn::ScalableTag<Real> d;
+  if (a.kernel == KernelKind::cubic_spline) {
+    run_blocks(d, a, CubicSplineLanes<Dim, decltype(d)>(d, a.h), first, last);
+  } else {
+    run_blocks(d, a, WendlandC2Lanes<Dim, decltype(d)>(d, a.h), first, last);
+  }
+}
+
+void PairLoop2f(const PairLoopData<2, float>& a, std::size_t first, std::size_t last) {
+  blocks_any(a, first, last);
+}
+void PairLoop2d(const PairLoopData<2, double>& a, std::size_t first, std::size_t last) {
+  blocks_any(a, first, last);
+}
+void PairLoop3f(const PairLoopData<3, float>& a, std::size_t first, std::size_t last) {
+  blocks_any(a, first, last);
+}
+void PairLoop3d(const PairLoopData<3, double>& a, std::size_t first, std::size_t last) {
+  blocks_any(a, first, last);
+}
+std::size_t LanesF() {
+  return hn::Lanes(hn::ScalableTag<float>());
+}
+std::size_t LanesD() {
+  return hn::Lanes(hn::ScalableTag<double>());
+}
+
+}  // namespace sphns::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "search/instantiate.hpp"
+#include "sphns/sph/solver.hpp"
+
+namespace sphns {
+namespace detail {
+
+HWY_EXPORT(PairLoop2f);
+HWY_EXPORT(PairLoop2d);
+HWY_EXPORT(PairLoop3f);
+HWY_EXPORT(PairLoop3d);
+HWY_EXPORT(LanesF);
+HWY_EXPORT(LanesD);
+
+template <>
+std::size_t pair_loop_lanes<float>() {
+  return HWY_DYNAMIC_DISPATCH(LanesF)();
+}
+template <>
+std::size_t pair_loop_lanes<double>() {
+  return HWY_DYNAMIC_DISPATCH(LanesD)();
+}
+
+#define SPHNS_BLOCKS(D, R, NAME)                                                 \
+  template <>                                                                    \
+  void pair_loop_blocks<D, R>(const PairLoopData<D, R>& data, std::size_t first, \
+                              std::size_t last) {                                \
+    HWY_DYNAMIC_DISPATCH(NAME)(data, first, last);                               \
+  }
+SPHNS_BLOCKS(2, float, PairLoop2f)
+SPHNS_BLOCKS(2, double, PairLoop2d)
+SPHNS_BLOCKS(3, float, PairLoop3f)
+SPHNS_BLOCKS(3, double, PairLoop3d)
+#undef SPHNS_BLOCKS
+
+namespace {
+
+// Pass 1 of the layout: each lane's phase lengths and each block's phase steps (the longest).
+void count_phases(const NeighbourList& list, std::size_t n_fluid, bool sorted, std::size_t b,
+                  PairLoopLanes& out) {
+  const std::size_t lanes = out.lanes;
+  const Index* indices = list.indices.data();
+  std::int32_t longest[2] = {0, 0};
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const std::size_t i = b * lanes + l;
+    std::int32_t length[2] = {0, 0};
+    if (i < n_fluid) {
+      const Index* row = indices + list.offsets[i];
+      const Index* end = indices + list.offsets[i + 1];
+      // Sorted rows: fluid neighbours first, then the boundary (the reference's split).
+      const Index* split = sorted ? std::lower_bound(row, end, static_cast<Index>(n_fluid)) : end;
+      length[0] = static_cast<std::int32_t>(split - row);
+      length[1] = static_cast<std::int32_t>(end - split);
+    }
+    for (int phase = 0; phase < 2; ++phase) {
+      out.lengths[(2 * b + phase) * lanes + l] = length[phase];
+      longest[phase] = std::max(longest[phase], length[phase]);
+    }
+  }
+  out.steps[2 * b] = longest[0];
+  out.steps[2 * b + 1] = longest[1];
+}
+
+// Pass 2: block b's entries, step by step (lane l of step t: entry t of its phase, or 0).
+void fill_block(const NeighbourList& list, std::size_t b, PairLoopLanes& out) {
+  const std::size_t lanes = out.lanes;
+  std::int32_t* dst = out.entries.data() + out.block_start[b];
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const std::int32_t* length = out.lengths.data() + 2 * b * lanes + l;
+    // Lanes past the fluid block have length 0 and no row.
+    const Index* row =
+        length[0] + length[lanes] > 0 ? list.indices.data() + list.offsets[b * lanes + l] : nullptr;
+    std::int32_t* lane = dst + l;
+    for (int phase = 0; phase < 2; ++phase) {
+      const std::int32_t n = length[phase * lanes];
+      for (std::int32_t t = 0; t < out.steps[2 * b + phase]; ++t, lane += lanes)
+        *lane = t < n ? static_cast<std::int32_t>(row[t]) : 0;
+      row += row != nullptr ? n : 0;
+    }
+  }
+}
+
+}  // namespace
+
+void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, bool sorted,
+                           std::size_t lanes, int threads, PairLoopLanes& out) {
+  const std::size_t blocks = (n_fluid + lanes - 1) / lanes;
+  const std::ptrdiff_t n_blocks = static_cast<std::ptrdiff_t>(blocks);
+  out.lanes = lanes;
+  out.steps.resize(2 * blocks);
+  out.lengths.resize(2 * blocks * lanes);
+  out.block_start.resize(blocks + 1);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::ptrdiff_t b = 0; b < n_blocks; ++b)
+    count_phases(list, n_fluid, sorted, static_cast<std::size_t>(b), out);
+  out.block_start[0] = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const auto steps = static_cast<std::size_t>(out.steps[2 * b] + out.steps[2 * b + 1]);
+    out.block_start[b + 1] = out.block_start[b] + steps * lanes;
+  }
+  out.entries.resize(out.block_start[blocks]);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::ptrdiff_t b = 0; b < n_blocks; ++b)
+    fill_block(list, static_cast<std::size_t>(b), out);
+}
+
+}  // namespace detail
+
+template <int Dim, std::floating_point Real>
+bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>& pos,
+                                       const std::array<std::vector<Real>, Dim>& vel,
+                                       const std::vector<Real>& rho,
+                                       const std::vector<Real>& sound_speed,
+                                       const std::vector<Real>& p_over_rho2, int team) {
+  // The layout holds indices as int32 (the gathers' offsets).
+  if (particles_.size() >= (std::size_t{1} << 31))
+    return false;
+  if (!lanes_)
+    lanes_ = std::make_unique<detail::PairLoopLanes>();
+  const std::size_t nf = particles_.n_fluid;
+  detail::build_pair_loop_lanes(list_, nf, sph_.sort_neighbours, detail::pair_loop_lanes<Real>(),
+                                team, *lanes_);
+  // The constants of pair_loop, with its expressions.
+  detail::PairLoopData<Dim, Real> a;
+  for (int k = 0; k < Dim; ++k) {
+    a.x[k] = pos[k].data();
+    a.v[k] = vel[k].data();
+    a.accel[k] = accel_[k].data();
+    a.drift[k] = drift_[k].data();
+  }
+  a.rho = rho.data();
+  a.sound = sound_speed.data();
+  a.p_rho2 = p_over_rho2.data();
+  a.n_fluid = nf;
+  a.lanes = lanes_.get();
+  a.drho = drho_.data();
+  a.max_mu = max_mu_.data();
+  a.kernel = sph_.kernel;
+  a.h = static_cast<Real>(sph_.smoothing_length);
+  a.m = static_cast<Real>(sph_.particle_mass);
+  a.eta2 =
+      static_cast<Real>(sph_.viscosity_eta2_factor * sph_.smoothing_length * sph_.smoothing_length);
+  a.neg_alpha_half = -static_cast<Real>(sph_.viscosity_alpha) * Real(0.5);
+  a.eps = static_cast<Real>(sph_.xsph_epsilon);
+  a.g = static_cast<Real>(sph_.gravity);
+  a.d_rep = static_cast<Real>(sph_.repulsion_strength);
+  a.r0 = static_cast<Real>(sph_.repulsion_radius);
+  a.r0_2 = a.r0 * a.r0;
+  a.support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
+  a.p1 = sph_.repulsion_p1;
+  a.p2 = sph_.repulsion_p2;
+  // Chunks of blocks, statically scheduled: each particle's sums are its own lane's, so the
+  // thread count changes nothing.
+  constexpr std::size_t chunk = 8;
+  const std::size_t blocks = lanes_->block_start.size() - 1;
+  const std::ptrdiff_t chunks = static_cast<std::ptrdiff_t>((blocks + chunk - 1) / chunk);
+#pragma omp parallel for schedule(static) num_threads(team)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const std::size_t first = static_cast<std::size_t>(c) * chunk;
+    detail::pair_loop_blocks(a, first, std::min(blocks, first + chunk));
+  }
+  return true;
+}
+
+#define SPHNS_INST(D, R)                                                          \
+  template bool Solver<D, R>::simd_pair_loop(                                     \
+      const std::array<std::vector<R>, D>&, const std::array<std::vector<R>, D>&, \
+      const std::vector<R>&, const std::vector<R>&, const std::vector<R>&, int);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns
+#endif  // HWY_ONCE

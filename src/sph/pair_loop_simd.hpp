@@ -1,0 +1,71 @@
+#pragma once
+// The SIMD pair loop of the paper's scheme (private to sphns_sph; src/sph/pair_loop_simd.cpp).
+//
+// Solver::pair_loop<false> (src/sph/solver.cpp) is the plain reference. The SIMD loop computes
+// the same rates bit for bit: it runs ACROSS fluid particles, one lane per particle i, and each
+// lane walks its own neighbour row in list order with the reference's operations in the
+// reference's order (no fused multiply-adds: -ffp-contract=off; division and square root are
+// correctly rounded in every Highway target). Lanes whose row is done, or whose entry is beyond
+// the support, keep their sums through a select, never through an added zero.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sphns/search/neighbour_list.hpp"
+#include "sphns/sph/kernel.hpp"
+
+namespace sphns::detail {
+
+/// The neighbour rows rearranged for the lanes (rebuilt at every evaluation, kept for its
+/// capacity). Fluid particles are taken in blocks of `lanes` consecutive indices; block b's
+/// entries are `steps` vectors of `lanes` indices, entry (t, l) being the t-th entry of row
+/// b lanes + l (or 0, masked, past the row's end). With sorted rows a block holds first its
+/// fluid phase (the rows' fluid neighbours, j < n_fluid) and then its boundary phase, as the
+/// reference takes them; unsorted rows are one mixed phase in row order.
+struct PairLoopLanes {
+  std::size_t lanes = 0;
+  std::vector<std::int32_t> entries;
+  std::vector<std::size_t> block_start;  ///< Offset of block b in `entries`; n_blocks + 1.
+  std::vector<std::int32_t> steps;       ///< Per block: fluid-phase steps, boundary-phase steps.
+  std::vector<std::int32_t> lengths;     ///< Per block: `lanes` phase-1 lengths, `lanes` phase-2.
+};
+
+/// Everything one evaluation of the rates reads and writes, as raw arrays, and the constants of
+/// the reference pair loop (computed from SphParams with the reference's expressions).
+template <int Dim, class Real>
+struct PairLoopData {
+  std::array<const Real*, Dim> x{};  ///< Positions, every particle (fluid and boundary).
+  std::array<const Real*, Dim> v{};  ///< Velocities, fluid particles.
+  const Real* rho = nullptr;         ///< Densities, fluid particles.
+  const Real* sound = nullptr;       ///< c_i, fluid particles.
+  const Real* p_rho2 = nullptr;      ///< p_i / rho_i^2, fluid particles.
+  std::size_t n_fluid = 0;
+  const PairLoopLanes* lanes = nullptr;
+
+  KernelKind kernel = KernelKind::cubic_spline;
+  Real h = 0, m = 0, eta2 = 0, eps = 0, g = 0, d_rep = 0, r0 = 0, r0_2 = 0, support2 = 0;
+  Real neg_alpha_half = 0;  ///< -alpha * 0.5 (artificial viscosity's leading factor).
+  int p1 = 0, p2 = 0;
+
+  std::array<Real*, Dim> accel{};
+  std::array<Real*, Dim> drift{};
+  Real* drho = nullptr;
+  Real* max_mu = nullptr;
+};
+
+/// Lanes of the dispatched target's Real vectors.
+template <class Real>
+std::size_t pair_loop_lanes();
+
+/// The rates of fluid blocks [first, last) (of data.lanes' layout).
+template <int Dim, class Real>
+void pair_loop_blocks(const PairLoopData<Dim, Real>& data, std::size_t first, std::size_t last);
+
+/// Lays out the rows of `list` (n_fluid rows, fluid first, `sorted` ascending) for `lanes`
+/// lanes, on `threads` threads. Requires every index < 2^31.
+void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, bool sorted,
+                           std::size_t lanes, int threads, PairLoopLanes& out);
+
+}  // namespace sphns::detail
