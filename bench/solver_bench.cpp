@@ -2,7 +2,7 @@
 // running solver (tau_s / tau_tot, ms per step), measured side by side.
 //
 //   sphns_solver_bench [--start T] [--steps N] [--rounds R] [--threads K] [--cache FILE]
-//                      LABEL "key=value key=value ..." [LABEL "..." ...]
+//                      [--simd-target NAME] LABEL "key=value key=value ..." [LABEL "..." ...]
 //
 // Every configuration is the paper's dam break (sphns run's defaults) with its overrides
 // (the keys of `sphns run --set`). The flow is first advanced once to t = T with sorted-cells
@@ -105,6 +105,8 @@ int main(int argc, char** argv) try {
       cache = next();
     } else if (arg == "--threads") {
       threads = std::stoi(next());
+    } else if (arg == "--simd-target") {
+      sphns::force_simd_target(next());  // e.g. AVX2: the SIMD pair loop and search on it
     } else {
       Entry e;
       e.label = arg;

@@ -22,17 +22,12 @@ HWY_BEFORE_NAMESPACE();
 namespace sphns::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-template <class Real>
-constexpr std::size_t max_lanes() {
-  return HWY_MAX_BYTES / sizeof(Real);
-}
-
 /// Lanes [0, count) from p, the others 0; nothing past p + count is read.
 template <class D>
 HWY_INLINE hn::Vec<D> load_lanes(D d, const hn::TFromD<D>* HWY_RESTRICT p, std::size_t count) {
   if (count == hn::Lanes(d))
     return hn::LoadU(d, p);
-  HWY_ALIGN hn::TFromD<D> buffer[max_lanes<hn::TFromD<D>>()] = {};
+  HWY_ALIGN hn::TFromD<D> buffer[hn::MaxLanes(D())] = {};
   std::copy(p, p + count, buffer);
   return hn::Load(d, buffer);
 }
@@ -44,7 +39,7 @@ HWY_INLINE void store_lanes(D d, hn::Vec<D> v, hn::TFromD<D>* HWY_RESTRICT p, st
     hn::StoreU(v, d, p);
     return;
   }
-  HWY_ALIGN hn::TFromD<D> buffer[max_lanes<hn::TFromD<D>>()];
+  HWY_ALIGN hn::TFromD<D> buffer[hn::MaxLanes(D())];
   hn::Store(v, d, buffer);
   std::copy(buffer, buffer + count, p);
 }
@@ -255,7 +250,6 @@ HWY_INLINE void run_phase(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const 
 template <int Dim, class D, class Kernel>
 void run_blocks(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Kernel& kernel,
                 std::size_t first, std::size_t last) {
-  using Real = hn::TFromD<D>;
   const Constants<D> c(d, a);
   const PairLoopLanes& layout = *a.lanes;
   const std::size_t lanes = hn::Lanes(d);
@@ -289,7 +283,6 @@ void run_blocks(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Kernel& ke
     }
     store_lanes(d, s.drho, a.drho + i0, count);
     store_lanes(d, s.max_mu, a.max_mu + i0, count);
-    (void)sizeof(Real);
   }
 }
 
@@ -414,6 +407,9 @@ void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, bool 
   const std::size_t blocks = (n_fluid + lanes - 1) / lanes;
   const std::ptrdiff_t n_blocks = static_cast<std::ptrdiff_t>(blocks);
   out.lanes = lanes;
+  out.n_fluid = n_fluid;
+  out.sorted = sorted;
+  out.built = true;
   out.steps.resize(2 * blocks);
   out.lengths.resize(2 * blocks * lanes);
   out.block_start.resize(blocks + 1);
@@ -445,8 +441,13 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   if (!lanes_)
     lanes_ = std::make_unique<detail::PairLoopLanes>();
   const std::size_t nf = particles_.n_fluid;
-  detail::build_pair_loop_lanes(list_, nf, sph_.sort_neighbours, detail::pair_loop_lanes<Real>(),
-                                team, *lanes_);
+  const std::size_t lanes = detail::pair_loop_lanes<Real>();  // a forced target may change it
+  detail::PairLoopLanes& layout = *lanes_;
+  if (!layout.built || layout.list_version != list_version_ || layout.lanes != lanes ||
+      layout.n_fluid != nf || layout.sorted != sph_.sort_neighbours) {
+    detail::build_pair_loop_lanes(list_, nf, sph_.sort_neighbours, lanes, team, layout);
+    layout.list_version = list_version_;
+  }
   // The constants of pair_loop, with its expressions.
   detail::PairLoopData<Dim, Real> a;
   for (int k = 0; k < Dim; ++k) {

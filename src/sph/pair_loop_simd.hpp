@@ -26,6 +26,12 @@ namespace sphns::detail {
 /// reference takes them; unsorted rows are one mixed phase in row order.
 struct PairLoopLanes {
   std::size_t lanes = 0;
+  /// What the layout was built from (Solver's count of list writes, rows, lanes): the buffered
+  /// lists stay the same for several evaluations, and so does the layout.
+  std::uint64_t list_version = 0;
+  std::size_t n_fluid = 0;
+  bool sorted = false;
+  bool built = false;
   std::vector<std::int32_t> entries;
   std::vector<std::size_t> block_start;  ///< Offset of block b in `entries`; n_blocks + 1.
   std::vector<std::int32_t> steps;       ///< Per block: fluid-phase steps, boundary-phase steps.
@@ -64,7 +70,8 @@ template <int Dim, class Real>
 void pair_loop_blocks(const PairLoopData<Dim, Real>& data, std::size_t first, std::size_t last);
 
 /// Lays out the rows of `list` (n_fluid rows, fluid first, `sorted` ascending) for `lanes`
-/// lanes, on `threads` threads. Requires every index < 2^31.
+/// lanes, on `threads` threads. Requires every index < 2^31. Sets out's lanes, n_fluid, sorted
+/// and built (the caller sets list_version).
 void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, bool sorted,
                            std::size_t lanes, int threads, PairLoopLanes& out);
 

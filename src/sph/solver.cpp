@@ -312,10 +312,13 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
       // as they are, copied (and sorted) only when the search rebuilt them.
       const bool rebuilt = sets_->update_potential_lists();
       const NeighbourList& potential = *sets_->search().potential_list();
-      if (rebuilt || list_.size() != potential.size())
+      if (rebuilt || list_.size() != potential.size()) {
         copy_rows(potential, list_, sph_.sort_neighbours, team_size(sph_.threads));
+        ++list_version_;
+      }
     } else {
       sets_->find_combined(list_);
+      ++list_version_;
       if (sph_.sort_neighbours)
         copy_rows(list_, list_, true, team_size(sph_.threads));
     }

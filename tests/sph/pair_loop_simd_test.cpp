@@ -164,8 +164,12 @@ TYPED_TEST(PairLoopSimd, RatesAreThePlainLoopsBitForBitOnEveryTarget) {
       ASSERT_FALSE(same_bits(expected.acceleration[0], no_viscosity.acceleration[0])) << what;
       ASSERT_FALSE(same_bits(expected.acceleration[Dim - 1], no_repulsion.acceleration[Dim - 1]))
           << what;
+      // One solver through every target: its layout, kept while the lists stay, must follow
+      // the target's lane count.
+      auto across = restored([](SphParams&) {});
       for (const auto& target : targets) {
         sphns::force_simd_target(target);
+        expect_same_rates<Dim, Real>(across->rates(), expected, what + " on " + target + ", kept");
         auto simd = restored([](SphParams&) {});
         expect_same_rates<Dim, Real>(simd->rates(), expected, what + " on " + target);
         // Once more on the same object: the reused layout gives the same rates.
