@@ -199,6 +199,7 @@ class Solver {
   [[nodiscard]] const PointSets<Dim, Real>& point_sets() const noexcept { return *sets_; }
   [[nodiscard]] const SphParams& sph_params() const noexcept { return sph_; }
   [[nodiscard]] const TimeParams& time_params() const noexcept { return time_params_; }
+  /// The box a fluid particle must stay in and the allowed lost fraction (as constructed).
   [[nodiscard]] const SolverDomain<Dim, Real>& domain() const noexcept { return domain_; }
   /// Neighbour pairs (full list entries) of the last search.
   [[nodiscard]] std::size_t last_pair_count() const noexcept { return list_.pair_count(); }
