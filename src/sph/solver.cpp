@@ -16,6 +16,7 @@
 #endif
 
 #include "../search/instantiate.hpp"
+#include "pair_loop_simd.hpp"
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/search/spatial_order.hpp"
 
@@ -390,10 +391,13 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
       // as they are, copied (and sorted) only when the search rebuilt them.
       const bool rebuilt = sets_->update_potential_lists();
       const NeighbourList& potential = *sets_->search().potential_list();
-      if (rebuilt || list_.size() != potential.size())
+      if (rebuilt || list_.size() != potential.size()) {
         copy_rows(potential, list_, sph_.sort_neighbours, team_size(sph_.threads));
+        ++list_version_;
+      }
     } else {
       sets_->find_combined(list_);
+      ++list_version_;
       if (sph_.sort_neighbours)
         copy_rows(list_, list_, true, team_size(sph_.threads));
     }
@@ -821,12 +825,14 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   const bool extended = sph_.viscosity_model != ViscosityModel::artificial ||
                         sph_.density_diffusion != DensityDiffusion::none || dummy || image_.any ||
                         body || sph_.shifting > 0;
+  const Stopwatch pair_loop_time;
   const auto run = [&](const auto& kernel) {
     if (dummy)
       extrapolate_walls(kernel, pos, vel, rho, prs);
     if (extended) {
       pair_loop<true>(kernel, pos, vel, rho, snd, pr2);
-    } else {
+    } else if (!sph_.simd_pair_loop ||
+               !simd_pair_loop(pos, vel, rho, snd, pr2, team_size(sph_.threads))) {
       pair_loop<false>(kernel, pos, vel, rho, snd, pr2);
     }
   };
@@ -835,6 +841,7 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   } else {
     run(WendlandC2Kernel<Dim, Real>(h));
   }
+  timers_.pair_loop += pair_loop_time.seconds();
 }
 
 template <int Dim, std::floating_point Real>
