@@ -222,11 +222,13 @@ def test_front_single_series_call_of_sphns_run(tmp_path):
 
 # --- Poiseuille ----------------------------------------------------------------------------
 
-def write_vtp(path, points, velocity, kind, time):
+def write_vtp(path, points, velocity, kind, time, pressure=None):
     """A snapshot laid out as src/io/vtk.cpp writes it (appended raw, UInt64 headers)."""
     n = len(kind)
+    pressure = np.zeros(n) if pressure is None else pressure
     blocks = [("Float32", "velocity", 3, np.asarray(velocity, "<f4").tobytes()),
               ("Float32", "density", 1, np.full(n, 1000, "<f4").tobytes()),
+              ("Float32", "pressure", 1, np.asarray(pressure, "<f4").tobytes()),
               ("UInt8", "kind", 1, np.asarray(kind, "u1").tobytes()),
               ("Float32", "", 3, np.asarray(points, "<f4").tobytes())]
     head, offset = [], 0
@@ -239,7 +241,7 @@ def write_vtp(path, points, velocity, kind, time):
             'type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">%g</DataArray>'
             '</FieldData>\n<Piece NumberOfPoints="%d">\n<PointData>\n%s\n</PointData>\n<Points>'
             '\n%s\n</Points>\n</Piece>\n</PolyData>\n<AppendedData encoding="raw">\n_'
-            % (time, n, "\n".join(head[:3]), head[3]))
+            % (time, n, "\n".join(head[:4]), head[4]))
     with open(path, "wb") as f:
         f.write(text.encode())
         for *_, data in blocks:
@@ -277,6 +279,35 @@ def test_poiseuille_final_error_and_profile(tmp_path):
     assert pct(row[6]) == pytest.approx(100 * -math.exp(-1), abs=0.01)
     assert table_row(r.stdout, "coarse")[-1] == "missed"
     assert (tmp_path / "po_profile.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def still_tank_run(directory, factor):
+    """A 0.8 m x 0.4 m tank at d0 = 0.02 m whose pressures are `factor` x hydrostatic, with
+    its floor's first dummy layer."""
+    d0, H, rho_g = 0.02, 0.4, 1000 * 9.81
+    xs = (np.arange(40) + 0.5) * d0
+    fluid = np.array([(x, (j + 0.5) * d0) for x in xs for j in range(20)])
+    wall = np.c_[xs, np.full(40, -0.5 * d0)]
+    points = np.r_[fluid, wall]
+    p = factor * rho_g * (H - points[:, 1])
+    kind = [0] * len(fluid) + [1] * len(wall)
+    write_vtp(directory / "particles_00004.vtp", np.c_[points, 0 * points[:, 0]],
+              np.zeros((len(kind), 3)), kind, 2.0, p)
+    (directory / "config.toml").write_text(
+        "[case]\ncolumn_height = 0.4\nspacing = 0.02\nchannel_length = 0.8\n"
+        "[sph]\ndensity = 1000.0\ngravity = 9.81\n")
+
+
+def test_still_tank_hydrostatic_meets_and_three_percent_off_misses(tmp_path):
+    for name, factor in (("exact", 1.0), ("high", 1.03)):
+        (tmp_path / name).mkdir()
+        still_tank_run(tmp_path / name, factor)
+    r = run_script("validate_still_tank.py", "exact=%s" % (tmp_path / "exact"),
+                   "high=%s" % (tmp_path / "high"))
+    assert r.returncode == 0, r.stderr
+    exact, high = table_row(r.stdout, "exact"), table_row(r.stdout, "high")
+    assert abs(pct(exact[5])) < 1e-3 and exact[-1] == "met"
+    assert pct(high[5]) == pytest.approx(3.0, abs=1e-3) and high[-1] == "missed"
 
 
 # --- Bad input -----------------------------------------------------------------------------
