@@ -322,7 +322,7 @@ def main():
     text += target_table(all_results)
     if len(all_results) > 1:
         text += resolution_table(all_results)
-    emit(text, args.markdown)
+    emit(text, args.markdown, args.quiet)
     if args.csv:
         write_curves(args.csv, runs, args)
     if args.png:

@@ -133,7 +133,7 @@ def main():
              verdict(m["l2"] < TARGET)] for label, _, m, _ in runs]
     head = ["run", "final t [s]", "final L2 error", "max L2 error, 2nd half", "final u_max",
             "exact u_max", "u_max error", "target: L2 < 2% (at 40 across)"]
-    emit("\n## Poiseuille flow\n\n" + markdown_table(head, rows), args.markdown)
+    emit("\n## Poiseuille flow\n\n" + markdown_table(head, rows), args.markdown, args.quiet)
     if args.png:
         plot_history(args.png, runs)
         if any(p is not None for _, _, _, p in runs):

@@ -72,7 +72,7 @@ def main(argv=None):
     text = "## Still tank: hydrostatic pressure\n\n" + markdown_table(
         ["run", "t [s]", "floor row", "4th row below the surface", "wall (first layer)",
          "worst |error|", "target: within 2% down to the wall"], table)
-    emit(text, args.markdown)
+    emit(text, args.markdown, args.quiet)
     if args.png:
         plt = pyplot()
         fig, ax = plt.subplots(figsize=(5, 4))

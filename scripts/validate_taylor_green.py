@@ -100,7 +100,7 @@ def main():
     text = ("\n## Taylor-Green vortex, Re = %g\n\nOver t in [0, %g]: decay rate fitted to "
             "ln(max speed) by least squares.\n\n" % (args.reynolds, args.until)
             + markdown_table(head, rows))
-    emit(text, args.markdown)
+    emit(text, args.markdown, args.quiet)
     if args.png:
         plot(args.png, runs, rate, args.velocity)
     return 0

@@ -192,9 +192,10 @@ def markdown_table(headers, rows):
     return "\n".join(lines) + "\n"
 
 
-def emit(text, markdown_path=None):
-    """Print text to stdout and, with markdown_path, write it there as well."""
-    sys.stdout.write(text)
+def emit(text, markdown_path=None, quiet=False):
+    """Print text to stdout (unless quiet) and, with markdown_path, write it there as well."""
+    if not quiet:
+        sys.stdout.write(text)
     if markdown_path:
         write_text(markdown_path, text)
 
@@ -224,6 +225,8 @@ def runs_parser(doc, png_help="write the figure here"):
     ap.add_argument("runs", nargs="+", metavar="LABEL=DIR", help="run output directories")
     ap.add_argument("--png", help=png_help)
     ap.add_argument("--markdown", help="write the tables here as well")
+    ap.add_argument("--quiet", action="store_true",
+                    help="print nothing (the tables go to --markdown only): sphns run's call")
     return ap
 
 

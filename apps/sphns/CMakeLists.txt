@@ -12,8 +12,12 @@ target_compile_definitions(sphns_cli PRIVATE SPHNS_SOURCE_SCRIPTS_DIR="${PROJECT
 install(TARGETS sphns_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
                  ${PROJECT_SOURCE_DIR}/scripts/plot_dam_break_front.py
+                 ${PROJECT_SOURCE_DIR}/scripts/validate_dam_break_pressure.py
+                 ${PROJECT_SOURCE_DIR}/scripts/validate_taylor_green.py
+                 ${PROJECT_SOURCE_DIR}/scripts/validate_poiseuille.py
+                 ${PROJECT_SOURCE_DIR}/scripts/validate_still_tank.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sphns/scripts)
-# The module plot_dam_break_front.py imports, beside it.
+# The module the scripts import, beside them.
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/validation_common.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sphns/scripts)
 # The experiments the surge-front plot compares with, where the script looks for them

@@ -41,6 +41,51 @@ void plot_front(const RunConfig& config) {
             << "\n";
 }
 
+// The validation report of a finished case (docs/validation.md): DIR/NAME.png and
+// DIR/NAME.md by scripts/validate_*.py on the run's own directory. One line either way.
+void plot_validation(const RunConfig& config, const std::string& script, const std::string& name,
+                     std::vector<std::string> extra) {
+  const fs::path dir = config.output.directory;
+  std::vector<std::string> args = {
+      "run=" + dir.string(),           "--png",  (dir / (name + ".png")).string(), "--markdown",
+      (dir / (name + ".md")).string(), "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const PlotOutcome outcome = run_plot_script(script, args);
+  std::cerr << "sphns run: "
+            << (outcome.made ? name + " plotted: " + (dir / (name + ".png")).string() + " (" +
+                                   (dir / (name + ".md")).string() + ")"
+                             : outcome.message)
+            << "\n";
+}
+
+// The plots of a finished run, by case: the surge front of a dam break, the wall pressure of
+// one with sensors, the hydrostatic profile of a still tank (a column that fills its channel,
+// dummy walls), the decay of the Taylor-Green vortex, the profile of the Poiseuille flow.
+void plot_case(const RunConfig& c) {
+  if (c.case_name == "taylor-green") {
+    plot_validation(
+        c, "validate_taylor_green.py", "taylor_green",
+        {"--velocity", shortest(c.flow_velocity), "--length", shortest(c.cell_length), "--reynolds",
+         shortest(c.flow_velocity * c.cell_length / c.sph.kinematic_viscosity)});
+    return;
+  }
+  if (c.case_name == "poiseuille") {
+    plot_validation(c, "validate_poiseuille.py", "poiseuille", {});
+    return;
+  }
+  const bool tank = c.geometry.column_width >= c.geometry.channel_length * (1 - 1e-12);
+  if (tank && c.sph.boundary == BoundaryModel::dummy && c.output.vtk) {
+    plot_validation(c, "validate_still_tank.py", "still_tank", {});
+    return;
+  }
+  plot_front(c);
+  if (c.output.sensors) {
+    plot_validation(c, "validate_dam_break_pressure.py", "wall_pressure",
+                    {"--height", shortest(c.geometry.column_height), "--rho",
+                     shortest(c.sph.density), "--g", shortest(c.sph.gravity)});
+  }
+}
+
 struct Options {
   std::string config;
   std::vector<std::string> overrides;
@@ -77,8 +122,8 @@ int run(const Options& o) {
   const RunReport report = run_simulation(config, std::cerr, terminal, control);
   if (report.status == RunStatus::interrupted)
     return interrupted_exit_status(guard.stop());
-  if (config.case_name == "dam-break")
-    plot_front(config);
+  if (report.status == RunStatus::completed)
+    plot_case(config);
   return 0;
 }
 
