@@ -83,6 +83,22 @@ Real hydrostatic_difference(Real rho0, Real rho0_g_over_b, Real z_ij) {
   return rho0 * std::expm1(std::log1p(rho0_g_over_b * z_ij) / Real(7));
 }
 
+// r_ij = r_i - r_j into dx (minimum image when Wrap: the search's operations, so that a pair's
+// cut at 2h is the search's) and its squared length, summed over the axes in order.
+template <bool Wrap, int Dim, std::floating_point Real>
+Real pair_displacement(const std::array<Real, Dim>& xi,
+                       const std::array<std::vector<Real>, Dim>& pos, std::size_t j,
+                       const MinimumImage<Dim, Real>& image, std::array<Real, Dim>& dx) {
+  Real r2 = 0;
+  for (int k = 0; k < Dim; ++k) {
+    dx[k] = xi[k] - pos[k][j];
+    if constexpr (Wrap)
+      dx[k] = image.wrap(k, dx[k]);
+    r2 += dx[k] * dx[k];
+  }
+  return r2;
+}
+
 // Insertion sort of one short neighbour row (~20 entries): faster than std::sort there.
 void sort_row(Index* first, Index* last) {
   for (Index* i = first + 1; i < last; ++i) {
@@ -533,13 +549,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     Real max_mu = 0;
     auto fluid_pair = [&](Index j) {
       std::array<Real, Dim> dx, dv;
-      Real r2 = 0, vdotr = 0;
-      for (int k = 0; k < Dim; ++k) {
-        dx[k] = xi[k] - pos[k][j];
-        if constexpr (Extended)
-          dx[k] = image.wrap(k, dx[k]);  // the search's minimum image, same operations
-        r2 += dx[k] * dx[k];
-      }
+      Real vdotr = 0;
+      const Real r2 = pair_displacement<Extended, Dim, Real>(xi, pos, j, image, dx);
       if (r2 >= support2)
         return;
       for (int k = 0; k < Dim; ++k) {
@@ -588,12 +599,9 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     // only) its extrapolated v_w = -v~_w; no XSPH and no density diffusion towards walls.
     auto dummy_pair = [&](Index j) {
       std::array<Real, Dim> dx, dv;
-      Real r2 = 0, vdotr = 0, vdotr_wall = 0;
+      Real vdotr = 0, vdotr_wall = 0;
       const std::size_t b = j - nf;
-      for (int k = 0; k < Dim; ++k) {
-        dx[k] = image.wrap(k, xi[k] - pos[k][j]);
-        r2 += dx[k] * dx[k];
-      }
+      const Real r2 = pair_displacement<true, Dim, Real>(xi, pos, j, image, dx);
       if (r2 >= support2)
         return;
       for (int k = 0; k < Dim; ++k) {
@@ -643,13 +651,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         }
       }
       std::array<Real, Dim> dx;
-      Real r2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        dx[k] = xi[k] - pos[k][j];
-        if constexpr (Extended)
-          dx[k] = image.wrap(k, dx[k]);
-        r2 += dx[k] * dx[k];
-      }
+      const Real r2 = pair_displacement<Extended, Dim, Real>(xi, pos, j, image, dx);
       if (r2 >= r0_2 || r2 >= support2)
         return;
       // Monaghan (1994) repulsive boundary force, Lennard-Jones form.
