@@ -17,7 +17,6 @@
 #include "run_probes.hpp"
 #include "run_summary.hpp"
 #include "sphns/cases/dam_break.hpp"
-#include "sphns/cases/periodic_flows.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/io/atomic_file.hpp"
@@ -566,10 +565,7 @@ std::unique_ptr<Solver<Dim, double>> make_dam_break_solver(const RunConfig& c,
 // from the exact field (velocity, and density from the exact pressure by the inverse Tait
 // equation); the Poiseuille channel, periodic along x, from rest.
 std::unique_ptr<Solver<2, double>> make_periodic_solver(const RunConfig& c, const SphParams& sp) {
-  PeriodicCellGeometry cell;
-  cell.length = c.cell_length;
-  cell.spacing = c.geometry.spacing;
-  cell.wall_layers = c.dummy_wall_layers();
+  const PeriodicCellGeometry cell = c.periodic_cell();
   const bool vortex = c.case_name == "taylor-green";
   const PointCloud<2, double> cloud =
       vortex ? make_taylor_green_box<double>(cell) : make_poiseuille_channel<double>(cell);
@@ -579,7 +575,7 @@ std::unique_ptr<Solver<2, double>> make_periodic_solver(const RunConfig& c, cons
   domain.box.upper = {c.cell_length, c.cell_length};
   domain.periodic = {true, vortex};
   if (vortex) {
-    const TaylorGreenFlow flow{c.flow_velocity, c.cell_length, c.sph.kinematic_viscosity};
+    const TaylorGreenFlow flow = c.taylor_green_flow();
     const double rho0 = sp.reference_density, b = sp.sound_speed * sp.sound_speed * rho0 / 7;
     for (std::size_t i = 0; i < particles.n_fluid; ++i) {
       const double x = particles.position[0][i], y = particles.position[1][i];

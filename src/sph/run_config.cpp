@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "../io/config_keys.hpp"
-#include "sphns/cases/periodic_flows.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/text.hpp"
 
@@ -337,7 +336,7 @@ double RunConfig::reference_speed() const noexcept {
   if (case_name == "taylor-green")
     return flow_velocity;
   if (case_name == "poiseuille")
-    return sph.body_acceleration_x * cell_length * cell_length / (8 * sph.kinematic_viscosity);
+    return poiseuille_flow().max_velocity();
   return std::sqrt(sph.gravity * depth());
 }
 
@@ -348,6 +347,22 @@ double RunConfig::sound_speed() const noexcept {
 int RunConfig::dummy_wall_layers() const noexcept {
   const double support = 2 * sph.h_factor;  // 2h / d0
   return std::max(1, static_cast<int>(std::ceil(support - 0.5 - 1e-9)));
+}
+
+PeriodicCellGeometry RunConfig::periodic_cell() const noexcept {
+  PeriodicCellGeometry cell;
+  cell.length = cell_length;
+  cell.spacing = geometry.spacing;
+  cell.wall_layers = dummy_wall_layers();
+  return cell;
+}
+
+TaylorGreenFlow RunConfig::taylor_green_flow() const noexcept {
+  return {flow_velocity, cell_length, sph.kinematic_viscosity};
+}
+
+PoiseuilleFlow RunConfig::poiseuille_flow() const noexcept {
+  return {sph.body_acceleration_x, cell_length, sph.kinematic_viscosity};
 }
 
 DamBreakGeometry RunConfig::dam_break_geometry() const {
@@ -430,10 +445,7 @@ void check_periodic_case(const RunConfig& c) {
         c.origin, "sph.gravity",
         "must be 0 for case.name = " + c.case_name + " (a periodic flow has no floor)");
   }
-  PeriodicCellGeometry cell;
-  cell.length = c.cell_length;
-  cell.spacing = c.geometry.spacing;
-  cell.wall_layers = c.dummy_wall_layers();
+  const PeriodicCellGeometry cell = c.periodic_cell();
   if (2 * c.smoothing_length() * c.search.alpha >= 0.5 * c.cell_length) {
     detail::fail_key(c.origin, "case.length",
                      "must exceed twice the search reach 2 alpha rc = " +

@@ -13,10 +13,10 @@ template <int Dim>
 RunProbes<Dim>::RunProbes(const RunConfig& c, const Solver<Dim, double>& solver) {
   if (c.case_name == "taylor-green") {
     kind_ = Kind::taylor_green;
-    taylor_green_ = {c.flow_velocity, c.cell_length, c.sph.kinematic_viscosity};
+    taylor_green_ = c.taylor_green_flow();
   } else if (c.case_name == "poiseuille") {
     kind_ = Kind::poiseuille;
-    poiseuille_ = {c.sph.body_acceleration_x, c.cell_length, c.sph.kinematic_viscosity};
+    poiseuille_ = c.poiseuille_flow();
   } else if (c.output.sensors) {
     kind_ = Kind::sensors;
     std::vector<typename WallPressureSensors<Dim, double>::Sensor> sensors;

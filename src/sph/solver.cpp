@@ -248,6 +248,14 @@ void Solver<Dim, Real>::set_periodic_axes(SearchParams<Dim, Real>& search) {
 }
 
 template <int Dim, std::floating_point Real>
+std::array<Real, Dim> Solver<Dim, Real>::body_acceleration() const noexcept {
+  std::array<Real, Dim> a;
+  for (int k = 0; k < Dim; ++k)
+    a[k] = static_cast<Real>(sph_.body_acceleration[static_cast<std::size_t>(k)]);
+  return a;
+}
+
+template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::shift_particles(Real dt) {
   // Fickian particle shifting (Lind et al. 2012): dr_i = -A h U dt grad C_i, grad C_i of the
   // corrector stage (shift_, zero near a free surface), U the largest fluid speed (the velocity
@@ -519,11 +527,9 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const Real* wall_sound = wall_sound_.data();
   const Real* wall_p_rho2 = wall_p_rho2_.data();
   std::array<const Real*, Dim> wall_vel;
-  std::array<Real, Dim> body;
-  for (int k = 0; k < Dim; ++k) {
+  for (int k = 0; k < Dim; ++k)
     wall_vel[k] = wall_vel_[k].data();
-    body[k] = static_cast<Real>(sph_.body_acceleration[static_cast<std::size_t>(k)]);
-  }
+  const std::array<Real, Dim> body = body_acceleration();
 
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -537,7 +543,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     const Real p_rho2_i = p_rho2[i];
     const Real ci = sound[i];
     Real drho = 0;
-    Real diffusion_sum = 0;          // sum_j psi_ij . grad_i W_ij V_j (fluid neighbours only)
+    Real diffusion_sum = 0;          // sum_j psi_ij . grad_i W_ij V_j (fluid and dummy walls)
     std::array<Real, Dim> grad_c{};  // shifting: grad C_i = sum_j V_j grad_i W_ij
     Real div_r = 0;                  // shifting: div r_i = -sum_j V_j F r_ij^2 (~Dim inside)
     // The shifting sums over fluid and dummy wall neighbours, V_j = m / rho_j.
@@ -596,7 +602,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     };
     // Adami et al. (2012): a dummy wall particle w is a neighbour with its extrapolated
     // pressure and density; continuity sees its true velocity (0), the viscous term (no-slip
-    // only) its extrapolated v_w = -v~_w; no XSPH and no density diffusion towards walls.
+    // only) its extrapolated v_w = -v~_w; density diffusion and shifting include it, XSPH
+    // does not.
     auto dummy_pair = [&](Index j) {
       std::array<Real, Dim> dx, dv;
       Real vdotr = 0, vdotr_wall = 0;
@@ -687,9 +694,10 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
       accel_[k][i] = acc[k];
       drift_[k][i] = vi[k] + eps * xs[k];
     }
-    // Density diffusion over fluid pairs only: the repulsive boundary particles carry no SPH
-    // density (rho0, never integrated), and diffusing towards it would pull the wall rows of
-    // a hydrostatic column to p = 0 (DualSPHysics' "DDT2" also leaves boundary pairs out).
+    // Density diffusion leaves the repulsive boundary particles out: they carry no SPH density
+    // (rho0, never integrated), and diffusing towards it would pull the wall rows of a
+    // hydrostatic column to p = 0 (DualSPHysics' "DDT2" also leaves boundary pairs out).
+    // Dummy walls carry one and take part (dummy_pair).
     drho_[i] = diffusion == DensityDiffusion::none ? drho : drho + diffusion_coef * diffusion_sum;
     max_mu_[i] = max_mu;
     if constexpr (Extended) {
@@ -723,15 +731,14 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
     const std::size_t i = static_cast<std::size_t>(ii);
     Real num = w0;           // m W_ii / m
     Real den = w0 / rho[i];  // (m / rho_i) W_ii / m
+    std::array<Real, Dim> xi, dx;
+    for (int k = 0; k < Dim; ++k)
+      xi[k] = pos[k][i];
     for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
       const Index j = indices[e];
       if (j >= nf)
         continue;
-      Real r2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        const Real d = image_.wrap(k, pos[k][i] - pos[k][j]);
-        r2 += d * d;
-      }
+      const Real r2 = pair_displacement<true, Dim, Real>(xi, pos, j, image_, dx);
       if (r2 >= support2)
         continue;
       const Real w = kernel.value(std::sqrt(r2));
@@ -759,9 +766,7 @@ void Solver<Dim, Real>::extrapolate_walls(const Kernel& kernel,
   const bool no_slip = sph_.wall == WallCondition::no_slip;
   const Real background = static_cast<Real>(sph_.background_pressure);
   // g - a_w: the body force per unit mass, walls at rest (a_w = 0).
-  std::array<Real, Dim> body;
-  for (int k = 0; k < Dim; ++k)
-    body[k] = static_cast<Real>(sph_.body_acceleration[static_cast<std::size_t>(k)]);
+  std::array<Real, Dim> body = body_acceleration();
   body[Dim - 1] -= static_cast<Real>(sph_.gravity);
   const Index* indices = list_.indices.data();
   const std::size_t* offsets = list_.offsets.data();
@@ -769,17 +774,15 @@ void Solver<Dim, Real>::extrapolate_walls(const Kernel& kernel,
   for (std::ptrdiff_t bb = 0; bb < walls; ++bb) {
     const std::size_t b = static_cast<std::size_t>(bb), w = nf + b;
     Real sum_w = 0, sum_p = 0;
-    std::array<Real, Dim> rho_r{}, v{};
+    std::array<Real, Dim> xw, rho_r{}, v{};
+    for (int k = 0; k < Dim; ++k)
+      xw[k] = pos[k][w];
     for (std::size_t e = offsets[w]; e < offsets[w + 1]; ++e) {
       const Index f = indices[e];
       if (f >= nf)
         continue;                // wall-wall pairs of buffered lists
       std::array<Real, Dim> dx;  // r_wf = r_w - r_f
-      Real r2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        dx[k] = image_.wrap(k, pos[k][w] - pos[k][f]);
-        r2 += dx[k] * dx[k];
-      }
+      const Real r2 = pair_displacement<true, Dim, Real>(xw, pos, f, image_, dx);
       if (r2 >= support2)
         continue;
       const Real wf = kernel.value(std::sqrt(r2));

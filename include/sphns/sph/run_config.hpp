@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sphns/cases/dam_break.hpp"
+#include "sphns/cases/periodic_flows.hpp"
 #include "sphns/search/params.hpp"
 #include "sphns/sph/params.hpp"
 #include "sphns/sph/solver.hpp"
@@ -134,6 +135,13 @@ struct RunConfig {
   [[nodiscard]] DamBreakGeometry dam_break_geometry() const;
   /// Layers of dummy wall particles: the last at (l + 1/2) d0 < 2h behind the face.
   [[nodiscard]] int dummy_wall_layers() const noexcept;
+  /// The periodic cell of the taylor-green and poiseuille cases (case.length, case.spacing,
+  /// dummy_wall_layers()).
+  [[nodiscard]] PeriodicCellGeometry periodic_cell() const noexcept;
+  /// The exact solutions the periodic cases are compared with (case.velocity, case.length,
+  /// sph.kinematic_viscosity, sph.body_acceleration_x).
+  [[nodiscard]] TaylorGreenFlow taylor_green_flow() const noexcept;
+  [[nodiscard]] PoiseuilleFlow poiseuille_flow() const noexcept;
   /// output.sensors parsed (empty when unset).
   [[nodiscard]] std::vector<PressureSensorSpec> pressure_sensors() const;
   /// output.probe_interval, or output.interval when 0.

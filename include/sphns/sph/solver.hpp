@@ -275,6 +275,8 @@ class Solver {
   void remove_lost_and_check();
   void set_periodic_axes(SearchParams<Dim, Real>& search);
   void shift_particles(Real dt);
+  // SphParams::body_acceleration in Real, the first Dim components (gravity apart).
+  std::array<Real, Dim> body_acceleration() const noexcept;
   void reorder_particles(std::size_t first, std::size_t last);
   bool buffered() const noexcept;
   void resize_work();
