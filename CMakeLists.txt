@@ -45,15 +45,34 @@ find_package(tomlplusplus REQUIRED)
 # interfaces, so that neither is a dependency of the installed package.
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# The distributed domain (include/sphns/mpi, src/mpi; docs/mpi.md) is built when MPI is found.
+# SPHNS_WITH_MPI is also what the tests and examples check.
+find_package(MPI COMPONENTS CXX)
+option(SPHNS_WITH_MPI "Build the distributed domain sphns::mpi (needs MPI)" ${MPI_CXX_FOUND})
+if(SPHNS_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "SPHNS_WITH_MPI is ON but no MPI for C++ was found (install libopenmpi-dev "
+                      "and openmpi-bin, scripts/setup.sh, or configure with -DSPHNS_WITH_MPI=OFF)")
+endif()
+# The environment of the tests run under mpirun (tests/mpi, examples): root may run Open MPI only
+# with the OMPI_ALLOW_* variables (CI runs as root); one OpenMP thread per rank, waiting
+# passively, so that four ranks on two cores do not spin; no leak reports from Open MPI's own
+# allocations under the asan preset (harmless elsewhere).
+set(SPHNS_MPI_TEST_ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+    "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;ASAN_OPTIONS=detect_leaks=0")
 
 # The library comes in two components, each one library (see docs/design.md, "Packaging"):
 #   sphns::search  the neighbour search: include/sphns/{core,search}, src/search; OpenMP, Highway
 #   sphns::sph     solver, cases, files, study: the other folders; needs search and toml++
-# and sphns::sphns, both. The folders of each component:
+# and sphns::sphns, both; and, with SPHNS_WITH_MPI, a third:
+#   sphns::mpi     the distributed domain: include/sphns/mpi, src/mpi; needs search and MPI
+# The folders of each component:
 set(SPHNS_SEARCH_PARTS core search)
 set(SPHNS_SPH_PARTS cases io sph study)
+set(SPHNS_MPI_PARTS mpi)
 include(cmake/sphns_library.cmake)
-sphns_check_parts(${SPHNS_SEARCH_PARTS} ${SPHNS_SPH_PARTS})
+# The mpi folders belong to a component even when it is not built.
+sphns_check_parts(${SPHNS_SEARCH_PARTS} ${SPHNS_SPH_PARTS} ${SPHNS_MPI_PARTS})
 
 sphns_add_library(sphns_search search ${SPHNS_SEARCH_PARTS})
 # The neighbour contract compares squared distances computed exactly as squared_distance()
@@ -87,6 +106,12 @@ set_source_files_properties(src/sph/pair_loop_simd.cpp PROPERTIES COMPILE_OPTION
 # The version recorded in `sphns run`'s checkpoints (src/sph/run.cpp).
 target_compile_definitions(sphns_sph PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
 
+if(SPHNS_WITH_MPI)
+  sphns_add_library(sphns_mpi mpi ${SPHNS_MPI_PARTS})
+  # Only the search for now; a solver-level source in src/mpi would add sphns_sph here.
+  target_link_libraries(sphns_mpi PUBLIC sphns_search MPI::MPI_CXX)
+endif()
+
 # Everything: what the program, the tests and the benchmarks link.
 add_library(sphns INTERFACE)
 add_library(sphns::sphns ALIAS sphns)
@@ -106,6 +131,11 @@ if(SPHNS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The library users' example programs (examples/), run by the tests.
+if(SPHNS_WITH_MPI AND (SPHNS_BUILD_APPS OR SPHNS_BUILD_TESTS))
+  add_subdirectory(examples)
+endif()
+
 if(SPHNS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
@@ -119,6 +149,9 @@ if(SPHNS_INSTALL)
   sphns_install_component(sphns_sph sph sphnsSphTargets ${SPHNS_SPH_PARTS})
   install(TARGETS sphns EXPORT sphnsTargets COMPONENT sph)
   install(EXPORT sphnsTargets NAMESPACE sphns:: DESTINATION ${SPHNS_INSTALL_CMAKEDIR} COMPONENT sph)
+  if(SPHNS_WITH_MPI)
+    sphns_install_component(sphns_mpi mpi sphnsMpiTargets ${SPHNS_MPI_PARTS})
+  endif()
 
   set(SPHNS_WITH_OPENMP ${OpenMP_CXX_FOUND})
   configure_package_config_file(cmake/sphnsConfig.cmake.in

@@ -12,6 +12,9 @@ packages=(
   # benchmark; venv, pip and setuptools for the pip route.
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest
   python3-venv python3-pip python3-setuptools
+  # The distributed domain sphns::mpi (docs/mpi.md): Open MPI's headers and mpirun, so that CI
+  # builds the component and runs its tests under mpirun.
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

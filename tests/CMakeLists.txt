@@ -9,8 +9,9 @@ include(GoogleTest)
 #   sph      kernels, solver, validation (issue 3)
 #   study    the sensitivity study `sphns study` (issue 4)
 #   python   the Python package (pytest; issue 10), when it is built
+#   mpi      the distributed domain under mpirun (issue 13), when SPHNS_WITH_MPI is on
 # A developer working on one part may configure with -DSPHNS_TEST_FOLDERS=search.
-set(SPHNS_TEST_FOLDERS search cli io consumer sph study python CACHE STRING "Test folders to build")
+set(SPHNS_TEST_FOLDERS search cli io consumer sph study python mpi CACHE STRING "Test folders to build")
 foreach(folder IN LISTS SPHNS_TEST_FOLDERS)
   add_subdirectory(${folder})
 endforeach()

@@ -122,8 +122,7 @@ class Domain {
   /// Collective. The halo of the owned points: every owned point near() another rank is sent
   /// to it (once per rank, whatever the number of images). `ghosts` receives the ghosts'
   /// positions and ids (fields are left empty; exchange() fills them).
-  [[nodiscard]] HaloPlan plan_halo(const PointData<Dim, Real>& owned,
-                                   PointData<Dim, Real>& ghosts);
+  [[nodiscard]] HaloPlan plan_halo(const PointData<Dim, Real>& owned, PointData<Dim, Real>& ghosts);
   /// Collective. For each field f: ghost[f][g] = owned[f][i] of the point that ghost g copies,
   /// in one message per neighbour rank for all fields together. owned[f] spans cover the owned
   /// points and ghost[f] spans hold plan.ghosts() values. Throws InvalidParameter when the
@@ -134,7 +133,10 @@ class Domain {
   [[nodiscard]] const CommStats& stats() const noexcept { return stats_; }
 
  private:
-  struct Node;  // a bisection: axis, cut, children (or a rank at a leaf)
+  struct Node;   // a bisection: axis, cut, children (or a rank at a leaf)
+  struct Range;  // a node being bisected: its ranks, cells, box and the points in it
+  int bisect(Range range, const PointData<Dim, Real>& owned);
+  [[nodiscard]] bool deep_inside(const std::array<Real, Dim>& x) const;
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0, size_ = 1;
   DomainParams<Dim, Real> params_;
