@@ -108,8 +108,9 @@ target_compile_definitions(sphns_sph PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
 
 if(SPHNS_WITH_MPI)
   sphns_add_library(sphns_mpi mpi ${SPHNS_MPI_PARTS})
-  # Only the search for now; a solver-level source in src/mpi would add sphns_sph here.
-  target_link_libraries(sphns_mpi PUBLIC sphns_search MPI::MPI_CXX)
+  # The domain needs the search; the decomposed solver (src/mpi/solver_distribution.cpp) the
+  # solver.
+  target_link_libraries(sphns_mpi PUBLIC sphns_search sphns_sph MPI::MPI_CXX)
 endif()
 
 # Everything: what the program, the tests and the benchmarks link.

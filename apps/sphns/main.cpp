@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "mpi_session.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/search/simd.hpp"
+#include "sphns/sph/solver.hpp"
 
 #ifndef SPHNS_VERSION
 #error "SPHNS_VERSION (the CMake project version) must be defined by the build"
@@ -39,7 +41,24 @@ void apply_simd_option(const std::string& target) {
 
 }  // namespace
 
+namespace {
+
+// An error under mpirun: a blow-up is seen by every rank at the same step (the solver agrees on
+// it), so rank 0 reports it and all exit; any other error may be one rank's alone, and ends
+// every rank at once (MPI_Abort) instead of leaving the others waiting.
+int distributed_error(const sphns::cli::MpiSession& mpi, const std::exception& e, int status) {
+  if (dynamic_cast<const sphns::SimulationDiverged*>(&e) != nullptr) {
+    if (mpi.rank() == 0)
+      std::cerr << "sphns: error: " << e.what() << "\n";
+    return status;
+  }
+  mpi.abort(e.what(), status);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  const sphns::cli::MpiSession mpi(argc, argv);
   CLI::App app{"sphns: exact neighbour search and weakly compressible SPH"};
   app.require_subcommand(1);
   // Listed before any forcing: once a target is forced, the library lists only that one.
@@ -65,6 +84,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     apply_simd_option(simd);
+    if (mpi.size() > 1 && !app.got_subcommand("run"))
+      mpi.abort("only `sphns run` runs distributed; start the other commands without mpirun", 2);
     for (auto& [name, action] : actions) {
       if (app.got_subcommand(name))
         return action();
@@ -77,9 +98,13 @@ int main(int argc, char** argv) {
     std::cerr << "sphns: error: " << e.what() << "\n";
     return 2;
   } catch (const sphns::Error& e) {
+    if (mpi.active())
+      return distributed_error(mpi, e, 2);
     std::cerr << "sphns: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
+    if (mpi.active())
+      return distributed_error(mpi, e, 3);
     std::cerr << "sphns: internal error: " << e.what() << "\n";
     return 3;
   }

@@ -8,12 +8,14 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "machine.hpp"
+#include "mpi_session.hpp"
 #include "plots.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/io/text.hpp"
@@ -119,10 +121,14 @@ int run(const Options& o) {
   control.stop = &guard.stop();
   control.peak_rss_bytes = peak_rss_bytes;
   control.resume = !o.resume.empty();
-  const RunReport report = run_simulation(config, std::cerr, terminal, control);
+  distribute_run(config, control);
+  // Under mpirun rank 0 speaks for all (its progress, totals and plots).
+  const bool root = mpi_session() == nullptr || mpi_session()->rank() == 0;
+  std::ostringstream quiet;
+  const RunReport report = run_simulation(config, root ? std::cerr : quiet, terminal, control);
   if (report.status == RunStatus::interrupted)
     return interrupted_exit_status(guard.stop());
-  if (report.status == RunStatus::completed)
+  if (report.status == RunStatus::completed && root)
     plot_case(config);
   return 0;
 }

@@ -34,8 +34,8 @@ namespace sphns::detail {
 
 /// The sections of a configuration file, in the order to_toml() writes them. `sphns run` and
 /// `sphns study` read the same files: [study] belongs to the study's table.
-inline constexpr std::array<std::string_view, 6> config_sections = {"case",   "time",   "sph",
-                                                                    "search", "output", "study"};
+inline constexpr std::array<std::string_view, 7> config_sections = {
+    "case", "time", "sph", "search", "output", "mpi", "study"};
 
 /// Where a value was given, for messages.
 struct Where {

@@ -100,6 +100,27 @@ void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& 
   out.commit();
 }
 
+void write_pvtp(const std::filesystem::path& file, const std::vector<std::string>& pieces) {
+  // The arrays of write_vtp's pieces, by name, type and components (no data here).
+  std::string text =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n"
+      "<PPolyData GhostLevel=\"0\">\n"
+      "<PPointData Scalars=\"density\" Vectors=\"velocity\">\n"
+      "<PDataArray type=\"Float32\" Name=\"velocity\" NumberOfComponents=\"3\"/>\n"
+      "<PDataArray type=\"Float32\" Name=\"density\" NumberOfComponents=\"1\"/>\n"
+      "<PDataArray type=\"Float32\" Name=\"pressure\" NumberOfComponents=\"1\"/>\n"
+      "<PDataArray type=\"UInt8\" Name=\"kind\" NumberOfComponents=\"1\"/>\n"
+      "<PDataArray type=\"UInt32\" Name=\"id\" NumberOfComponents=\"1\"/>\n"
+      "</PPointData>\n"
+      "<PPoints><PDataArray type=\"Float32\" NumberOfComponents=\"3\"/></PPoints>\n";
+  for (const std::string& piece : pieces)
+    text += "<Piece Source=\"" + piece + "\"/>\n";
+  text += "</PPolyData>\n</VTKFile>\n";
+  write_file_atomically(file, text);
+}
+
 PvdCollection::PvdCollection(std::filesystem::path file,
                              std::vector<std::pair<double, std::string>> entries)
     : file_(std::move(file)), entries_(std::move(entries)) {}

@@ -233,11 +233,11 @@ HWY_INLINE void run_phase(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const 
   const hn::RebindToSigned<D> di;
   const std::size_t lanes = hn::Lanes(d);
   const auto length = load_indices(d, lengths);
-  const auto n_fluid = hn::Set(di, static_cast<hn::TFromD<decltype(di)>>(a.n_fluid));
+  const auto fluid_end = hn::Set(di, static_cast<hn::TFromD<decltype(di)>>(a.fluid_end));
   for (std::int32_t t = 0; t < steps; ++t) {
     const auto j = load_indices(d, entries + static_cast<std::size_t>(t) * lanes);
     const auto valid = hn::Lt(hn::Set(di, t), length);
-    const auto fluid = hn::And(valid, hn::Lt(j, n_fluid));
+    const auto fluid = hn::And(valid, hn::Lt(j, fluid_end));
     const auto boundary = hn::AndNot(fluid, valid);
     // Fluid-only arrays are read at 0 in the other lanes (their results are not used).
     if (!hn::AllFalse(di, fluid))
@@ -356,8 +356,8 @@ SPHNS_BLOCKS(3, double, PairLoop3d)
 namespace {
 
 // Pass 1 of the layout: each lane's phase lengths and each block's phase steps (the longest).
-void count_phases(const NeighbourList& list, std::size_t n_fluid, bool sorted, std::size_t b,
-                  PairLoopLanes& out) {
+void count_phases(const NeighbourList& list, std::size_t n_fluid, std::size_t fluid_end,
+                  bool sorted, std::size_t b, PairLoopLanes& out) {
   const std::size_t lanes = out.lanes;
   const Index* indices = list.indices.data();
   std::int32_t longest[2] = {0, 0};
@@ -368,7 +368,8 @@ void count_phases(const NeighbourList& list, std::size_t n_fluid, bool sorted, s
       const Index* row = indices + list.offsets[i];
       const Index* end = indices + list.offsets[i + 1];
       // Sorted rows: fluid neighbours first, then the boundary (the reference's split).
-      const Index* split = sorted ? std::lower_bound(row, end, static_cast<Index>(n_fluid)) : end;
+      const Index* split =
+          sorted ? std::partition_point(row, end, [=](Index j) { return j < fluid_end; }) : end;
       length[0] = static_cast<std::int32_t>(split - row);
       length[1] = static_cast<std::int32_t>(end - split);
     }
@@ -402,12 +403,13 @@ void fill_block(const NeighbourList& list, std::size_t b, PairLoopLanes& out) {
 
 }  // namespace
 
-void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, bool sorted,
-                           std::size_t lanes, int threads, PairLoopLanes& out) {
+void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, std::size_t fluid_end,
+                           bool sorted, std::size_t lanes, int threads, PairLoopLanes& out) {
   const std::size_t blocks = (n_fluid + lanes - 1) / lanes;
   const std::ptrdiff_t n_blocks = static_cast<std::ptrdiff_t>(blocks);
   out.lanes = lanes;
   out.n_fluid = n_fluid;
+  out.fluid_end = fluid_end;
   out.sorted = sorted;
   out.built = true;
   out.steps.resize(2 * blocks);
@@ -415,7 +417,7 @@ void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, bool 
   out.block_start.resize(blocks + 1);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::ptrdiff_t b = 0; b < n_blocks; ++b)
-    count_phases(list, n_fluid, sorted, static_cast<std::size_t>(b), out);
+    count_phases(list, n_fluid, fluid_end, sorted, static_cast<std::size_t>(b), out);
   out.block_start[0] = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
     const auto steps = static_cast<std::size_t>(out.steps[2 * b] + out.steps[2 * b + 1]);
@@ -440,12 +442,12 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
     return false;
   if (!lanes_)
     lanes_ = std::make_unique<detail::PairLoopLanes>();
-  const std::size_t nf = particles_.n_fluid;
+  const std::size_t nf = particles_.n_fluid, fe = particles_.fluid_end();
   const std::size_t lanes = detail::pair_loop_lanes<Real>();  // a forced target may change it
   detail::PairLoopLanes& layout = *lanes_;
   if (!layout.built || layout.list_version != list_version_ || layout.lanes != lanes ||
-      layout.n_fluid != nf || layout.sorted != sph_.sort_neighbours) {
-    detail::build_pair_loop_lanes(list_, nf, sph_.sort_neighbours, lanes, team, layout);
+      layout.n_fluid != nf || layout.fluid_end != fe || layout.sorted != sph_.sort_neighbours) {
+    detail::build_pair_loop_lanes(list_, nf, fe, sph_.sort_neighbours, lanes, team, layout);
     layout.list_version = list_version_;
   }
   // The constants of pair_loop, with its expressions.
@@ -460,6 +462,7 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   a.sound = sound_speed.data();
   a.p_rho2 = p_over_rho2.data();
   a.n_fluid = nf;
+  a.fluid_end = fe;
   a.lanes = lanes_.get();
   a.drho = drho_.data();
   a.max_mu = max_mu_.data();

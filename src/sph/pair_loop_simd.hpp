@@ -29,7 +29,8 @@ struct PairLoopLanes {
   /// What the layout was built from (Solver's count of list writes, rows, lanes): the buffered
   /// lists stay the same for several evaluations, and so does the layout.
   std::uint64_t list_version = 0;
-  std::size_t n_fluid = 0;
+  std::size_t n_fluid = 0;    ///< Rows: the owned fluid.
+  std::size_t fluid_end = 0;  ///< Neighbours j < fluid_end are fluid (owned or ghosts).
   bool sorted = false;
   bool built = false;
   std::vector<std::int32_t> entries;
@@ -47,7 +48,8 @@ struct PairLoopData {
   const Real* rho = nullptr;         ///< Densities, fluid particles.
   const Real* sound = nullptr;       ///< c_i, fluid particles.
   const Real* p_rho2 = nullptr;      ///< p_i / rho_i^2, fluid particles.
-  std::size_t n_fluid = 0;
+  std::size_t n_fluid = 0;           ///< Rows (owned fluid).
+  std::size_t fluid_end = 0;         ///< Fluid neighbours: j < fluid_end (ghosts included).
   const PairLoopLanes* lanes = nullptr;
 
   KernelKind kernel = KernelKind::cubic_spline;
@@ -69,10 +71,10 @@ std::size_t pair_loop_lanes();
 template <int Dim, class Real>
 void pair_loop_blocks(const PairLoopData<Dim, Real>& data, std::size_t first, std::size_t last);
 
-/// Lays out the rows of `list` (n_fluid rows, fluid first, `sorted` ascending) for `lanes`
-/// lanes, on `threads` threads. Requires every index < 2^31. Sets out's lanes, n_fluid, sorted
-/// and built (the caller sets list_version).
-void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, bool sorted,
-                           std::size_t lanes, int threads, PairLoopLanes& out);
+/// Lays out the rows of `list` (n_fluid rows; `sorted`: the fluid neighbours, j < fluid_end,
+/// before the boundary ones) for `lanes` lanes, on `threads` threads. Requires every index <
+/// 2^31. Sets out's lanes, n_fluid, fluid_end, sorted and built (the caller sets list_version).
+void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, std::size_t fluid_end,
+                           bool sorted, std::size_t lanes, int threads, PairLoopLanes& out);
 
 }  // namespace sphns::detail

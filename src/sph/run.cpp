@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -126,6 +127,33 @@ std::string results_config_toml(const RunConfig& c) {
   return neutral.to_toml();
 }
 
+// A rank's piece of a distributed snapshot: its own fluid in id order and, on rank 0, the
+// boundary (of `all`, the whole set gathered there).
+template <int Dim>
+ParticleSet<Dim, double> owned_piece(const ParticleSet<Dim, double>& local,
+                                     const ParticleSet<Dim, double>& all, bool with_boundary) {
+  std::vector<std::size_t> order(local.n_fluid);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return local.id[a] < local.id[b]; });
+  ParticleSet<Dim, double> piece;
+  const auto take = [&](const ParticleSet<Dim, double>& from, std::size_t i) {
+    for (int k = 0; k < Dim; ++k) {
+      piece.position[k].push_back(from.position[k][i]);
+      piece.velocity[k].push_back(from.velocity[k][i]);
+    }
+    piece.density.push_back(from.density[i]);
+    piece.pressure.push_back(from.pressure[i]);
+    piece.id.push_back(from.id[i]);
+  };
+  for (const std::size_t i : order)
+    take(local, i);
+  piece.n_fluid = order.size();
+  for (std::size_t b = all.n_fluid; with_boundary && b < all.size(); ++b)
+    take(all, b);
+  return piece;
+}
+
 /// One run of the driver: from the initial state or a checkpoint to the end, an interruption
 /// or a blow-up. The stages are the member functions, in the order run() calls them.
 template <int Dim>
@@ -138,7 +166,8 @@ class RunDriver {
         control_(control),
         dir_(c.output.directory),
         solver_(make_case_solver<Dim>(c)),
-        probes_(c, *solver_) {}
+        boundary_(solver_->particles().n_boundary()),
+        probes_(distributed(c, control, *solver_)) {}
 
   RunReport run() {
     if (control_.resume)
@@ -153,14 +182,38 @@ class RunDriver {
  private:
   using Real = double;
 
+  // Makes the solver this rank's part of a distributed run (RunControl::distribute_*), then
+  // the probes of `c` for it.
+  static detail::RunProbes<Dim> distributed(const RunConfig& c, const RunControl& control,
+                                            Solver<Dim, Real>& solver) {
+    if constexpr (Dim == 2) {
+      if (control.distribute_2d)
+        control.distribute_2d(solver);
+    } else {
+      if (control.distribute_3d)
+        control.distribute_3d(solver);
+    }
+    return detail::RunProbes<Dim>(c, solver);
+  }
+  // Rank 0 of a distributed run, or a serial run: the one that writes the files.
+  bool root() const { return !solver_->distribution() || solver_->distribution()->rank() == 0; }
+  // Whether any rank was asked to stop (every rank then stops after this step).
+  bool stop_requested() const {
+    const bool here = control_.stop != nullptr && control_.stop->requested();
+    Distribution<Dim, Real>* d = solver_->distribution();
+    return d ? d->max(here ? 1.0 : 0.0) > 0 : here;
+  }
+
   void start_fresh() {
-    prepare_output_directory(c_);
-    series_.emplace(dir_ / "series.csv");
-    series_->append(series_header);
-    pvd_.emplace(dir_ / "particles.pvd");
-    if (probes_.active()) {
-      probe_file_.emplace(dir_ / "probes.csv");
-      probe_file_->append(probes_.header());
+    if (root()) {
+      prepare_output_directory(c_);
+      series_.emplace(dir_ / "series.csv");
+      series_->append(series_header);
+      pvd_.emplace(dir_ / "particles.pvd");
+      if (probes_.active()) {
+        probe_file_.emplace(dir_ / "probes.csv");
+        probe_file_->append(probes_.header());
+      }
     }
     write_output();
     write_probes();
@@ -174,6 +227,7 @@ class RunDriver {
   bool at_end() const;
   void after_step();
   void write_output();
+  void write_snapshot(const ParticleSet<Dim, Real>& all);
   void write_probes();
   void write_checkpoint();
   detail::RunTimers timers_now() const;
@@ -186,11 +240,13 @@ class RunDriver {
   const RunControl& control_;
   const fs::path dir_;
   std::unique_ptr<Solver<Dim, Real>> solver_;
+  std::size_t boundary_;  // boundary particles of the case (all ranks together)
   detail::RunProbes<Dim> probes_;
   std::optional<LineAppender> series_;
   std::optional<LineAppender> probe_file_;  // probes.csv, when the case has probes
   std::optional<PvdCollection> pvd_;
   std::uint64_t series_rows_ = 0;  // rows of series.csv, header excluded
+  std::size_t snapshots_ = 0;      // snapshots written (entries of particles.pvd)
   std::uint64_t probe_rows_ = 0;   // rows of probes.csv, header excluded
   std::uint64_t next_probe_ = 1;
   std::uint64_t next_output_ = 1;
@@ -240,15 +296,17 @@ void RunDriver<Dim>::start_from_checkpoint() {
     (void)series_length(dir_ / "probes.csv", ck.probe_rows);
   // Everything checked: from here on the directory is written, first cleared of the temporary
   // files a killed run may have left.
-  remove_stale_temporaries(dir_);
-  prepare_output_directory(c_);
-  series_.emplace(dir_ / "series.csv", series_bytes);
-  series_rows_ = ck.series_rows;
-  if (probes_.active()) {
-    probe_file_.emplace(dir_ / "probes.csv", series_length(dir_ / "probes.csv", ck.probe_rows));
-    probe_rows_ = ck.probe_rows;
+  if (root()) {
+    remove_stale_temporaries(dir_);
+    prepare_output_directory(c_);
+    series_.emplace(dir_ / "series.csv", series_bytes);
+    if (probes_.active())
+      probe_file_.emplace(dir_ / "probes.csv", series_length(dir_ / "probes.csv", ck.probe_rows));
+    pvd_.emplace(dir_ / "particles.pvd", ck.snapshots);
   }
-  pvd_.emplace(dir_ / "particles.pvd", ck.snapshots);
+  series_rows_ = ck.series_rows;
+  probe_rows_ = ck.probe_rows;
+  snapshots_ = ck.snapshots.size();
   before_ = detail::read_run_timers(dir_ / "checkpoint_timers.json", solver_->steps(), log_)
                 .value_or(detail::RunTimers{});
   ++before_.sessions;
@@ -321,7 +379,7 @@ RunStatus RunDriver<Dim>::advance() {
                                      : std::numeric_limits<double>::infinity());
       after_step();
       progress.update(solver_->time(), solver_->steps(), solver_->steps() - first_step_);
-      if (control_.stop != nullptr && control_.stop->requested()) {
+      if (stop_requested()) {
         progress.interrupt();
         return RunStatus::interrupted;
       }
@@ -369,24 +427,50 @@ template <int Dim>
 void RunDriver<Dim>::write_output() {
   const Stopwatch clock;
   // Snapshots in the input numbering (the solver works in its own, reordered one).
+  // (A distributed run gathers the whole set on rank 0.)
   const auto p = solver_->particles_in_input_order();
-  const SphParams& sp = solver_->sph_params();
-  const FlowDiagnostics d =
-      measure_flow(p, sp.particle_mass, sp.reference_density, c_.geometry.spacing);
-  const auto g = [](double v) { return significant(v, 10, "nan"); };
-  const detail::RunTimers tm = timers_now();
-  series_->append(fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", g(solver_->time()),
-                              solver_->steps(), d.fluid, solver_->lost_particles(), g(d.front),
-                              g(d.residual_height), g(d.kinetic_energy), g(d.max_speed),
-                              g(d.max_density_error), g(tm.tau_s), g(tm.tau_tot)));
-  ++series_rows_;
-  if (c_.output.vtk) {
-    const std::string name = fmt::format("particles_{:05d}.vtp", pvd_->entries().size());
-    write_vtp(dir_ / name, p, solver_->time());
-    pvd_->add(solver_->time(), name);
+  if (root()) {
+    const SphParams& sp = solver_->sph_params();
+    const FlowDiagnostics d =
+        measure_flow(p, sp.particle_mass, sp.reference_density, c_.geometry.spacing);
+    const auto g = [](double v) { return significant(v, 10, "nan"); };
+    const detail::RunTimers tm = timers_now();
+    series_->append(fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", g(solver_->time()),
+                                solver_->steps(), d.fluid, solver_->lost_particles(), g(d.front),
+                                g(d.residual_height), g(d.kinetic_energy), g(d.max_speed),
+                                g(d.max_density_error), g(tm.tau_s), g(tm.tau_tot)));
   }
+  ++series_rows_;
+  if (c_.output.vtk)
+    write_snapshot(p);
   last_output_time_ = solver_->time();
   output_seconds_ += clock.seconds();
+}
+
+// A serial run's snapshot is one .vtp; a distributed run's is a .pvtp of one piece per rank
+// (its own fluid in id order, rank 0's with the boundary), listed in the .pvd once every piece
+// is on the disk.
+template <int Dim>
+void RunDriver<Dim>::write_snapshot(const ParticleSet<Dim, Real>& all) {
+  const std::size_t index = snapshots_++;
+  Distribution<Dim, Real>* d = solver_->distribution();
+  if (!d) {
+    const std::string name = fmt::format("particles_{:05d}.vtp", index);
+    write_vtp(dir_ / name, all, solver_->time());
+    pvd_->add(solver_->time(), name);
+    return;
+  }
+  std::vector<std::string> pieces;
+  for (int r = 0; r < d->size(); ++r)
+    pieces.push_back(fmt::format("particles_{:05d}_{}.vtp", index, r));
+  write_vtp(dir_ / pieces[static_cast<std::size_t>(d->rank())],
+            owned_piece(solver_->particles(), all, d->rank() == 0), solver_->time());
+  (void)d->sum(0);  // every piece written
+  if (!root())
+    return;
+  const std::string name = fmt::format("particles_{:05d}.pvtp", index);
+  write_pvtp(dir_ / name, pieces);
+  pvd_->add(solver_->time(), name);
 }
 
 template <int Dim>
@@ -394,7 +478,9 @@ void RunDriver<Dim>::write_probes() {
   if (!probes_.active())
     return;
   const Stopwatch clock;
-  probe_file_->append(probes_.row(*solver_));
+  const std::string row = probes_.row(*solver_);
+  if (root())
+    probe_file_->append(row);
   ++probe_rows_;
   output_seconds_ += clock.seconds();
 }
@@ -405,6 +491,13 @@ void RunDriver<Dim>::write_probes() {
 template <int Dim>
 void RunDriver<Dim>::write_checkpoint() {
   const Stopwatch clock;
+  std::ostringstream state;
+  solver_->save_state(state);  // collective in a distributed run, written by rank 0
+  if (!root()) {
+    solver_->invalidate_search();
+    checkpoint_step_ = solver_->steps();
+    return;
+  }
   series_->sync();  // the rows the checkpoint counts are on the disk before it
   if (probe_file_)
     probe_file_->sync();
@@ -418,8 +511,6 @@ void RunDriver<Dim>::write_checkpoint() {
   ck.probe_rows = probe_rows_;
   ck.next_probe = next_probe_;
   ck.snapshots = pvd_->entries();
-  std::ostringstream state;
-  solver_->save_state(state);
   ck.solver_state = std::move(state).str();
   detail::write_run_checkpoint(dir_ / "checkpoint.bin", ck);
   solver_->invalidate_search();
@@ -457,7 +548,7 @@ RunReport RunDriver<Dim>::finish(RunStatus status, const std::string& message) {
   r.tau_tot = tm.tau_tot;
   r.wall_seconds = tm.wall_seconds;
   r.fluid = solver_->initial_fluid();
-  r.boundary = solver_->particles().n_boundary();
+  r.boundary = boundary_;
   r.lost = solver_->lost_particles();
   detail::SummaryInputs in;
   in.report = &r;
@@ -465,6 +556,11 @@ RunReport RunDriver<Dim>::finish(RunStatus status, const std::string& message) {
   if (control_.peak_rss_bytes)
     in.peak_rss_bytes = control_.peak_rss_bytes();
   in.checkpoint_written = checkpoint_step_.has_value();
+  in.boundary = boundary_;
+  if (solver_->distribution() && control_.rank_reports)
+    in.ranks_json = control_.rank_reports();  // collective
+  if (!root())
+    return r;
   detail::write_summary<Dim>(dir_ / "summary.json", c_, *solver_, in);
   log_totals(r);
   return r;

@@ -311,12 +311,25 @@ void add_output_keys(KeyTable<RunConfig>& t) {
       }));
 }
 
+// [mpi]: read by a distributed run only.
+void add_mpi_keys(KeyTable<RunConfig>& t) {
+  t.push_back(key(
+      "mpi.halo_skin", positive(), [](auto& c) -> auto& { return c.mpi.halo_skin; },
+      "mpirun: ghosts within 2h (1 + halo_skin) of a subdomain; a particle may move h halo_skin "
+      "in half a step",
+      "0.5"));
+  t.push_back(key(
+      "mpi.rebalance_threshold", at_least(0),
+      [](auto& c) -> auto& { return c.mpi.rebalance_threshold; },
+      "mpirun: re-partition when the largest rank holds more than 1 + this times the mean", "0.2"));
+}
+
 }  // namespace
 
 const KeyTable<RunConfig>& run_key_table() {
-  static const KeyTable<RunConfig> table =
-      build_table<RunConfig>({add_case_keys, add_time_keys, add_sph_physics_keys,
-                              add_sph_boundary_keys, add_search_keys, add_output_keys});
+  static const KeyTable<RunConfig> table = build_table<RunConfig>(
+      {add_case_keys, add_time_keys, add_sph_physics_keys, add_sph_boundary_keys, add_search_keys,
+       add_output_keys, add_mpi_keys});
   return table;
 }
 

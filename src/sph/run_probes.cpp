@@ -55,17 +55,22 @@ std::string RunProbes<Dim>::row(const Solver<Dim, double>& solver) const {
   const auto g = [](double v) { return significant(v, 10, "nan"); };
   const double t = solver.time();
   std::string line = g(t);
+  // A distributed run measures the whole set, on rank 0 (collective; the others' rows are
+  // not written).
+  const ParticleSet<Dim, double> gathered =
+      solver.distribution() ? solver.particles_in_input_order() : ParticleSet<Dim, double>{};
+  const ParticleSet<Dim, double>& particles = solver.distribution() ? gathered : solver.particles();
   if (kind_ == Kind::sensors) {
-    for (const double p : sensors_->read(solver.particles()))
+    for (const double p : sensors_->read(particles))
       line.append(",").append(g(p));
   }
   if constexpr (Dim == 2) {
     if (kind_ == Kind::taylor_green) {
-      const TaylorGreenErrors e = measure_taylor_green(solver.particles(), taylor_green_, t);
+      const TaylorGreenErrors e = measure_taylor_green(particles, taylor_green_, t);
       line +=
           fmt::format(",{},{},{}", g(e.max_speed), g(e.exact_max_speed), g(e.l1_velocity_error));
     } else if (kind_ == Kind::poiseuille) {
-      const PoiseuilleErrors e = measure_poiseuille(solver.particles(), poiseuille_, t);
+      const PoiseuilleErrors e = measure_poiseuille(particles, poiseuille_, t);
       line += fmt::format(",{},{},{}", g(e.max_velocity), g(e.exact_max_velocity), g(e.l2_error));
     }
   }

@@ -161,8 +161,8 @@ void write_summary(const std::filesystem::path& file, const RunConfig& c,
   Json j{{"case", c.case_name}, {"dimension", Dim}};
   add_status(c, in, j);
   j["particles"] = {{"fluid", solver.initial_fluid()},
-                    {"boundary", solver.particles().n_boundary()},
-                    {"fluid_remaining", solver.particles().n_fluid},
+                    {"boundary", in.boundary.value_or(solver.particles().n_boundary())},
+                    {"fluid_remaining", solver.initial_fluid() - solver.lost_particles()},
                     {"lost", solver.lost_particles()}};
   j["steps"] = r.steps;
   j["simulated_time"] = r.simulated_time;
@@ -182,6 +182,8 @@ void write_summary(const std::filesystem::path& file, const RunConfig& c,
   j["search"] = search_json(c, solver, tm.search);
   j["memory"] = {{"solver_bytes", solver.bytes()},
                  {"peak_rss_bytes", in.peak_rss_bytes ? Json(*in.peak_rss_bytes) : Json(nullptr)}};
+  if (!in.ranks_json.empty())
+    j["ranks"] = Json::parse(in.ranks_json);  // this rank's (rank 0's) timers are the above
   write_file_atomically(file, j.dump(2) + "\n");
 }
 

@@ -42,6 +42,10 @@ struct SummaryInputs {
   const RunTimers* timers = nullptr;  ///< The whole run's, this session included.
   std::optional<std::size_t> peak_rss_bytes;
   bool checkpoint_written = false;
+  /// A distributed run: the boundary count of the whole case and every rank's figures (a JSON
+  /// array, RunControl::rank_reports), written as "ranks".
+  std::optional<std::size_t> boundary;
+  std::string ranks_json;
 };
 
 /// Writes summary.json (nlohmann::ordered_json, atomically) for the run of `config` whose

@@ -99,14 +99,23 @@ Real pair_displacement(const std::array<Real, Dim>& xi,
   return r2;
 }
 
-// Insertion sort of one short neighbour row (~20 entries): faster than std::sort there.
-void sort_row(Index* first, Index* last) {
+// Insertion sort of one short neighbour row (~20 entries): faster than std::sort there. By
+// index, or by key[j] when a key is given (distributed runs: Solver::row_key_).
+void sort_row(Index* first, Index* last, const std::uint32_t* key) {
   for (Index* i = first + 1; i < last; ++i) {
     const Index v = *i;
     Index* j = i;
-    while (j > first && *(j - 1) > v) {
-      *j = *(j - 1);
-      --j;
+    if (key == nullptr) {
+      while (j > first && *(j - 1) > v) {
+        *j = *(j - 1);
+        --j;
+      }
+    } else {
+      const std::uint32_t kv = key[v];
+      while (j > first && key[*(j - 1)] > kv) {
+        *j = *(j - 1);
+        --j;
+      }
     }
     *j = v;
   }
@@ -115,7 +124,8 @@ void sort_row(Index* first, Index* last) {
 // Copies `from` into `to` (nothing to copy when they are the same list) and sorts each row
 // when `sort`, row by row in one threaded pass (a serial copy of the buffered lists was a large
 // part of tau_s with 2 threads).
-void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort, int threads) {
+void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort, const std::uint32_t* key,
+               int threads) {
   if (&from != &to) {
     to.kind = from.kind;
     to.offsets.assign(from.offsets.begin(), from.offsets.end());
@@ -132,7 +142,7 @@ void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort, int thre
     if (src != dst)
       std::copy(src + off[i], src + off[i + 1], dst + off[i]);
     if (sort)
-      sort_row(dst + off[i], dst + off[i + 1]);
+      sort_row(dst + off[i], dst + off[i + 1], key);
   }
 }
 
@@ -203,6 +213,8 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   if (particles_.pressure.size() != n || particles_.n_fluid > n) {
     throw InvalidParameter("particle fields of different lengths");
   }
+  if (particles_.n_ghost != 0)
+    throw InvalidParameter("a solver is made from a whole particle set (n_ghost = 0)");
   if (particles_.id.empty()) {
     particles_.id.resize(n);
     std::iota(particles_.id.begin(), particles_.id.end(), std::uint32_t{0});
@@ -217,8 +229,13 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   set_periodic_axes(search);
   sets_ = std::make_unique<PointSets<Dim, Real>>(search);
   sets_->add_set({});  // fluid_set; the blocks are lent before every search
+  sets_->add_set({});  // ghost_set: sources only
   sets_->add_set({});  // boundary_set: a source only, or the dummy walls' own fluid rows
-  sets_->set_active(boundary_set, fluid_set, sph_.boundary == BoundaryModel::dummy);
+  for (const std::size_t source : {fluid_set, ghost_set, boundary_set})
+    sets_->set_active(ghost_set, source, false);
+  const bool dummy = sph_.boundary == BoundaryModel::dummy;
+  sets_->set_active(boundary_set, fluid_set, dummy);
+  sets_->set_active(boundary_set, ghost_set, dummy);
   sets_->set_active(boundary_set, boundary_set, false);
   initial_fluid_ = particles_.n_fluid;
   dt_next_ = time_params_.variable ? 0.0 : time_params_.step;
@@ -275,6 +292,8 @@ void Solver<Dim, Real>::shift_particles(Real dt) {
       v2 += part.velocity[k][i] * part.velocity[k][i];
     max_v2 = std::max(max_v2, v2);
   }
+  if (distribution_)
+    max_v2 = static_cast<Real>(distribution_->max(double(max_v2)));  // exact, as above
   const Real d = coef * std::sqrt(max_v2);
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -322,10 +341,13 @@ void Solver<Dim, Real>::reorder_particles(std::size_t first, std::size_t last) {
     std::copy(moved.begin(), moved.end(), field.begin() + static_cast<std::ptrdiff_t>(first));
   });
   sets_->invalidate();
+  update_row_keys();
 }
 
 template <int Dim, std::floating_point Real>
 ParticleSet<Dim, Real> Solver<Dim, Real>::particles_in_input_order() const {
+  if (distribution_)
+    return distribution_->gather(particles_);  // in that order already
   const std::size_t n = particles_.size();
   // Each block sorted by id on its own: the fluid block stays first whatever ids were given.
   std::vector<std::uint32_t> by_id(n);
@@ -356,22 +378,23 @@ Solver<Dim, Real>::~Solver() = default;
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::resize_work() {
-  const std::size_t nf = particles_.n_fluid;
+  // Rates: the owned fluid; the states the pair loops read of a neighbour: ghosts too.
+  const std::size_t nf = particles_.n_fluid, fe = particles_.fluid_end();
   for (int k = 0; k < Dim; ++k) {
     accel_[k].resize(nf);
     drift_[k].resize(nf);
-    vel_half_[k].resize(nf);
+    vel_half_[k].resize(fe);
     // The predictor positions include the boundary block (the search needs all particles).
     pos_half_[k] = particles_.position[k];
   }
   drho_.resize(nf);
   max_mu_.resize(nf);
-  sound_.resize(nf);
-  rho_half_.resize(nf);
-  prs_half_.resize(nf);
-  sound_half_.resize(nf);
-  p_rho2_.resize(nf);
-  p_rho2_half_.resize(nf);
+  sound_.resize(fe);
+  rho_half_.resize(fe);
+  prs_half_.resize(fe);
+  sound_half_.resize(fe);
+  p_rho2_.resize(fe);
+  p_rho2_half_.resize(fe);
   const std::size_t walls = sph_.boundary == BoundaryModel::dummy ? particles_.n_boundary() : 0;
   wall_rho_.resize(walls);
   wall_sound_.resize(walls);
@@ -409,6 +432,8 @@ template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>& pos) {
   const Stopwatch search_time;
   lend_positions(pos);
+  const std::uint32_t* key = row_key_.empty() ? nullptr : row_key_.data();
+  std::string rejected;
   try {
     if (buffered()) {
       // Buffered lists: the pair loops cut at 2h themselves, so the potential lists are used
@@ -416,21 +441,21 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
       const bool rebuilt = sets_->update_potential_lists();
       const NeighbourList& potential = *sets_->search().potential_list();
       if (rebuilt || list_.size() != potential.size()) {
-        copy_rows(potential, list_, sph_.sort_neighbours, team_size(sph_.threads));
+        copy_rows(potential, list_, sph_.sort_neighbours, key, team_size(sph_.threads));
         ++list_version_;
       }
     } else {
       sets_->find_combined(list_);
       ++list_version_;
       if (sph_.sort_neighbours)
-        copy_rows(list_, list_, true, team_size(sph_.threads));
+        copy_rows(list_, list_, true, key, team_size(sph_.threads));
     }
   } catch (const InvalidInput& e) {
-    timers_.search += search_time.seconds();
-    throw SimulationDiverged("the run blew up at " + where(steps_ + 1, time_) +
-                             ": the neighbour search rejected the positions: " + e.what());
+    rejected = e.what();
   }
   timers_.search += search_time.seconds();
+  agree_or_throw(rejected, "the run blew up at " + where(steps_ + 1, time_) +
+                               ": the neighbour search rejected the positions: ");
   if (observer_) {
     const Stopwatch observer_time;
     observer_(sets_->combined_positions(), list_);
@@ -442,13 +467,15 @@ template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::lend_positions(const std::array<std::vector<Real>, Dim>& pos) {
   // Both blocks are parts of the same arrays, so the point sets borrow them as one combined
   // array (no copy) in the particles' own numbering, the one the pair loops index.
-  typename PointSets<Dim, Real>::Coordinates fluid, boundary;
+  typename PointSets<Dim, Real>::Coordinates fluid, ghosts, boundary;
   for (int k = 0; k < Dim; ++k) {
     const std::span<const Real> all(pos[k]);
     fluid[k] = all.first(particles_.n_fluid);
-    boundary[k] = all.subspan(particles_.n_fluid);
+    ghosts[k] = all.subspan(particles_.n_fluid, particles_.n_ghost);
+    boundary[k] = all.subspan(particles_.fluid_end());
   }
   sets_->update_set(fluid_set, fluid);
+  sets_->update_set(ghost_set, ghosts);
   sets_->update_set(boundary_set, boundary);
 }
 
@@ -462,10 +489,11 @@ void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vecto
   const Real c0 = static_cast<Real>(sph_.sound_speed);
   const Real b = c0 * c0 * rho0 / Real(7);
   const Real background = static_cast<Real>(sph_.background_pressure);
-  const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(particles_.n_fluid);
+  // Ghosts too: from their owners' densities, with the owners' operations.
+  const std::ptrdiff_t fe = static_cast<std::ptrdiff_t>(particles_.fluid_end());
   const int team = team_size(sph_.threads);
 #pragma omp parallel for schedule(static) num_threads(team)
-  for (std::ptrdiff_t i = 0; i < nf; ++i) {
+  for (std::ptrdiff_t i = 0; i < fe; ++i) {
     const Real ratio = rho[i] * inv_rho0;
     const Real r3 = ratio * ratio * ratio;
     prs[i] = b * (r3 * r3 * ratio - Real(1)) + background;
@@ -482,7 +510,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
                                   const std::vector<Real>& rho,
                                   const std::vector<Real>& sound_speed,
                                   const std::vector<Real>& p_over_rho2) {
-  const std::size_t nf = particles_.n_fluid;
+  // Rows for the owned fluid [0, nf); neighbours j < fe are fluid (owned or ghosts).
+  const std::size_t nf = particles_.n_fluid, fe = particles_.fluid_end();
   const Real m = static_cast<Real>(sph_.particle_mass);
   const Real h = static_cast<Real>(sph_.smoothing_length);
   const Real eta2 =
@@ -607,7 +636,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     auto dummy_pair = [&](Index j) {
       std::array<Real, Dim> dx, dv;
       Real vdotr = 0, vdotr_wall = 0;
-      const std::size_t b = j - nf;
+      const std::size_t b = j - fe;
       const Real r2 = pair_displacement<true, Dim, Real>(xi, pos, j, image, dx);
       if (r2 >= support2)
         return;
@@ -670,15 +699,15 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
     const Index* row = indices + offsets[i];
     const Index* row_end = indices + offsets[i + 1];
     if (sorted) {
-      // Sorted rows hold the fluid neighbours (j < n_fluid) first: two loops, no branch.
-      const Index* split = std::lower_bound(row, row_end, static_cast<Index>(nf));
+      // Sorted rows hold the fluid neighbours (j < fluid_end) first: two loops, no branch.
+      const Index* split = std::partition_point(row, row_end, [fe](Index j) { return j < fe; });
       for (const Index* e = row; e < split; ++e)
         fluid_pair(*e);
       for (const Index* e = split; e < row_end; ++e)
         boundary_pair(*e);
     } else {
       for (const Index* e = row; e < row_end; ++e) {
-        if (*e < nf) {
+        if (*e < fe) {
           fluid_pair(*e);
         } else {
           boundary_pair(*e);
@@ -716,7 +745,7 @@ template <class Kernel>
 void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
   // Zeroth-order (Shepard) density reinitialisation: rho_i = sum_j m W_ij / sum_j (m/rho_j) W_ij
   // over the fluid particles j within the support, i included (Colagrossi & Landrini 2003).
-  const std::size_t nf = particles_.n_fluid;
+  const std::size_t nf = particles_.n_fluid, fe = particles_.fluid_end();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
   const auto& pos = particles_.position;
   const auto& rho = particles_.density;
@@ -736,7 +765,7 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
       xi[k] = pos[k][i];
     for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
       const Index j = indices[e];
-      if (j >= nf)
+      if (j >= fe)
         continue;
       const Real r2 = pair_displacement<true, Dim, Real>(xi, pos, j, image_, dx);
       if (r2 >= support2)
@@ -747,7 +776,11 @@ void Solver<Dim, Real>::shepard_filter(const Kernel& kernel) {
     }
     rho_half_[i] = num / den;
   }
-  std::copy(rho_half_.begin(), rho_half_.end(), particles_.density.begin());
+  std::copy_n(rho_half_.begin(), nf, particles_.density.begin());
+  if (distribution_) {
+    std::vector<Real>* filtered[] = {&particles_.density};
+    distribution_->refresh_ghosts(filtered);
+  }
 }
 
 template <int Dim, std::floating_point Real>
@@ -757,7 +790,7 @@ void Solver<Dim, Real>::extrapolate_walls(const Kernel& kernel,
                                           const std::array<std::vector<Real>, Dim>& vel,
                                           const std::vector<Real>& rho,
                                           const std::vector<Real>& prs) {
-  const std::size_t nf = particles_.n_fluid;
+  const std::size_t nf = particles_.fluid_end();  // fluid sources: owned and ghosts
   const std::ptrdiff_t walls = static_cast<std::ptrdiff_t>(particles_.n_boundary());
   const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
   const Real rho0 = static_cast<Real>(sph_.reference_density);
@@ -862,11 +895,13 @@ void Solver<Dim, Real>::step(double max_dt) {
   const Stopwatch step_time;
   observer_seconds_ = 0;
   const int team = team_size(sph_.threads);
-  const std::size_t nf = particles_.n_fluid;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
   auto& part = particles_;
   const Real h = static_cast<Real>(sph_.smoothing_length);
 
+  if (distribution_)
+    begin_distributed_step();
+  const std::size_t nf = particles_.n_fluid;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
   if (sph_.reorder_every > 0 && steps_ % static_cast<std::uint64_t>(sph_.reorder_every) == 0) {
     // Counted as search time: it serves the search and the pair loops, like the paper's cell
     // maintenance.
@@ -903,6 +938,8 @@ void Solver<Dim, Real>::step(double max_dt) {
       const double dt_cv = hd / (double(sound_[i]) + double(max_mu_[i]));
       dt_min = std::min(dt_min, std::min(dt_f, dt_cv));
     }
+    if (distribution_)
+      dt_min = distribution_->min(dt_min);  // exact: a minimum is the same in any order
     dt = std::min(time_params_.cfl * dt_min, viscous_step_bound());
     if (time_params_.max_step > 0)
       dt = std::min(dt, time_params_.max_step);
@@ -924,6 +961,17 @@ void Solver<Dim, Real>::step(double max_dt) {
     rho_half_[i] = part.density[i] + half * drho_[i];
   }
   wrap_positions(pos_half_, nf);
+  if (distribution_) {
+    // The ghosts of y*, as their owners computed (and wrapped) them.
+    check_halo_margin(half);
+    std::vector<Real>* predicted[2 * Dim + 1];
+    for (int k = 0; k < Dim; ++k) {
+      predicted[2 * k] = &pos_half_[k];
+      predicted[2 * k + 1] = &vel_half_[k];
+    }
+    predicted[2 * Dim] = &rho_half_;
+    distribution_->refresh_ghosts(predicted);
+  }
   update_pressure(rho_half_, prs_half_, sound_half_, p_rho2_half_);
 
   // Stage 2: rates at y*; corrector y^{n+1} = y^n + dt F(y*).
@@ -957,18 +1005,20 @@ void Solver<Dim, Real>::remove_lost_and_check() {
   auto& part = particles_;
   const std::size_t nf = part.n_fluid;
   // A non-finite field anywhere is a blow-up: stop before it spreads.
-  for (std::size_t i = 0; i < nf; ++i) {
+  std::string bad;
+  for (std::size_t i = 0; i < nf && bad.empty(); ++i) {
     bool finite = std::isfinite(part.density[i]) && part.density[i] > 0;
     for (int k = 0; k < Dim; ++k) {
       finite = finite && std::isfinite(part.position[k][i]) && std::isfinite(part.velocity[k][i]);
     }
     if (!finite) {
-      throw SimulationDiverged("the run blew up at " + where(steps_, time_) + ": fluid particle " +
-                               std::to_string(part.id[i]) +
-                               " has a non-finite or non-positive field (try a smaller "
-                               "time.step or time.variable = true)");
+      bad = "the run blew up at " + where(steps_, time_) + ": fluid particle " +
+            std::to_string(part.id[i]) +
+            " has a non-finite or non-positive field (try a smaller time.step or time.variable = "
+            "true)";
     }
   }
+  agree_or_throw(bad);
   std::size_t kept = 0;
   const auto& box = domain_.box;
   for (std::size_t i = 0; i < nf; ++i) {
@@ -982,10 +1032,13 @@ void Solver<Dim, Real>::remove_lost_and_check() {
       part.for_each_field([&](auto& field) { field[kept] = field[i]; });
     ++kept;
   }
-  if (kept == nf)
+  // Every rank learns the global count, so that all take the same branch below.
+  const std::size_t removed_here = nf - kept;
+  const std::size_t removed =
+      distribution_ ? static_cast<std::size_t>(distribution_->sum(removed_here)) : removed_here;
+  if (removed == 0)
     return;
-  // Shift the boundary block down behind the kept fluid particles.
-  const std::size_t removed = nf - kept;
+  // Shift the ghosts and the boundary block down behind the kept fluid particles.
   part.for_each_field([&](auto& field) {
     field.erase(field.begin() + static_cast<std::ptrdiff_t>(kept),
                 field.begin() + static_cast<std::ptrdiff_t>(nf));
@@ -996,6 +1049,7 @@ void Solver<Dim, Real>::remove_lost_and_check() {
   sets_->invalidate();
   timers_.search += invalidate_time.seconds();
   resize_work();
+  update_row_keys();
   if (double(lost_) > domain_.max_lost_fraction * double(initial_fluid_)) {
     throw SimulationDiverged("the run stopped at " + where(steps_, time_) + ": " +
                              std::to_string(lost_) + " of " + std::to_string(initial_fluid_) +
@@ -1038,23 +1092,31 @@ void get_vec(std::istream& in, std::vector<Real>& v, std::size_t n, const char* 
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::save_state(std::ostream& out) const {
+  // A distributed run writes the whole set, as a serial run without reordering holds it.
+  ParticleSet<Dim, Real> gathered;
+  if (distribution_) {
+    gathered = distribution_->gather(particles_);
+    if (distribution_->rank() != 0)
+      return;
+  }
+  const ParticleSet<Dim, Real>& set = distribution_ ? gathered : particles_;
   out.write(checkpoint_magic, sizeof checkpoint_magic);
   put(out, std::uint32_t{Dim});
   put(out, std::uint32_t{sizeof(Real)});
-  put(out, std::uint64_t{particles_.size()});
-  put(out, std::uint64_t{particles_.n_fluid});
+  put(out, std::uint64_t{set.size()});
+  put(out, std::uint64_t{set.n_fluid});
   put(out, std::uint64_t{steps_});
   put(out, std::uint64_t{lost_});
   put(out, std::uint64_t{initial_fluid_});
   put(out, time_);
   put(out, dt_next_);
   for (int k = 0; k < Dim; ++k)
-    put_vec(out, particles_.position[k]);
+    put_vec(out, set.position[k]);
   for (int k = 0; k < Dim; ++k)
-    put_vec(out, particles_.velocity[k]);
-  put_vec(out, particles_.density);
-  put_vec(out, particles_.pressure);
-  put_vec(out, particles_.id);
+    put_vec(out, set.velocity[k]);
+  put_vec(out, set.density);
+  put_vec(out, set.pressure);
+  put_vec(out, set.id);
   if (!out)
     throw InvalidInput("checkpoint: write failed");
 }
@@ -1105,7 +1167,7 @@ void Solver<Dim, Real>::restore_state(std::istream& in) {
       throw InvalidInput("checkpoint: the particle ids repeat or exceed the particle count");
   }
   set.n_fluid = nf;
-  particles_ = std::move(set);
+  particles_ = distribution_ ? distribution_->distribute(set) : std::move(set);
   steps_ = steps;
   lost_ = lost;
   initial_fluid_ = initial;
@@ -1113,6 +1175,83 @@ void Solver<Dim, Real>::restore_state(std::istream& in) {
   dt_next_ = dt;
   sets_->invalidate();
   resize_work();
+  update_row_keys();
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::distribute(std::unique_ptr<Distribution<Dim, Real>> distribution) {
+  if (sph_.boundary == BoundaryModel::dummy) {
+    throw InvalidParameter(
+        "sph.boundary = dummy is not supported in a distributed run yet (a wall particle's "
+        "extrapolation needs the fluid up to two supports from a subdomain)");
+  }
+  distribution_ = std::move(distribution);
+  particles_ = distribution_->distribute(particles_);
+  sets_->invalidate();
+  resize_work();
+  update_row_keys();
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::begin_distributed_step() {
+  distribution_->begin_step(particles_);
+  sets_->invalidate();  // new ghosts, new owned particles: a new numbering
+  resize_work();
+  update_row_keys();
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::check_halo_margin(Real half) {
+  // The ghosts were chosen at the start of the step, within the halo width of the subdomain;
+  // the second evaluation is exact while no particle has moved more than halo_margin().
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles_.n_fluid);
+  double largest = 0;
+#pragma omp parallel for schedule(static) num_threads(team_size(sph_.threads)) \
+    reduction(max                                                              \
+              : largest)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double d2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      const double d = double(half) * double(drift_[k][i]);  // the predictor's move
+      d2 += d * d;
+    }
+    largest = std::max(largest, d2);
+  }
+  largest = std::sqrt(distribution_->max(largest));
+  if (largest > distribution_->halo_margin()) {
+    throw SimulationDiverged("the run stopped at " + where(steps_ + 1, time_) +
+                             ": a particle moved " + std::to_string(largest) +
+                             " m in half a step, more than the halo margin " +
+                             std::to_string(distribution_->halo_margin()) +
+                             " m (raise mpi.halo_skin or lower time.step)");
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::agree_or_throw(const std::string& local, const std::string& prefix) {
+  const std::string message = distribution_ ? distribution_->first_error(local) : local;
+  if (!message.empty())
+    throw SimulationDiverged(prefix + message);
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::update_row_keys() {
+  if (!distribution_) {
+    row_key_.clear();  // serial runs sort by index, as they always have
+    return;
+  }
+  // The serial order of a pair sum: fluid before boundary, ascending id within each.
+  const std::size_t n = particles_.size(), fe = particles_.fluid_end();
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), std::uint32_t{0});
+  const auto& id = particles_.id;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const bool fa = a < fe, fb = b < fe;
+    return fa != fb ? fa : id[a] < id[b];
+  });
+  row_key_.resize(n);
+  for (std::size_t r = 0; r < n; ++r)
+    row_key_[order[r]] = static_cast<std::uint32_t>(r);
 }
 
 template <int Dim, std::floating_point Real>

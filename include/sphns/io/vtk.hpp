@@ -23,6 +23,11 @@ template <int Dim, std::floating_point Real>
 void write_vtp(const std::filesystem::path& file, const ParticleSet<Dim, Real>& particles,
                double time);
 
+/// Writes a parallel PolyData file (.pvtp) whose pieces are the .vtp files `pieces` (paths
+/// relative to its folder) written by write_vtp, one per rank of a distributed run. Replaced
+/// atomically; throws OutputError naming the file.
+void write_pvtp(const std::filesystem::path& file, const std::vector<std::string>& pieces);
+
 /// A ParaView .pvd collection of snapshots. The file is replaced atomically after each `add()`
 /// (write_file_atomically), so that it stays valid, and lists every snapshot written, if the
 /// run stops or is killed.

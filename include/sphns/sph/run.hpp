@@ -52,6 +52,15 @@ struct RunControl {
   /// Continue the run saved in output.directory (its checkpoint.bin) instead of starting
   /// from the initial state. See run_simulation for the contract.
   bool resume = false;
+  /// A distributed run (`mpirun sphns run`, docs/mpi.md): called once with the case's solver,
+  /// the same on every rank, to make it this rank's part (sphns::mpi::distribute_solver). Rank
+  /// 0 then writes every file but the snapshot pieces (each rank its own), the stop request is
+  /// honoured by all ranks after the same step, and a blow-up stops all of them. Empty: serial.
+  std::function<void(Solver<2, double>&)> distribute_2d;
+  std::function<void(Solver<3, double>&)> distribute_3d;
+  /// With a distributed run: every rank's particle counts and times as a JSON array (called by
+  /// every rank; rank 0's text is used), for summary.json's "ranks".
+  std::function<std::string()> rank_reports;
 };
 
 /// What a run did (also written to summary.json).
@@ -72,9 +81,9 @@ struct RunReport {
 };
 
 /// The keys a resumed run may change ("section.key"): the end time (to extend a finished run),
-/// the progress display and the thread count (results do not depend on it).
-inline constexpr std::array<std::string_view, 3> resumable_keys{"time.end", "output.progress",
-                                                                "threads"};
+/// the progress display, the thread count and the decomposition (results depend on neither).
+inline constexpr std::array<std::string_view, 5> resumable_keys{
+    "time.end", "output.progress", "threads", "mpi.halo_skin", "mpi.rebalance_threshold"};
 
 /// The configuration to resume the run saved in `directory`: its config.toml with
 /// `overrides` ("section.key=value", resumable_keys only) applied and output.directory set to

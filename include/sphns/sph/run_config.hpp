@@ -99,6 +99,13 @@ struct PressureSensorSpec {
   std::vector<double> position;  ///< Dim coordinates.
 };
 
+/// [mpi]: the decomposition of `mpirun sphns run` (docs/mpi.md). Results do not depend on it
+/// (they are those of the serial run), only the time does.
+struct MpiConfig {
+  double halo_skin = 0.25;           ///< halo width 2h (1 + halo_skin)
+  double rebalance_threshold = 0.1;  ///< re-partition above max / mean - 1
+};
+
 /// The whole configuration of a run.
 struct RunConfig {
   /// "dam-break" (the paper's, and the experiments'), "taylor-green", "poiseuille"
@@ -112,6 +119,7 @@ struct RunConfig {
   SphConfig sph;
   SearchConfig search;
   OutputConfig output;
+  MpiConfig mpi;
   int threads = 0;
   /// Where each key was last set ("run.toml:12" or "--set"), for error messages.
   std::map<std::string, std::string> origin;

@@ -21,6 +21,7 @@
 #include "sphns/core/error.hpp"
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/search/point_sets.hpp"
+#include "sphns/sph/distribution.hpp"
 #include "sphns/sph/params.hpp"
 
 namespace sphns {
@@ -39,6 +40,12 @@ class SimulationDiverged : public Error {
 /// Particle fields in structure-of-arrays form (the paper's X, V, rho, p; Section 2.1). The
 /// first n_fluid particles are the moving (fluid) block, the rest are fixed boundary particles
 /// whose velocity stays 0, density rho0 and pressure 0.
+///
+/// A distributed run (Distribution, sph/distribution.hpp) puts n_ghost fluid ghosts between
+/// the two blocks: [0, n_fluid) the fluid this rank owns and integrates, [n_fluid,
+/// fluid_end()) copies of other ranks' fluid particles (sources only, refreshed from their
+/// owners before each evaluation), [fluid_end(), size()) the boundary particles this rank
+/// needs. Serial runs have n_ghost = 0.
 template <int Dim, std::floating_point Real>
 struct ParticleSet {
   std::array<std::vector<Real>, Dim> position{};
@@ -50,8 +57,11 @@ struct ParticleSet {
   /// `id` says who is who. Empty on input means 0, 1, ..., size() - 1.
   std::vector<std::uint32_t> id;
   std::size_t n_fluid = 0;
+  std::size_t n_ghost = 0;
 
   [[nodiscard]] std::size_t size() const noexcept { return density.size(); }
+  /// The first boundary particle: fluid (owned and ghosts) is [0, fluid_end()).
+  [[nodiscard]] std::size_t fluid_end() const noexcept { return n_fluid + n_ghost; }
   /// Calls f(field) for every per-particle vector (positions, velocities, density, pressure,
   /// id): whatever reorders, compacts or copies particles goes through here, so that no field
   /// can be left behind. f must accept std::vector<Real>& and std::vector<std::uint32_t>&.
@@ -65,7 +75,7 @@ struct ParticleSet {
     f(pressure);
     f(id);
   }
-  [[nodiscard]] std::size_t n_boundary() const noexcept { return size() - n_fluid; }
+  [[nodiscard]] std::size_t n_boundary() const noexcept { return size() - fluid_end(); }
   /// The positions lent to a neighbour search (moving block = fluid).
   [[nodiscard]] Positions<Dim, Real> positions() const noexcept {
     Positions<Dim, Real> p;
@@ -206,9 +216,10 @@ class Solver {
   [[nodiscard]] const NeighbourSearch<Dim, Real>& search() const noexcept {
     return sets_->search();
   }
-  /// Two point sets: fluid (set 0) searches fluid and boundary, boundary (set 1) searches
-  /// nothing. The pair loops use the combined numbering (boundary particle b is n_fluid + b),
-  /// which is the particle numbering itself: the combined positions are the particle arrays.
+  /// Three point sets: fluid (set 0) searches fluid, ghosts and boundary; ghosts (set 1, empty
+  /// in a serial run) and boundary (set 2) search nothing. The pair loops use the combined
+  /// numbering (boundary particle b is fluid_end() + b), which is the particle numbering
+  /// itself: the combined positions are the particle arrays.
   [[nodiscard]] const PointSets<Dim, Real>& point_sets() const noexcept { return *sets_; }
   [[nodiscard]] const SphParams& sph_params() const noexcept { return sph_; }
   [[nodiscard]] const TimeParams& time_params() const noexcept { return time_params_; }
@@ -242,6 +253,24 @@ class Solver {
   /// is excluded from both timers. An empty function removes it.
   using SearchObserver = std::function<void(const Positions<Dim, Real>&, const NeighbourList&)>;
   void set_search_observer(SearchObserver observer) { observer_ = std::move(observer); }
+
+  /// Makes this solver one rank's part of a distributed run: `distribution` turns the whole
+  /// particle set (this solver's, identical on every rank) into the rank's owned fluid, ghosts
+  /// and nearby boundary, and from then on every step begins with its migration and ghost
+  /// selection, refreshes the ghosts before the second evaluation (and after a Shepard
+  /// filter), and takes the step size, the lost count and shifting's speed over all ranks.
+  /// Rows are sorted by (fluid before boundary, id), so each owned particle's sums run over the
+  /// same neighbours in the same order as in a serial run: positions, velocities and densities
+  /// are bit-identical to it (docs/design.md, "MPI: the decomposed solver"). particles() is then
+  /// the local set; particles_in_input_order() and save_state() gather the whole set on rank 0
+  /// (collective; the other ranks get an empty set / write nothing), and restore_state() reads a
+  /// whole (serial-format) checkpoint on every rank and distributes it again, so a run resumes
+  /// on any number of ranks. Collective. Throws InvalidParameter for the options it does not
+  /// support: dummy walls (their rows would need the fluid two supports away).
+  void distribute(std::unique_ptr<Distribution<Dim, Real>> distribution);
+  [[nodiscard]] Distribution<Dim, Real>* distribution() const noexcept {
+    return distribution_.get();
+  }
 
  private:
   void evaluate_rates(bool at_predictor);
@@ -287,7 +316,8 @@ class Solver {
   TimeParams time_params_;
   SolverDomain<Dim, Real> domain_;
   static constexpr std::size_t fluid_set = 0;
-  static constexpr std::size_t boundary_set = 1;
+  static constexpr std::size_t ghost_set = 1;  // a distributed run's ghosts: sources only
+  static constexpr std::size_t boundary_set = 2;
   std::unique_ptr<PointSets<Dim, Real>> sets_;
   NeighbourList list_;
 
@@ -304,7 +334,7 @@ class Solver {
   std::vector<Real> sound_half_;
   std::vector<Real> p_rho2_;       // p / rho^2 of y^n
   std::vector<Real> p_rho2_half_;  // p / rho^2 of y*
-  // Dummy walls (size n_boundary, wall b is particle n_fluid + b): the extrapolated state of
+  // Dummy walls (size n_boundary, wall b is particle fluid_end() + b): the extrapolated state of
   // the current evaluation.
   std::vector<Real> wall_rho_;
   std::vector<Real> wall_sound_;
@@ -324,6 +354,15 @@ class Solver {
   std::vector<Index> order_;                      // scratch of reorder_particles
   std::unique_ptr<detail::PairLoopLanes> lanes_;  // scratch of simd_pair_loop
   std::uint64_t list_version_ = 0;  // counts the writes to list_ (simd_pair_loop's layout cache)
+  std::unique_ptr<Distribution<Dim, Real>> distribution_;
+  // Rows are sorted by row_key_[j] when it is not empty (distributed runs): the rank of j in
+  // the order (fluid before boundary, ascending id), so that sums run in the serial order.
+  std::vector<std::uint32_t> row_key_;
+  void update_row_keys();
+  void begin_distributed_step();
+  void check_halo_margin(Real half);
+  // Throws SimulationDiverged(prefix + message) on every rank when any rank has a message.
+  void agree_or_throw(const std::string& local, const std::string& prefix = "");
 };
 
 }  // namespace sphns

@@ -1,0 +1,147 @@
+#include "mpi_session.hpp"
+
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#ifdef SPHNS_WITH_MPI
+#include <mpi.h>
+
+#include "sphns/mpi/solver_distribution.hpp"
+#endif
+
+namespace sphns::cli {
+namespace {
+const MpiSession* current = nullptr;
+
+bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) {
+    if (std::getenv(name) != nullptr)
+      return true;
+  }
+  return false;
+}
+}  // namespace
+
+const MpiSession* mpi_session() noexcept {
+  return current;
+}
+
+#ifdef SPHNS_WITH_MPI
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  current = this;
+  if (!launched_by_mpi())
+    return;
+  int provided = 0;
+  // The solver's OpenMP threads never call MPI: only the main thread does.
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  active_ = true;
+}
+
+MpiSession::~MpiSession() {
+  if (active_)
+    MPI_Finalize();
+  current = nullptr;
+}
+
+void MpiSession::abort(const std::string& message, int status) const {
+  std::cerr << "sphns: error: rank " << rank_ << " of " << size_ << ": " << message << std::endl;
+  if (active_)
+    MPI_Abort(MPI_COMM_WORLD, status);
+  std::exit(status);
+}
+
+namespace {
+
+// Every rank's counts and times (a JSON object each) as one array on rank 0.
+template <int Dim>
+std::string rank_reports(const Solver<Dim, double>& solver) {
+  const auto* d = dynamic_cast<const mpi::SolverDistribution<Dim, double>*>(solver.distribution());
+  const mpi::RankReport r = d->report();
+  const SolverTimers& t = solver.timers();
+  const nlohmann::ordered_json mine{{"rank", r.rank},
+                                    {"owned", r.owned},
+                                    {"ghosts", r.ghosts},
+                                    {"boundary", r.boundary},
+                                    {"tau_tot", t.total},
+                                    {"tau_s", t.search},
+                                    {"pair_loop_seconds", t.pair_loop},
+                                    {"partition_seconds", r.comm.partition_seconds},
+                                    {"migration_seconds", r.comm.migration_seconds},
+                                    {"halo_seconds", r.comm.halo_seconds},
+                                    {"partitions", r.comm.partitions},
+                                    {"migrations", r.comm.migrations},
+                                    {"migrated_points", r.comm.migrated_points},
+                                    {"halo_exchanges", r.comm.halo_exchanges},
+                                    {"halo_values", r.comm.halo_values}};
+  const std::string text = mine.dump();
+  const int length = static_cast<int>(text.size());
+  const int size = d->size();
+  std::vector<int> lengths(static_cast<std::size_t>(size)), offsets(lengths.size() + 1, 0);
+  MPI_Comm comm = d->domain().communicator();
+  MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm);
+  for (std::size_t r2 = 0; r2 < lengths.size(); ++r2)
+    offsets[r2 + 1] = offsets[r2] + lengths[r2];
+  std::string all(d->rank() == 0 ? static_cast<std::size_t>(offsets.back()) : 0, ' ');
+  MPI_Gatherv(text.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR,
+              0, comm);
+  if (d->rank() != 0)
+    return {};
+  nlohmann::ordered_json array = nlohmann::ordered_json::array();
+  for (std::size_t r2 = 0; r2 < lengths.size(); ++r2)
+    array.push_back(nlohmann::ordered_json::parse(
+        all.substr(static_cast<std::size_t>(offsets[r2]), static_cast<std::size_t>(lengths[r2]))));
+  return array.dump();
+}
+
+}  // namespace
+
+void distribute_run(const RunConfig& config, RunControl& control) {
+  if (current == nullptr || !current->active())
+    return;
+  mpi::SolverDistributionParams params;
+  params.halo_skin = config.mpi.halo_skin;
+  params.rebalance_threshold = config.mpi.rebalance_threshold;
+  // The solver the run distributes, for its summary's per-rank figures.
+  auto solver2 = std::make_shared<const Solver<2, double>*>(nullptr);
+  auto solver3 = std::make_shared<const Solver<3, double>*>(nullptr);
+  control.distribute_2d = [params, solver2](Solver<2, double>& s) {
+    mpi::distribute_solver(MPI_COMM_WORLD, s, params);
+    *solver2 = &s;
+  };
+  control.distribute_3d = [params, solver3](Solver<3, double>& s) {
+    mpi::distribute_solver(MPI_COMM_WORLD, s, params);
+    *solver3 = &s;
+  };
+  control.rank_reports = [solver2, solver3] {
+    return *solver2 != nullptr ? rank_reports(**solver2) : rank_reports(**solver3);
+  };
+}
+
+#else  // a build without MPI: never a launcher's session
+
+MpiSession::MpiSession(int&, char**&) {
+  current = this;
+  if (launched_by_mpi()) {
+    std::cerr << "sphns: warning: started by an MPI launcher, but this build has no MPI "
+                 "(SPHNS_WITH_MPI off): every rank runs the whole case on its own\n";
+  }
+}
+MpiSession::~MpiSession() {
+  current = nullptr;
+}
+void MpiSession::abort(const std::string& message, int status) const {
+  std::cerr << "sphns: error: " << message << std::endl;
+  std::exit(status);
+}
+void distribute_run(const RunConfig&, RunControl&) {}
+
+#endif
+
+}  // namespace sphns::cli

@@ -1,0 +1,304 @@
+#include "sphns/mpi/solver_distribution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "../search/instantiate.hpp"
+#include "sphns/core/error.hpp"
+
+namespace sphns::mpi {
+
+void SolverDistributionParams::validate() const {
+  if (!(std::isfinite(halo_skin) && halo_skin > 0))
+    throw InvalidParameter("mpi.halo_skin must be > 0 (got " + std::to_string(halo_skin) + ")");
+  if (!(std::isfinite(rebalance_threshold) && rebalance_threshold >= 0)) {
+    throw InvalidParameter("mpi.rebalance_threshold must be >= 0 (got " +
+                           std::to_string(rebalance_threshold) + ")");
+  }
+}
+
+namespace {
+
+template <class T>
+MPI_Datatype datatype();
+template <>
+MPI_Datatype datatype<float>() {
+  return MPI_FLOAT;
+}
+template <>
+MPI_Datatype datatype<double>() {
+  return MPI_DOUBLE;
+}
+
+template <int Dim, std::floating_point Real>
+DomainParams<Dim, Real> domain_params(const Solver<Dim, Real>& solver,
+                                      const SolverDistributionParams& params) {
+  params.validate();
+  DomainParams<Dim, Real> d;
+  d.box = solver.domain().box;
+  d.periodic = solver.domain().periodic;
+  d.halo_width = 2.0 * solver.sph_params().smoothing_length * (1.0 + params.halo_skin);
+  d.rebalance_threshold = params.rebalance_threshold;
+  return d;
+}
+
+// The fields that travel with a fluid particle: velocity (Dim), density, pressure.
+template <int Dim, std::floating_point Real>
+constexpr std::size_t travelling_fields = Dim + 2;
+
+// Particles [first, last) of `set` as travelling points.
+template <int Dim, std::floating_point Real>
+PointData<Dim, Real> to_points(const ParticleSet<Dim, Real>& set, std::size_t first,
+                               std::size_t last) {
+  PointData<Dim, Real> p;
+  const auto range = [&](const auto& v) {
+    using V = std::remove_cvref_t<decltype(v)>;
+    return V(v.begin() + static_cast<std::ptrdiff_t>(first),
+             v.begin() + static_cast<std::ptrdiff_t>(last));
+  };
+  for (int k = 0; k < Dim; ++k)
+    p.position[k] = range(set.position[k]);
+  p.id = range(set.id);
+  for (int k = 0; k < Dim; ++k)
+    p.fields.push_back(range(set.velocity[k]));
+  p.fields.push_back(range(set.density));
+  p.fields.push_back(range(set.pressure));
+  return p;
+}
+
+// Appends the points (positions, ids, fields as to_points lays them out) to `set`.
+template <int Dim, std::floating_point Real>
+void append_points(const PointData<Dim, Real>& p, ParticleSet<Dim, Real>& set) {
+  const auto append = [](auto& to, const auto& from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  for (int k = 0; k < Dim; ++k) {
+    append(set.position[k], p.position[k]);
+    append(set.velocity[k], p.fields[static_cast<std::size_t>(k)]);
+  }
+  append(set.density, p.fields[Dim]);
+  append(set.pressure, p.fields[Dim + 1]);
+  append(set.id, p.id);
+}
+
+template <int Dim, std::floating_point Real>
+void append_particles(const ParticleSet<Dim, Real>& from, ParticleSet<Dim, Real>& to) {
+  PointData<Dim, Real> p = to_points(from, 0, from.size());
+  append_points(p, to);
+}
+
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+SolverDistribution<Dim, Real>::SolverDistribution(MPI_Comm comm, const Solver<Dim, Real>& solver,
+                                                  const SolverDistributionParams& params)
+    : domain_(comm, domain_params(solver, params)),
+      margin_(solver.sph_params().smoothing_length * params.halo_skin) {}
+
+template <int Dim, std::floating_point Real>
+ParticleSet<Dim, Real> SolverDistribution<Dim, Real>::distribute(
+    const ParticleSet<Dim, Real>& all) {
+  // Every rank has the whole set: rank r starts with the r-th slice of the fluid, then the
+  // bisection and one migration give each rank its subdomain's fluid.
+  const std::size_t nf = all.n_fluid;
+  const auto p = static_cast<std::size_t>(size()), r = static_cast<std::size_t>(rank());
+  PointData<Dim, Real> owned = to_points(all, nf * r / p, nf * (r + 1) / p);
+  boundary_all_ = ParticleSet<Dim, Real>{};
+  append_points(to_points(all, nf, all.size()), boundary_all_);
+  boundary_partition_ = std::numeric_limits<std::uint64_t>::max();
+  domain_.partition(owned);
+  domain_.migrate(owned);
+  ParticleSet<Dim, Real> local;
+  assemble(owned, local);
+  return local;
+}
+
+template <int Dim, std::floating_point Real>
+void SolverDistribution<Dim, Real>::begin_step(ParticleSet<Dim, Real>& local) {
+  PointData<Dim, Real> owned = to_points(local, 0, local.n_fluid);
+  if (!domain_.rebalance(owned))
+    domain_.migrate(owned);
+  assemble(owned, local);
+}
+
+template <int Dim, std::floating_point Real>
+void SolverDistribution<Dim, Real>::select_boundary() {
+  // The boundary never moves: chosen again only when the subdomains change.
+  if (boundary_partition_ == domain_.stats().partitions)
+    return;
+  boundary_partition_ = domain_.stats().partitions;
+  std::vector<std::size_t> near;
+  for (std::size_t b = 0; b < boundary_all_.size(); ++b) {
+    std::array<Real, Dim> x;
+    for (int k = 0; k < Dim; ++k)
+      x[k] = boundary_all_.position[k][b];
+    if (domain_.near(x, rank()))
+      near.push_back(b);
+  }
+  boundary_near_ = ParticleSet<Dim, Real>{};
+  boundary_near_.for_each_field([&](auto& field) { field.reserve(near.size()); });
+  ParticleSet<Dim, Real>& all = boundary_all_;
+  for (const std::size_t b : near) {
+    for (int k = 0; k < Dim; ++k) {
+      boundary_near_.position[k].push_back(all.position[k][b]);
+      boundary_near_.velocity[k].push_back(all.velocity[k][b]);
+    }
+    boundary_near_.density.push_back(all.density[b]);
+    boundary_near_.pressure.push_back(all.pressure[b]);
+    boundary_near_.id.push_back(all.id[b]);
+  }
+}
+
+template <int Dim, std::floating_point Real>
+void SolverDistribution<Dim, Real>::assemble(PointData<Dim, Real>& owned,
+                                             ParticleSet<Dim, Real>& local) {
+  PointData<Dim, Real> ghosts;
+  plan_ = domain_.plan_halo(owned, ghosts);
+  ghosts.fields.assign(travelling_fields<Dim, Real>, std::vector<Real>(plan_.ghosts()));
+  std::vector<std::span<const Real>> from;
+  std::vector<std::span<Real>> to;
+  for (std::size_t f = 0; f < travelling_fields<Dim, Real>; ++f) {
+    from.emplace_back(owned.fields[f]);
+    to.emplace_back(ghosts.fields[f]);
+  }
+  domain_.exchange(plan_, from, to);
+  select_boundary();
+  local = ParticleSet<Dim, Real>{};
+  append_points(owned, local);
+  append_points(ghosts, local);
+  append_particles(boundary_near_, local);
+  local.n_fluid = owned.size();
+  local.n_ghost = ghosts.size();
+  owned_ = local.n_fluid;
+  ghosts_ = local.n_ghost;
+}
+
+template <int Dim, std::floating_point Real>
+void SolverDistribution<Dim, Real>::refresh_ghosts(std::span<std::vector<Real>* const> fields) {
+  std::vector<std::span<const Real>> from;
+  std::vector<std::span<Real>> to;
+  for (std::vector<Real>* f : fields) {
+    if (f->size() < owned_ + ghosts_)
+      throw InvalidParameter("refresh_ghosts: a field shorter than the owned fluid and ghosts");
+    from.emplace_back(f->data(), owned_);
+    to.emplace_back(f->data() + owned_, ghosts_);
+  }
+  domain_.exchange(plan_, from, to);
+}
+
+template <int Dim, std::floating_point Real>
+double SolverDistribution<Dim, Real>::min(double local) {
+  double global = local;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, domain_.communicator());
+  return global;
+}
+
+template <int Dim, std::floating_point Real>
+double SolverDistribution<Dim, Real>::max(double local) {
+  double global = local;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, domain_.communicator());
+  return global;
+}
+
+template <int Dim, std::floating_point Real>
+std::uint64_t SolverDistribution<Dim, Real>::sum(std::uint64_t local) {
+  std::uint64_t global = local;
+  MPI_Allreduce(&local, &global, 1, MPI_UINT64_T, MPI_SUM, domain_.communicator());
+  return global;
+}
+
+template <int Dim, std::floating_point Real>
+std::string SolverDistribution<Dim, Real>::first_error(const std::string& local) {
+  const int mine = local.empty() ? size() : rank();
+  int first = mine;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, domain_.communicator());
+  if (first == size())
+    return {};
+  std::string message = first == rank() ? local : std::string();
+  auto length = static_cast<std::uint64_t>(message.size());
+  MPI_Bcast(&length, 1, MPI_UINT64_T, first, domain_.communicator());
+  message.resize(length);
+  MPI_Bcast(message.data(), static_cast<int>(length), MPI_CHAR, first, domain_.communicator());
+  return "rank " + std::to_string(first) + ": " + message;
+}
+
+namespace {
+
+// Concatenates every rank's `local` on rank 0, by rank.
+template <class T>
+std::vector<T> gather_values(const std::vector<T>& local, MPI_Datatype type, MPI_Comm comm,
+                             int rank, int size) {
+  const int count = static_cast<int>(local.size());
+  std::vector<int> counts(static_cast<std::size_t>(size)), offsets(counts.size() + 1, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  std::partial_sum(counts.begin(), counts.end(), offsets.begin() + 1);
+  std::vector<T> all(rank == 0 ? static_cast<std::size_t>(offsets.back()) : 0);
+  MPI_Gatherv(local.data(), count, type, all.data(), counts.data(), offsets.data(), type, 0, comm);
+  return all;
+}
+
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+ParticleSet<Dim, Real> SolverDistribution<Dim, Real>::gather(const ParticleSet<Dim, Real>& local) {
+  const MPI_Comm comm = domain_.communicator();
+  const PointData<Dim, Real> owned = to_points(local, 0, local.n_fluid);
+  PointData<Dim, Real> all;
+  for (int k = 0; k < Dim; ++k)
+    all.position[k] = gather_values(owned.position[k], datatype<Real>(), comm, rank(), size());
+  all.id = gather_values(owned.id, MPI_UINT32_T, comm, rank(), size());
+  for (const std::vector<Real>& field : owned.fields)
+    all.fields.push_back(gather_values(field, datatype<Real>(), comm, rank(), size()));
+  if (rank() != 0)
+    return {};
+  // The serial order: the fluid by id, then the (replicated, fixed) boundary by id.
+  std::vector<std::size_t> order(all.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return all.id[a] < all.id[b]; });
+  PointData<Dim, Real> sorted;
+  const auto permute = [&](const auto& v) {
+    std::remove_cvref_t<decltype(v)> out(v.size());
+    for (std::size_t s = 0; s < order.size(); ++s)
+      out[s] = v[order[s]];
+    return out;
+  };
+  for (int k = 0; k < Dim; ++k)
+    sorted.position[k] = permute(all.position[k]);
+  sorted.id = permute(all.id);
+  for (const std::vector<Real>& field : all.fields)
+    sorted.fields.push_back(permute(field));
+  ParticleSet<Dim, Real> out;
+  append_points(sorted, out);
+  append_particles(boundary_all_, out);
+  out.n_fluid = sorted.size();
+  return out;
+}
+
+template <int Dim, std::floating_point Real>
+RankReport SolverDistribution<Dim, Real>::report() const {
+  RankReport r;
+  r.rank = rank();
+  r.owned = owned_;
+  r.ghosts = ghosts_;
+  r.boundary = boundary_near_.size();
+  r.comm = domain_.stats();
+  return r;
+}
+
+template <int Dim, std::floating_point Real>
+void distribute_solver(MPI_Comm comm, Solver<Dim, Real>& solver,
+                       const SolverDistributionParams& params) {
+  solver.distribute(std::make_unique<SolverDistribution<Dim, Real>>(comm, solver, params));
+}
+
+#define SPHNS_INST(D, R)                   \
+  template class SolverDistribution<D, R>; \
+  template void distribute_solver<D, R>(MPI_Comm, Solver<D, R>&, const SolverDistributionParams&);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
+
+}  // namespace sphns::mpi
