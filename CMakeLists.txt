@@ -110,6 +110,10 @@ if(SPHNS_WITH_MPI)
   sphns_add_library(sphns_mpi mpi ${SPHNS_MPI_PARTS})
   # Only the search for now; a solver-level source in src/mpi would add sphns_sph here.
   target_link_libraries(sphns_mpi PUBLIC sphns_search MPI::MPI_CXX)
+  # sphns uses MPI's C interface only. Without these, <mpi.h> pulls in the deprecated C++
+  # bindings (Open MPI's mpicxx.h), which do not compile under -Wall -Werror in a user's code
+  # that does not treat MPI's headers as system headers.
+  target_compile_definitions(sphns_mpi PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 
 # Everything: what the program, the tests and the benchmarks link.

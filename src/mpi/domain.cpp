@@ -1,6 +1,13 @@
 // The distributed domain (include/sphns/mpi/domain.hpp): recursive coordinate bisection on cell
 // borders, migration, the halo plan and the halo exchange.
 //
+// The bisection (docs/mpi.md, "Decomposition"): cuts lie on the borders of cells of side
+// cell_size counted from box.lower, each border box.lower + j * cell_size computed in double and
+// rounded to Real; histograms and owner() compare points with the same rounded borders. With
+// fewer cells than ranks along the cut axes a cut may give an empty subdomain: allowed, it owns
+// nothing and receives no ghosts. Counts are exchanged as MPI ints: at most 2^31 - 1 values in
+// one message (ResourceLimit beyond).
+//
 // Every collective first agrees on errors (agree_on_error): a rank that finds bad input still
 // takes part in the reduction, and then every rank throws the same message, which names the
 // failing rank. No rank is ever left waiting in a collective that another rank skipped.
@@ -425,6 +432,19 @@ void keep_and_append(PointData<Dim, Real>& p, const std::vector<int>& dest, int 
   }
 }
 
+/// `p` becomes the points of `values` (Dim coordinates per point) with `ids`, without fields.
+template <int Dim, std::floating_point Real>
+void set_points(PointData<Dim, Real>& p, const std::vector<Real>& values,
+                std::vector<std::uint32_t> ids) {
+  p.id = std::move(ids);
+  p.fields.clear();
+  for (int k = 0; k < Dim; ++k) {
+    p.position[k].resize(p.id.size());
+    for (std::size_t g = 0; g < p.id.size(); ++g)
+      p.position[k][g] = values[g * Dim + static_cast<std::size_t>(k)];
+  }
+}
+
 }  // namespace
 
 // ---- parameters ---------------------------------------------------------------------------
@@ -720,13 +740,7 @@ HaloPlan Domain<Dim, Real>::plan_halo(const PointData<Dim, Real>& owned,
   std::vector<std::uint32_t> ids(plan.sent());
   for (std::size_t n = 0; n < ids.size(); ++n)
     ids[n] = owned.id[plan.send_index[n]];
-  ghosts.id = all_to_all(comm_, ids, sent, received, 1);
-  ghosts.fields.clear();
-  for (int k = 0; k < Dim; ++k) {
-    ghosts.position[k].resize(ghosts.id.size());
-    for (std::size_t g = 0; g < ghosts.id.size(); ++g)
-      ghosts.position[k][g] = values[g * Dim + static_cast<std::size_t>(k)];
-  }
+  set_points(ghosts, values, all_to_all(comm_, ids, sent, received, 1));
   stats_.halo_values += values.size();
   stats_.halo_seconds += watch.seconds();
   return plan;

@@ -6,6 +6,7 @@
 #                          the sph files it has)
 #   consumer.search_only_install  the same from an install of the search component alone (its
 #                          headers must not need the others)
+#   consumer.mpi_only      mpi_only/: COMPONENTS mpi and sphns::mpi (with SPHNS_WITH_MPI)
 #   consumer.bad_requests  bad_requests/: missing dependencies, optional and unknown components;
 #                          its configuration must fail on the unknown required component
 #
@@ -62,6 +63,9 @@ sphns_consumer_test(search_only search_only CONFIGURE_ARGS ${_hide_sph_dependenc
 sphns_consumer_test(search_only_install search_only
   INSTALL_COMPONENT search
   CONFIGURE_ARGS ${_hide_sph_dependencies} -DSPHNS_EXPECT_SEARCH_ONLY_PREFIX=ON)
+if(SPHNS_WITH_MPI)
+  sphns_consumer_test(mpi_only mpi_only)
+endif()
 sphns_consumer_test(bad_requests bad_requests
   EXPECT_CONFIGURE_ERROR "bad_requests: the non-required requests behaved"
                          "sphns has no component 'no_such_component'")
