@@ -25,19 +25,16 @@ constexpr double length = 4, rc = 0.25;
 template <int Dim, class Real>
 std::size_t search_mismatches(const std::array<bool, Dim>& periodic, double halo) {
   const PointData<Dim, Real> all = global_cloud<Dim, Real>(1500, length, rc, halo, periodic, 0, 7);
-  PointData<Dim, Real> owned = round_robin_share(all, world_rank(), world_size());
-  Domain<Dim, Real> domain(MPI_COMM_WORLD, cube_params<Dim, Real>(length, halo, periodic));
-  domain.partition(owned);
-  domain.migrate(owned);
-  PointData<Dim, Real> ghosts;
-  const HaloPlan plan = domain.plan_halo(owned, ghosts);
+  const Distributed<Dim, Real> d(all, cube_params<Dim, Real>(length, halo, periodic));
+  const PointData<Dim, Real>&owned = d.owned, &ghosts = d.ghosts;
+  const HaloPlan& plan = d.plan;
   EXPECT_EQ(plan.ghosts(), ghosts.size());
   for (const std::uint32_t g : ghosts.id)  // a rank never ghosts its own points
     EXPECT_EQ(std::count(owned.id.begin(), owned.id.end(), g), 0) << "ghost id " << g;
 
   SearchParams<Dim, Real> search;
   search.radius = Real(rc);
-  search.domain.box = domain.params().box;
+  search.domain.box = d.domain.params().box;
   search.domain.periodic = periodic;
   std::array<std::vector<Real>, Dim> coord;
   Positions<Dim, Real> positions;
@@ -94,23 +91,20 @@ TYPED_TEST(HaloTest, ExchangeCopiesFieldsExactly) {
   std::array<bool, D> periodic{};
   periodic.fill(true);
   const PointData<D, R> all = global_cloud<D, R>(800, length, rc, rc, periodic, 2, 11);
-  PointData<D, R> owned = round_robin_share(all, world_rank(), world_size());
-  Domain<D, R> domain(MPI_COMM_WORLD, cube_params<D, R>(length, rc, periodic));
-  domain.partition(owned);
-  domain.migrate(owned);
-  PointData<D, R> ghosts;
-  const HaloPlan plan = domain.plan_halo(owned, ghosts);
+  Distributed<D, R> d(all, cube_params<D, R>(length, rc, periodic));
+  const PointData<D, R>&owned = d.owned, &ghosts = d.ghosts;
+  const HaloPlan& plan = d.plan;
   std::vector<std::vector<R>> ghost_fields(2, std::vector<R>(plan.ghosts(), R(-7)));
   const std::vector<std::span<const R>> in{owned.fields[0], owned.fields[1]};
   const std::vector<std::span<R>> out{ghost_fields[0], ghost_fields[1]};
-  domain.exchange(plan, in, out);
+  d.domain.exchange(plan, in, out);
   for (std::size_t g = 0; g < plan.ghosts(); ++g) {
     for (std::size_t f = 0; f < 2; ++f)
       EXPECT_EQ(ghost_fields[f][g], all.fields[f][ghosts.id[g]]) << "ghost " << g;
     for (int k = 0; k < D; ++k)
       EXPECT_EQ(ghosts.position[k][g], all.position[k][ghosts.id[g]]);
   }
-  EXPECT_EQ(domain.stats().halo_exchanges, 1u);
+  EXPECT_EQ(d.domain.stats().halo_exchanges, 1u);
   if (world_size() > 1) {
     // Uniform points in a periodic box: every rank has neighbours and ghosts.
     EXPECT_GT(plan.ghosts(), 0u);
@@ -123,19 +117,15 @@ TYPED_TEST(HaloTest, ExchangeRefusesMismatchedSpansOnEveryRank) {
   using R = typename TypeParam::real;
   const std::array<bool, D> periodic{};
   const PointData<D, R> all = global_cloud<D, R>(300, length, rc, rc, periodic, 1, 3);
-  PointData<D, R> owned = round_robin_share(all, world_rank(), world_size());
-  Domain<D, R> domain(MPI_COMM_WORLD, cube_params<D, R>(length, rc, periodic));
-  domain.partition(owned);
-  domain.migrate(owned);
-  PointData<D, R> ghosts;
-  const HaloPlan plan = domain.plan_halo(owned, ghosts);
+  Distributed<D, R> d(all, cube_params<D, R>(length, rc, periodic));
+  const HaloPlan& plan = d.plan;
   // Only the last rank passes a ghost span one value too long: every rank must throw, naming it.
   const bool bad = world_rank() == world_size() - 1;
   std::vector<R> ghost_field(plan.ghosts() + (bad ? 1 : 0));
-  const std::vector<std::span<const R>> in{owned.fields[0]};
+  const std::vector<std::span<const R>> in{d.owned.fields[0]};
   const std::vector<std::span<R>> out{ghost_field};
   try {
-    domain.exchange(plan, in, out);
+    d.domain.exchange(plan, in, out);
     ADD_FAILURE() << "exchange accepted a ghost span of the wrong length";
   } catch (const InvalidParameter& e) {
     EXPECT_NE(std::string(e.what()).find("rank " + std::to_string(world_size() - 1)),
@@ -150,8 +140,8 @@ TYPED_TEST(HaloTest, ExchangeRefusesMismatchedSpansOnEveryRank) {
     const bool with_field = world_rank() == 0;
     std::vector<R> right(plan.ghosts());
     const std::vector<std::span<R>> right_out{right};
-    EXPECT_THROW(domain.exchange(plan, with_field ? std::span(in) : std::span(none),
-                                 with_field ? std::span(right_out) : std::span(none_out)),
+    EXPECT_THROW(d.domain.exchange(plan, with_field ? std::span(in) : std::span(none),
+                                   with_field ? std::span(right_out) : std::span(none_out)),
                  InvalidParameter);
   }
 }

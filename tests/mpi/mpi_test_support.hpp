@@ -175,4 +175,19 @@ DomainParams<Dim, Real> cube_params(double length, double halo, std::array<bool,
   return p;
 }
 
+/// A cloud distributed over MPI_COMM_WORLD: shared round robin, partitioned, migrated, with its
+/// halo planned.
+template <int Dim, class Real>
+struct Distributed {
+  Domain<Dim, Real> domain;
+  PointData<Dim, Real> owned, ghosts;
+  HaloPlan plan;
+  Distributed(const PointData<Dim, Real>& all, const DomainParams<Dim, Real>& params)
+      : domain(MPI_COMM_WORLD, params), owned(round_robin_share(all, world_rank(), world_size())) {
+    domain.partition(owned);
+    domain.migrate(owned);
+    plan = domain.plan_halo(owned, ghosts);
+  }
+};
+
 }  // namespace sphns::mpi::test
