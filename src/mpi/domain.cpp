@@ -367,6 +367,12 @@ std::optional<LocalError> check_exchange(const HaloPlan& plan,
   const auto entries = static_cast<std::size_t>(ranks) + 1;
   if (plan.send_offset.size() != entries || plan.recv_offset.size() != entries)
     return bad("the plan was not made by plan_halo on this domain (" + str(ranks) + " ranks)");
+  if (!std::is_sorted(plan.send_offset.begin(), plan.send_offset.end()) ||
+      !std::is_sorted(plan.recv_offset.begin(), plan.recv_offset.end()) ||
+      plan.send_offset.front() != 0 || plan.recv_offset.front() != 0 ||
+      plan.send_offset.back() != plan.send_index.size()) {
+    return bad("the plan's offsets are not those of a plan made by plan_halo");
+  }
   if (owned.size() != ghost.size()) {
     return bad(str(owned.size()) + " owned fields but " + str(ghost.size()) + " ghost fields");
   }
