@@ -111,6 +111,10 @@ if(SPHNS_WITH_MPI)
   # The domain needs the search; the decomposed solver (src/mpi/solver_distribution.cpp) the
   # solver.
   target_link_libraries(sphns_mpi PUBLIC sphns_search sphns_sph MPI::MPI_CXX)
+  # sphns uses MPI's C interface only. Without these, <mpi.h> pulls in the deprecated C++
+  # bindings (Open MPI's mpicxx.h), which do not compile under -Wall -Werror in a user's code
+  # that does not treat MPI's headers as system headers.
+  target_compile_definitions(sphns_mpi PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 
 # Everything: what the program, the tests and the benchmarks link.

@@ -16,3 +16,5 @@ foreach(ranks IN ITEMS 1 2 3 4)
     LABELS "mpi" TIMEOUT 180 PROCESSORS ${ranks}
     ENVIRONMENT "${SPHNS_MPI_TEST_ENVIRONMENT}")
 endforeach()
+
+include(run_tests.cmake)
