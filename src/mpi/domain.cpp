@@ -324,15 +324,16 @@ std::optional<LocalError> check_points(const PointData<Dim, Real>& p,
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < Dim; ++k) {
       const Real x = p.position[k][i];
-      const std::string which = "point " + str(i) + " (id " + str(p.id[i]) + ")";
+      // Named only on failure: this loop runs over every point at every migration.
+      const auto which = [&] { return "point " + str(i) + " (id " + str(p.id[i]) + ")"; };
       if (!std::isfinite(x)) {
         return LocalError{
             ErrorKind::invalid_input,
-            where + which + " has a non-finite coordinate " + str(x) + " on axis " + str(k)};
+            where + which() + " has a non-finite coordinate " + str(x) + " on axis " + str(k)};
       }
       if (params.periodic[k] && !(x >= params.box.lower[k] && x < params.box.upper[k])) {
         return LocalError{ErrorKind::invalid_input,
-                          where + which + " lies outside the periodic box on axis " + str(k) +
+                          where + which() + " lies outside the periodic box on axis " + str(k) +
                               ": " + str(x) + " is not in [" + str(params.box.lower[k]) + ", " +
                               str(params.box.upper[k]) + ")"};
       }

@@ -454,8 +454,11 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
     rejected = e.what();
   }
   timers_.search += search_time.seconds();
-  agree_or_throw(rejected, "the run blew up at " + where(steps_ + 1, time_) +
-                               ": the neighbour search rejected the positions: ");
+  if (!rejected.empty()) {
+    rejected = "the run blew up at " + where(steps_ + 1, time_) +
+               ": the neighbour search rejected the positions: " + rejected;
+  }
+  agree_or_throw(rejected);
   if (observer_) {
     const Stopwatch observer_time;
     observer_(sets_->combined_positions(), list_);
@@ -1194,7 +1197,13 @@ void Solver<Dim, Real>::distribute(std::unique_ptr<Distribution<Dim, Real>> dist
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::begin_distributed_step() {
+  const std::vector<std::uint32_t> before = particles_.id;
+  const std::size_t owned = particles_.n_fluid, ghosts = particles_.n_ghost;
   distribution_->begin_step(particles_);
+  // The same particles in the same slots (nothing migrated, the same ghosts): the search's
+  // lists and grids still hold, as in a serial step.
+  if (particles_.n_fluid == owned && particles_.n_ghost == ghosts && particles_.id == before)
+    return;
   sets_->invalidate();  // new ghosts, new owned particles: a new numbering
   resize_work();
   update_row_keys();
@@ -1228,10 +1237,10 @@ void Solver<Dim, Real>::check_halo_margin(Real half) {
 }
 
 template <int Dim, std::floating_point Real>
-void Solver<Dim, Real>::agree_or_throw(const std::string& local, const std::string& prefix) {
+void Solver<Dim, Real>::agree_or_throw(const std::string& local) {
   const std::string message = distribution_ ? distribution_->first_error(local) : local;
   if (!message.empty())
-    throw SimulationDiverged(prefix + message);
+    throw SimulationDiverged(message);
 }
 
 template <int Dim, std::floating_point Real>

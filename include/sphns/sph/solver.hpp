@@ -361,8 +361,8 @@ class Solver {
   void update_row_keys();
   void begin_distributed_step();
   void check_halo_margin(Real half);
-  // Throws SimulationDiverged(prefix + message) on every rank when any rank has a message.
-  void agree_or_throw(const std::string& local, const std::string& prefix = "");
+  // Throws SimulationDiverged on every rank when any rank has a message (the lowest rank's).
+  void agree_or_throw(const std::string& local);
 };
 
 }  // namespace sphns
