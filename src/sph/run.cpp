@@ -340,10 +340,12 @@ template <int Dim>
 void RunDriver<Dim>::announce() const {
   const SphParams& sp = solver_->sph_params();
   log_ << "sphns run: " << c_.case_name << " " << Dim << "D, " << solver_->initial_fluid()
-       << " fluid + " << solver_->particles().n_boundary()
-       << " boundary particles, h = " << significant(sp.smoothing_length, 6)
-       << " m, c0 = " << significant(sp.sound_speed, 6) << " m/s, search "
-       << to_string(c_.search.method) << ", output in " << dir_.string() << "\n";
+       << " fluid + " << boundary_ << " boundary particles, h = "
+       << significant(sp.smoothing_length, 6) << " m, c0 = " << significant(sp.sound_speed, 6)
+       << " m/s, search " << to_string(c_.search.method);
+  if (const Distribution<Dim, Real>* d = solver_->distribution())
+    log_ << ", " << d->size() << " MPI ranks";
+  log_ << ", output in " << dir_.string() << "\n";
   if (report_.resumed) {
     log_ << "sphns run: resuming from the checkpoint at t = " << shortest(solver_->time())
          << " s (step " << solver_->steps() << ") to time.end = " << shortest(c_.time.end)

@@ -16,7 +16,8 @@ else()
   set(_dam_spacing 0.04)
 endif()
 # name -> arguments of `sphns run`
-set(_case_dam_break --set time.end=0.05 --set case.spacing=${_dam_spacing} ${_quiet})
+set(_case_dam_break --set time.end=0.05 --set output.interval=0.025 --set case.spacing=${_dam_spacing}
+    ${_quiet})
 set(_case_taylor_green ${PROJECT_SOURCE_DIR}/docs/validation/taylor_green.toml
     --set case.spacing=0.04 --set time.end=1.1 ${_quiet})
 foreach(case IN ITEMS dam_break taylor_green)
@@ -34,3 +35,18 @@ foreach(case IN ITEMS dam_break taylor_green)
       ENVIRONMENT "${SPHNS_MPI_TEST_ENVIRONMENT}")
   endforeach()
 endforeach()
+
+# Resumed on another number of ranks, with .pvtp snapshots (tests/mpi/resume_runs.sh).
+add_test(NAME mpi.run.dam_break.resume_on_other_ranks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_runs.sh ${MPIEXEC_EXECUTABLE} ${_sphns}
+                 ${_out}/dam_break_serial ${_out}/dam_break_resumed 0.025 0.05 ${_case_dam_break})
+set_tests_properties(mpi.run.dam_break.resume_on_other_ranks PROPERTIES
+  LABELS "mpi" TIMEOUT 600 PROCESSORS 2 FIXTURES_REQUIRED mpi_dam_break_serial
+  ENVIRONMENT "${SPHNS_MPI_TEST_ENVIRONMENT}")
+
+# Errors and a signal end every rank with a message naming the rank (tests/mpi/error_runs.sh).
+add_test(NAME mpi.run.errors_end_every_rank
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/error_runs.sh ${MPIEXEC_EXECUTABLE} ${_sphns}
+                 ${_out}/errors)
+set_tests_properties(mpi.run.errors_end_every_rank PROPERTIES
+  LABELS "mpi" TIMEOUT 900 PROCESSORS 2 ENVIRONMENT "${SPHNS_MPI_TEST_ENVIRONMENT}")
