@@ -69,6 +69,7 @@ std::string rank_reports(const Solver<Dim, double>& solver) {
                                     {"owned", r.owned},
                                     {"ghosts", r.ghosts},
                                     {"boundary", r.boundary},
+      {"halo_choices", r.halo_choices},
                                     {"tau_tot", t.total},
                                     {"tau_s", t.search},
                                     {"pair_loop_seconds", t.pair_loop},

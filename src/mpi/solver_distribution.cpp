@@ -118,10 +118,54 @@ ParticleSet<Dim, Real> SolverDistribution<Dim, Real>::distribute(
 
 template <int Dim, std::floating_point Real>
 void SolverDistribution<Dim, Real>::begin_step(ParticleSet<Dim, Real>& local) {
+  if (!halo_expired(local)) {
+    std::vector<Real>* state[2 * Dim + 2];
+    for (int k = 0; k < Dim; ++k) {
+      state[2 * k] = &local.position[k];
+      state[2 * k + 1] = &local.velocity[k];
+    }
+    state[2 * Dim] = &local.density;
+    state[2 * Dim + 1] = &local.pressure;
+    refresh_ghosts(state);
+    return;
+  }
   PointData<Dim, Real> owned = to_points(local, 0, local.n_fluid);
   if (!domain_.rebalance(owned))
     domain_.migrate(owned);
   assemble(owned, local);
+}
+
+template <int Dim, std::floating_point Real>
+bool SolverDistribution<Dim, Real>::halo_expired(const ParticleSet<Dim, Real>& local) {
+  // Chosen again at half the margin: the other half covers the next step's predictor.
+  const bool here = local.n_fluid != owned_ || local_move(local.position) > 0.5 * margin_;
+  return max(here ? 1.0 : 0.0) > 0;
+}
+
+template <int Dim, std::floating_point Real>
+double SolverDistribution<Dim, Real>::local_move(
+    const std::array<std::vector<Real>, Dim>& positions) const {
+  const DomainParams<Dim, Real>& p = domain_.params();
+  double largest2 = 0;
+  for (std::size_t i = 0; i < owned_; ++i) {
+    double d2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      double d = double(positions[k][i]) - double(reference_[k][i]);
+      if (p.periodic[k]) {  // a wrapped particle moved by d -+ L
+        const double length = double(p.box.upper[k]) - double(p.box.lower[k]);
+        d -= length * std::round(d / length);
+      }
+      d2 += d * d;
+    }
+    largest2 = std::max(largest2, d2);
+  }
+  return std::sqrt(largest2);
+}
+
+template <int Dim, std::floating_point Real>
+double SolverDistribution<Dim, Real>::largest_move(
+    const std::array<std::vector<Real>, Dim>& positions) {
+  return max(local_move(positions));
 }
 
 template <int Dim, std::floating_point Real>
@@ -174,6 +218,9 @@ void SolverDistribution<Dim, Real>::assemble(PointData<Dim, Real>& owned,
   local.n_ghost = ghosts.size();
   owned_ = local.n_fluid;
   ghosts_ = local.n_ghost;
+  for (int k = 0; k < Dim; ++k)
+    reference_[k].assign(local.position[k].begin(), local.position[k].begin() + owned_);
+  ++halo_choices_;
 }
 
 template <int Dim, std::floating_point Real>
@@ -285,6 +332,7 @@ RankReport SolverDistribution<Dim, Real>::report() const {
   r.owned = owned_;
   r.ghosts = ghosts_;
   r.boundary = boundary_near_.size();
+  r.halo_choices = halo_choices_;
   r.comm = domain_.stats();
   return r;
 }

@@ -966,7 +966,7 @@ void Solver<Dim, Real>::step(double max_dt) {
   wrap_positions(pos_half_, nf);
   if (distribution_) {
     // The ghosts of y*, as their owners computed (and wrapped) them.
-    check_halo_margin(half);
+    check_halo_margin();
     std::vector<Real>* predicted[2 * Dim + 1];
     for (int k = 0; k < Dim; ++k) {
       predicted[2 * k] = &pos_half_[k];
@@ -1188,6 +1188,11 @@ void Solver<Dim, Real>::distribute(std::unique_ptr<Distribution<Dim, Real>> dist
         "sph.boundary = dummy is not supported in a distributed run yet (a wall particle's "
         "extrapolation needs the fluid up to two supports from a subdomain)");
   }
+  if (sph_.reorder_every > 0) {
+    throw InvalidParameter(
+        "sph.reorder_every > 0 is not supported in a distributed run (the halo's send lists "
+        "hold the owned particles' slots between two choices of the halo)");
+  }
   distribution_ = std::move(distribution);
   particles_ = distribution_->distribute(particles_);
   sets_->invalidate();
@@ -1210,27 +1215,15 @@ void Solver<Dim, Real>::begin_distributed_step() {
 }
 
 template <int Dim, std::floating_point Real>
-void Solver<Dim, Real>::check_halo_margin(Real half) {
-  // The ghosts were chosen at the start of the step, within the halo width of the subdomain;
-  // the second evaluation is exact while no particle has moved more than halo_margin().
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles_.n_fluid);
-  double largest = 0;
-#pragma omp parallel for schedule(static) num_threads(team_size(sph_.threads)) \
-    reduction(max                                                              \
-              : largest)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    double d2 = 0;
-    for (int k = 0; k < Dim; ++k) {
-      const double d = double(half) * double(drift_[k][i]);  // the predictor's move
-      d2 += d * d;
-    }
-    largest = std::max(largest, d2);
-  }
-  largest = std::sqrt(distribution_->max(largest));
+void Solver<Dim, Real>::check_halo_margin() {
+  // The ghosts were chosen within the halo width of the subdomain; the second evaluation is
+  // exact while no particle has moved more than halo_margin() since. begin_step() chooses them
+  // again at half of it, so only a step far beyond the stability bound gets here.
+  const double largest = distribution_->largest_move(pos_half_);
   if (largest > distribution_->halo_margin()) {
     throw SimulationDiverged("the run stopped at " + where(steps_ + 1, time_) +
                              ": a particle moved " + std::to_string(largest) +
-                             " m in half a step, more than the halo margin " +
+                             " m since the halo was chosen, more than its margin " +
                              std::to_string(distribution_->halo_margin()) +
                              " m (raise mpi.halo_skin or lower time.step)");
   }

@@ -30,8 +30,9 @@ status=$?
 [[ $(grep -c "sphns: error:" "$out/diverged.log") -eq 1 ]] || fail "blow-up: not one message"
 grep -q '"status": "diverged"' "$out/diverged/summary.json" || fail "blow-up: summary"
 
-# 4. SIGTERM to mpirun (forwarded to the ranks; a background job ignores SIGINT): all stop after the same step, write the
-#    checkpoint, and the run resumes to its end.
+# 4. SIGTERM to one rank only (mpirun's own forwarding gives the ranks 1 s before SIGKILL,
+#    too little for a slow machine): every rank stops after the same step, rank 0 writes the
+#    checkpoint and the summary, and the run resumes to its end.
 dir="$out/interrupted"
 timeout 300 "$mpiexec" -np 2 --oversubscribe "$sphns" run "${quiet[@]}" --set time.end=0.05 \
   --set output.interval=0.001 --set "output.directory=\"$dir\"" >"$out/signal.log" 2>&1 &
@@ -40,7 +41,10 @@ for _ in $(seq 600); do
   [[ -f "$dir/series.csv" && $(wc -l <"$dir/series.csv") -ge 4 ]] && break
   sleep 0.5
 done
-kill -TERM "$pid"
+launcher=$(pgrep -P "$pid" | head -1)     # timeout -> mpirun -> the ranks
+rank=$(pgrep -P "$launcher" | tail -1)
+[[ -n "$rank" ]] || fail "signal: no rank process found"
+kill -TERM "$rank"
 wait "$pid"
 grep -q '"status": "interrupted"' "$dir/summary.json" || fail "signal: summary not interrupted"
 [[ -f "$dir/checkpoint.bin" ]] || fail "signal: no checkpoint"

@@ -30,6 +30,7 @@ struct SolverDistributionParams {
 struct RankReport {
   int rank = 0;
   std::uint64_t owned = 0, ghosts = 0, boundary = 0;
+  std::uint64_t halo_choices = 0;  ///< Times the halo was chosen (the rest: refreshed).
   CommStats comm;
 };
 
@@ -45,6 +46,7 @@ class SolverDistribution final : public Distribution<Dim, Real> {
   void begin_step(ParticleSet<Dim, Real>& local) override;
   void refresh_ghosts(std::span<std::vector<Real>* const> fields) override;
   [[nodiscard]] double halo_margin() const noexcept override { return margin_; }
+  [[nodiscard]] double largest_move(const std::array<std::vector<Real>, Dim>& positions) override;
   [[nodiscard]] double min(double local) override;
   [[nodiscard]] double max(double local) override;
   [[nodiscard]] std::uint64_t sum(std::uint64_t local) override;
@@ -58,6 +60,10 @@ class SolverDistribution final : public Distribution<Dim, Real> {
  private:
   void assemble(PointData<Dim, Real>& owned, ParticleSet<Dim, Real>& local);
   void select_boundary();
+  // Collective: whether any rank needs the halo chosen again.
+  bool halo_expired(const ParticleSet<Dim, Real>& local);
+  // The largest distance on this rank of an owned particle from its reference_ position.
+  double local_move(const std::array<std::vector<Real>, Dim>& positions) const;
 
   Domain<Dim, Real> domain_;
   double margin_ = 0;
@@ -66,6 +72,8 @@ class SolverDistribution final : public Distribution<Dim, Real> {
   std::uint64_t boundary_partition_ = 0;  // domain partitions when boundary_near_ was chosen
   HaloPlan plan_;
   std::size_t owned_ = 0, ghosts_ = 0;
+  std::array<std::vector<Real>, Dim> reference_{};  // owned positions when the halo was chosen
+  std::uint64_t halo_choices_ = 0;
 };
 
 /// `solver` made one rank's part of a run over `comm` (Solver::distribute). Collective.

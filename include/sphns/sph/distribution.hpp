@@ -31,17 +31,23 @@ class Distribution {
   /// block first) to this rank's part: partitions the fluid, keeps the owned fluid, the ghosts
   /// and the boundary particles near the subdomain.
   [[nodiscard]] virtual ParticleSet<Dim, Real> distribute(const ParticleSet<Dim, Real>& all) = 0;
-  /// Before a step: re-partitions when unbalanced, migrates owned fluid that left the
-  /// subdomain, selects the new ghosts (with position, velocity, density and pressure from
-  /// their owners) and the boundary particles near the subdomain.
+  /// Before a step: refreshes the ghosts' position, velocity, density and pressure from their
+  /// owners; or, when the halo has to be chosen again (a particle moved more than half the
+  /// halo margin since it was chosen, or a rank's fluid count changed), re-partitions when
+  /// unbalanced, migrates the fluid that left its subdomain and selects the ghosts and the
+  /// boundary particles near the subdomain anew. Between two such choices the local arrays
+  /// keep their numbering (the search keeps its lists), as Verlet lists keep theirs.
   virtual void begin_step(ParticleSet<Dim, Real>& local) = 0;
   /// The ghost slots [n_fluid, n_fluid + n_ghost) of each field get the values of their
   /// owners' [0, n_fluid) (the ghosts of the last begin_step()).
   virtual void refresh_ghosts(std::span<std::vector<Real>* const> fields) = 0;
-  /// How far (Euclidean) a particle may move between begin_step() and the second evaluation of
-  /// the step for the ghosts to still hold every neighbour within the support: half of the
-  /// halo width beyond the support (both particles of a pair move).
+  /// How far (Euclidean) a particle may move from where it was when the ghosts were chosen for
+  /// them to still hold every neighbour within the support: half of the halo width beyond the
+  /// support (both particles of a pair move).
   [[nodiscard]] virtual double halo_margin() const noexcept = 0;
+  /// The largest distance (minimum image on periodic axes), over all ranks, of an owned
+  /// particle at `positions` from where it was when the ghosts were chosen.
+  [[nodiscard]] virtual double largest_move(const std::array<std::vector<Real>, Dim>& positions) = 0;
 
   [[nodiscard]] virtual double min(double local) = 0;
   [[nodiscard]] virtual double max(double local) = 0;

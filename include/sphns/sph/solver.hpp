@@ -360,7 +360,7 @@ class Solver {
   std::vector<std::uint32_t> row_key_;
   void update_row_keys();
   void begin_distributed_step();
-  void check_halo_margin(Real half);
+  void check_halo_margin();
   // Throws SimulationDiverged on every rank when any rank has a message (the lowest rank's).
   void agree_or_throw(const std::string& local);
 };
