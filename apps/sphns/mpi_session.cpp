@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -51,7 +52,11 @@ MpiSession::~MpiSession() {
 }
 
 void MpiSession::abort(const std::string& message, int status) const {
-  std::cerr << "sphns: error: rank " << rank_ << " of " << size_ << ": " << message << std::endl;
+  // One write: the ranks' lines must not interleave, and the first rank to abort kills the
+  // others, so each prints its whole line before it aborts.
+  std::cerr << ("sphns: error: rank " + std::to_string(rank_) + " of " + std::to_string(size_) +
+                ": " + message + "\n")
+            << std::flush;
   if (active_)
     MPI_Abort(MPI_COMM_WORLD, status);
   std::exit(status);
@@ -69,7 +74,7 @@ std::string rank_reports(const Solver<Dim, double>& solver) {
                                     {"owned", r.owned},
                                     {"ghosts", r.ghosts},
                                     {"boundary", r.boundary},
-      {"halo_choices", r.halo_choices},
+                                    {"halo_choices", r.halo_choices},
                                     {"tau_tot", t.total},
                                     {"tau_s", t.search},
                                     {"pair_loop_seconds", t.pair_loop},

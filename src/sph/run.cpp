@@ -340,9 +340,10 @@ template <int Dim>
 void RunDriver<Dim>::announce() const {
   const SphParams& sp = solver_->sph_params();
   log_ << "sphns run: " << c_.case_name << " " << Dim << "D, " << solver_->initial_fluid()
-       << " fluid + " << boundary_ << " boundary particles, h = "
-       << significant(sp.smoothing_length, 6) << " m, c0 = " << significant(sp.sound_speed, 6)
-       << " m/s, search " << to_string(c_.search.method);
+       << " fluid + " << boundary_
+       << " boundary particles, h = " << significant(sp.smoothing_length, 6)
+       << " m, c0 = " << significant(sp.sound_speed, 6) << " m/s, search "
+       << to_string(c_.search.method);
   if (const Distribution<Dim, Real>* d = solver_->distribution())
     log_ << ", " << d->size() << " MPI ranks";
   log_ << ", output in " << dir_.string() << "\n";
@@ -527,6 +528,7 @@ detail::RunTimers RunDriver<Dim>::timers_now() const {
   t.steps = solver_->steps();
   t.tau_s += solver_->timers().search;
   t.tau_tot += solver_->timers().total;
+  t.pair_loop += solver_->timers().pair_loop;
   t.output_seconds += output_seconds_;
   t.wall_seconds += wall_.seconds();
   t.search = detail::add_counters(solver_->search().stats(), before_.search);

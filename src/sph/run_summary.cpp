@@ -116,6 +116,7 @@ void write_run_timers(const std::filesystem::path& file, const RunTimers& t) {
   const Json j{{"steps", t.steps},
                {"tau_s", t.tau_s},
                {"tau_tot", t.tau_tot},
+               {"pair_loop_seconds", t.pair_loop},
                {"output_seconds", t.output_seconds},
                {"wall_seconds", t.wall_seconds},
                {"sessions", t.sessions},
@@ -141,6 +142,7 @@ std::optional<RunTimers> read_run_timers(const std::filesystem::path& file, std:
       return skip("belongs to step " + std::to_string(t.steps) + ", not to the checkpoint's");
     t.tau_s = j.at("tau_s").get<double>();
     t.tau_tot = j.at("tau_tot").get<double>();
+    t.pair_loop = j.value("pair_loop_seconds", 0.0);  // absent in files before issue 12's end
     t.output_seconds = j.at("output_seconds").get<double>();
     t.wall_seconds = j.at("wall_seconds").get<double>();
     t.sessions = j.at("sessions").get<std::uint64_t>();
@@ -175,6 +177,7 @@ void write_summary(const std::filesystem::path& file, const RunConfig& c,
   j["tau_s"] = tm.tau_s;
   j["tau_int"] = tm.tau_tot - tm.tau_s;
   j["tau_tot"] = tm.tau_tot;
+  j["pair_loop_seconds"] = tm.pair_loop;  // the pair loops' part of tau_int
   j["tau_s_share"] = tm.tau_tot > 0 ? tm.tau_s / tm.tau_tot : 0.0;
   j["ms_per_step"] = r.steps > 0 ? 1e3 * tm.tau_tot / double(r.steps) : 0.0;
   j["output_seconds"] = tm.output_seconds;

@@ -19,6 +19,7 @@ struct RunTimers {
   std::uint64_t steps = 0;  ///< The step of the checkpoint these belong to.
   double tau_s = 0;         ///< Solver timers: search.
   double tau_tot = 0;       ///< Solver timers: step().
+  double pair_loop = 0;     ///< Solver timers: the pair loops (part of tau_int).
   double output_seconds = 0;
   double wall_seconds = 0;
   std::uint64_t sessions = 1;  ///< 1 + the number of resumes.

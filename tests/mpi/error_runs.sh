@@ -9,11 +9,13 @@ run() { timeout 300 "$mpiexec" -np 2 --oversubscribe "$sphns" run "$@"; }
 fail() { echo "error_runs: $*"; exit 1; }
 quiet=(--set output.vtk=false --set 'output.progress="off"' --set threads=1)
 
-# 1. Bad input, seen by every rank: exit status 2, the message names the key and the rank.
+# 1. Bad input, seen by every rank: exit status 2, the message names the key and the rank (the
+#    first rank to abort ends the others, so which ranks print it varies).
 run --set time.step=-1 >"$out/bad.log" 2>&1
 status=$?
 [[ $status -eq 2 ]] || fail "bad input: exit status $status, not 2"
-grep -q "rank 0 of 2: .*time.step: must be > 0" "$out/bad.log" || fail "bad input: no message"
+grep -q "^sphns: error: rank [01] of 2: .*time.step: must be > 0" "$out/bad.log" ||
+  fail "bad input: no message"
 
 # 2. An error on rank 0 alone (its output directory cannot be made): every rank ends.
 run "${quiet[@]}" --set time.end=0.01 --set 'output.directory="/dev/null/run"' >"$out/one.log" 2>&1

@@ -47,7 +47,8 @@ class Distribution {
   [[nodiscard]] virtual double halo_margin() const noexcept = 0;
   /// The largest distance (minimum image on periodic axes), over all ranks, of an owned
   /// particle at `positions` from where it was when the ghosts were chosen.
-  [[nodiscard]] virtual double largest_move(const std::array<std::vector<Real>, Dim>& positions) = 0;
+  [[nodiscard]] virtual double largest_move(
+      const std::array<std::vector<Real>, Dim>& positions) = 0;
 
   [[nodiscard]] virtual double min(double local) = 0;
   [[nodiscard]] virtual double max(double local) = 0;
