@@ -40,7 +40,11 @@ DomainParams<Dim, Real> domain_params(const Solver<Dim, Real>& solver,
   DomainParams<Dim, Real> d;
   d.box = solver.domain().box;
   d.periodic = solver.domain().periodic;
-  d.halo_width = 2.0 * solver.sph_params().smoothing_length * (1.0 + params.halo_skin);
+  // Dummy walls near the subdomain extrapolate from the fluid within 2h of them: one more
+  // support of ghosts.
+  const SphParams& sph = solver.sph_params();
+  const double supports = sph.boundary == BoundaryModel::dummy ? 2.0 : 1.0;
+  d.halo_width = 2.0 * sph.smoothing_length * (supports + params.halo_skin);
   d.rebalance_threshold = params.rebalance_threshold;
   return d;
 }
@@ -67,6 +71,18 @@ PointData<Dim, Real> to_points(const ParticleSet<Dim, Real>& set, std::size_t fi
   p.fields.push_back(range(set.density));
   p.fields.push_back(range(set.pressure));
   return p;
+}
+
+// Appends particle i of `set` to `p` (laid out as to_points does).
+template <int Dim, std::floating_point Real>
+void append_point(const ParticleSet<Dim, Real>& set, std::size_t i, PointData<Dim, Real>& p) {
+  for (int k = 0; k < Dim; ++k) {
+    p.position[k].push_back(set.position[k][i]);
+    p.fields[static_cast<std::size_t>(k)].push_back(set.velocity[k][i]);
+  }
+  p.fields[Dim].push_back(set.density[i]);
+  p.fields[Dim + 1].push_back(set.pressure[i]);
+  p.id.push_back(set.id[i]);
 }
 
 // Appends the points (positions, ids, fields as to_points lays them out) to `set`.
@@ -287,41 +303,62 @@ std::vector<T> gather_values(const std::vector<T>& local, MPI_Datatype type, MPI
   return all;
 }
 
-}  // namespace
-
+// Every rank's `mine` on rank 0, sorted by id (empty elsewhere). Collective.
 template <int Dim, std::floating_point Real>
-ParticleSet<Dim, Real> SolverDistribution<Dim, Real>::gather(const ParticleSet<Dim, Real>& local) {
-  const MPI_Comm comm = domain_.communicator();
-  const PointData<Dim, Real> owned = to_points(local, 0, local.n_fluid);
+PointData<Dim, Real> gather_by_id(const PointData<Dim, Real>& mine, MPI_Comm comm, int rank,
+                                  int size) {
   PointData<Dim, Real> all;
   for (int k = 0; k < Dim; ++k)
-    all.position[k] = gather_values(owned.position[k], datatype<Real>(), comm, rank(), size());
-  all.id = gather_values(owned.id, MPI_UINT32_T, comm, rank(), size());
-  for (const std::vector<Real>& field : owned.fields)
-    all.fields.push_back(gather_values(field, datatype<Real>(), comm, rank(), size()));
-  if (rank() != 0)
+    all.position[k] = gather_values(mine.position[k], datatype<Real>(), comm, rank, size);
+  all.id = gather_values(mine.id, MPI_UINT32_T, comm, rank, size);
+  for (const std::vector<Real>& field : mine.fields)
+    all.fields.push_back(gather_values(field, datatype<Real>(), comm, rank, size));
+  if (rank != 0)
     return {};
-  // The serial order: the fluid by id, then the (replicated, fixed) boundary by id.
   std::vector<std::size_t> order(all.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return all.id[a] < all.id[b]; });
-  PointData<Dim, Real> sorted;
   const auto permute = [&](const auto& v) {
     std::remove_cvref_t<decltype(v)> out(v.size());
     for (std::size_t s = 0; s < order.size(); ++s)
       out[s] = v[order[s]];
     return out;
   };
+  PointData<Dim, Real> sorted;
   for (int k = 0; k < Dim; ++k)
     sorted.position[k] = permute(all.position[k]);
   sorted.id = permute(all.id);
   for (const std::vector<Real>& field : all.fields)
     sorted.fields.push_back(permute(field));
+  return sorted;
+}
+
+}  // namespace
+
+template <int Dim, std::floating_point Real>
+ParticleSet<Dim, Real> SolverDistribution<Dim, Real>::gather(const ParticleSet<Dim, Real>& local) {
+  // The serial order: the fluid by id, then the boundary by id. Each boundary particle is
+  // taken from the rank whose subdomain holds it, with the state that rank gave it (dummy
+  // walls: the extrapolated pressure and density).
+  const MPI_Comm comm = domain_.communicator();
+  PointData<Dim, Real> walls = to_points(local, 0, 0);
+  for (std::size_t b = local.fluid_end(); b < local.size(); ++b) {
+    std::array<Real, Dim> x;
+    for (int k = 0; k < Dim; ++k)
+      x[k] = local.position[k][b];
+    if (domain_.owner(x) == rank())
+      append_point(local, b, walls);
+  }
+  const PointData<Dim, Real> fluid =
+      gather_by_id(to_points(local, 0, local.n_fluid), comm, rank(), size());
+  const PointData<Dim, Real> boundary = gather_by_id(walls, comm, rank(), size());
+  if (rank() != 0)
+    return {};
   ParticleSet<Dim, Real> out;
-  append_points(sorted, out);
-  append_particles(boundary_all_, out);
-  out.n_fluid = sorted.size();
+  append_points(fluid, out);
+  out.n_fluid = fluid.size();
+  append_points(boundary, out);
   return out;
 }
 

@@ -27,8 +27,15 @@ RunProbes<Dim>::RunProbes(const RunConfig& c, const Solver<Dim, double>& solver)
         sensor.position[k] = s.position[static_cast<std::size_t>(k)];
       sensors.push_back(std::move(sensor));
     }
-    sensors_.emplace(solver.particles(), std::move(sensors),
-                     c.output.sensor_radius.value_or(c.geometry.spacing));
+    // A distributed run chooses and reads the sensors' wall particles in the whole set, which
+    // rank 0 gathers (collective; the other ranks write no probes).
+    const Distribution<Dim, double>* d = solver.distribution();
+    const ParticleSet<Dim, double> gathered =
+        d ? solver.particles_in_input_order() : ParticleSet<Dim, double>{};
+    if (!d || d->rank() == 0) {
+      sensors_.emplace(d ? gathered : solver.particles(), std::move(sensors),
+                       c.output.sensor_radius.value_or(c.geometry.spacing));
+    }
   }
 }
 
@@ -60,7 +67,7 @@ std::string RunProbes<Dim>::row(const Solver<Dim, double>& solver) const {
   const ParticleSet<Dim, double> gathered =
       solver.distribution() ? solver.particles_in_input_order() : ParticleSet<Dim, double>{};
   const ParticleSet<Dim, double>& particles = solver.distribution() ? gathered : solver.particles();
-  if (kind_ == Kind::sensors) {
+  if (kind_ == Kind::sensors && sensors_) {
     for (const double p : sensors_->read(particles))
       line.append(",").append(g(p));
   }

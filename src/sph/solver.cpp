@@ -231,9 +231,12 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   sets_->add_set({});  // fluid_set; the blocks are lent before every search
   sets_->add_set({});  // ghost_set: sources only
   sets_->add_set({});  // boundary_set: a source only, or the dummy walls' own fluid rows
-  for (const std::size_t source : {fluid_set, ghost_set, boundary_set})
-    sets_->set_active(ghost_set, source, false);
   const bool dummy = sph_.boundary == BoundaryModel::dummy;
+  // With dummy walls the boundary queries the fluid, which makes it a query set, laid out
+  // before the sets that are sources only: the ghosts then query the boundary too, so that the
+  // layout stays fluid, ghosts, boundary, the particles' own order (their rows go unused).
+  for (const std::size_t source : {fluid_set, ghost_set, boundary_set})
+    sets_->set_active(ghost_set, source, dummy && source == boundary_set);
   sets_->set_active(boundary_set, fluid_set, dummy);
   sets_->set_active(boundary_set, ghost_set, dummy);
   sets_->set_active(boundary_set, boundary_set, false);
@@ -1183,11 +1186,6 @@ void Solver<Dim, Real>::restore_state(std::istream& in) {
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::distribute(std::unique_ptr<Distribution<Dim, Real>> distribution) {
-  if (sph_.boundary == BoundaryModel::dummy) {
-    throw InvalidParameter(
-        "sph.boundary = dummy is not supported in a distributed run yet (a wall particle's "
-        "extrapolation needs the fluid up to two supports from a subdomain)");
-  }
   if (sph_.reorder_every > 0) {
     throw InvalidParameter(
         "sph.reorder_every > 0 is not supported in a distributed run (the halo's send lists "

@@ -1,8 +1,13 @@
 # `mpirun -np P sphns run` against the serial run (issue 13): for P = 1 to 4, the paper's dam
-# break over 500 steps and the periodic Taylor-Green vortex over 500 steps give a checkpoint
-# (every particle's position, velocity, density, pressure), series and probes byte-identical to
-# the serial run's (tests/mpi/compare_runs.sh). Under the sanitizers (10x slower) the dam break
-# runs at twice the spacing (a quarter of the particles), still 500 steps.
+# break, the dam break with dummy walls (no-slip, Fourtakas diffusion, a wall pressure sensor),
+# the periodic Taylor-Green vortex and the Poiseuille flow (periodic, dummy walls), each over
+# 500 steps, give a checkpoint (every particle's position, velocity, density, pressure), series
+# and probes byte-identical to the serial run's (tests/mpi/compare_runs.sh); a run resumed on
+# another number of ranks, and errors and signals (tests/mpi/resume_runs.sh, error_runs.sh).
+#
+# Under the sanitizers (10x slower; CI's second pass) each case runs 100 steps on 3 ranks only:
+# that pass looks for memory and undefined-behaviour errors in the distributed code, the plain
+# pass above for bit-identity.
 if(NOT TARGET sphns_cli)
   return()
 endif()
@@ -11,22 +16,44 @@ set(_compare ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.sh)
 set(_out ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(_quiet --set output.vtk=false --set "output.progress=\"off\"" --set threads=1)
 if(CMAKE_CXX_FLAGS MATCHES "fsanitize")
+  set(_sanitized ON)
+  set(_ranks 3)
   set(_dam_spacing 0.08)
-else()
+  else()
+  set(_sanitized OFF)
+  set(_ranks 1 2 3 4)
   set(_dam_spacing 0.04)
 endif()
+# The end times of 500 steps (dam break: dt = 1e-4 s; the others have variable steps).
+foreach(pair IN ITEMS "dam:0.05" "tgv:1.1" "poiseuille:0.27")
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 _name)
+  list(GET pair 1 _end)
+  if(_sanitized)
+    string(REGEX REPLACE "^0\\.05$" "0.01" _end ${_end})
+    string(REGEX REPLACE "^1\\.1$" "0.25" _end ${_end})
+    string(REGEX REPLACE "^0\\.27$" "0.06" _end ${_end})
+  endif()
+  set(_end_${_name} ${_end})
+endforeach()
 # name -> arguments of `sphns run`
-set(_case_dam_break --set time.end=0.05 --set output.interval=0.025 --set case.spacing=${_dam_spacing}
-    ${_quiet})
+set(_case_dam_break --set time.end=${_end_dam} --set output.interval=0.025
+    --set case.spacing=${_dam_spacing} ${_quiet})
 set(_case_taylor_green ${PROJECT_SOURCE_DIR}/docs/validation/taylor_green.toml
-    --set case.spacing=0.04 --set time.end=1.1 ${_quiet})
-foreach(case IN ITEMS dam_break taylor_green)
+    --set case.spacing=0.04 --set time.end=${_end_tgv} ${_quiet})
+set(_case_dummy_walls --set time.end=${_end_dam} --set case.spacing=0.1
+    --set "sph.boundary=\"dummy\"" --set "sph.wall=\"no-slip\""
+    --set "sph.density_diffusion=\"fourtakas\"" --set "output.sensors=[\"S 0.0 0.3\"]"
+    --set output.probe_interval=0.002 ${_quiet})
+set(_case_poiseuille ${PROJECT_SOURCE_DIR}/docs/validation/poiseuille.toml
+    --set case.spacing=5e-5 --set time.end=${_end_poiseuille} ${_quiet})
+foreach(case IN ITEMS dam_break taylor_green dummy_walls poiseuille)
   add_test(NAME mpi.run.${case}.serial
            COMMAND ${_sphns} run ${_case_${case}} --set "output.directory=\"${_out}/${case}_serial\"")
   set_tests_properties(mpi.run.${case}.serial PROPERTIES
     LABELS "mpi" TIMEOUT 300 FIXTURES_SETUP mpi_${case}_serial
     ENVIRONMENT "${SPHNS_MPI_TEST_ENVIRONMENT}")
-  foreach(ranks IN ITEMS 1 2 3 4)
+  foreach(ranks IN LISTS _ranks)
     add_test(NAME mpi.run.${case}.np${ranks}
              COMMAND bash ${_compare} ${MPIEXEC_EXECUTABLE} ${ranks} ${_sphns}
                      ${_out}/${case}_serial ${_out}/${case}_np${ranks} ${_case_${case}})
@@ -35,6 +62,9 @@ foreach(case IN ITEMS dam_break taylor_green)
       ENVIRONMENT "${SPHNS_MPI_TEST_ENVIRONMENT}")
   endforeach()
 endforeach()
+if(_sanitized)
+  return()
+endif()
 
 # Resumed on another number of ranks, with .pvtp snapshots (tests/mpi/resume_runs.sh).
 add_test(NAME mpi.run.dam_break.resume_on_other_ranks

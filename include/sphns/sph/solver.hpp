@@ -265,8 +265,8 @@ class Solver {
   /// the local set; particles_in_input_order() and save_state() gather the whole set on rank 0
   /// (collective; the other ranks get an empty set / write nothing), and restore_state() reads a
   /// whole (serial-format) checkpoint on every rank and distributes it again, so a run resumes
-  /// on any number of ranks. Collective. Throws InvalidParameter for the options it does not
-  /// support: dummy walls (their rows would need the fluid two supports away).
+  /// on any number of ranks. Collective. Throws InvalidParameter for particle reordering
+  /// (reorder_every > 0), which a distributed run does not support.
   void distribute(std::unique_ptr<Distribution<Dim, Real>> distribution);
   [[nodiscard]] Distribution<Dim, Real>* distribution() const noexcept {
     return distribution_.get();
