@@ -13,17 +13,14 @@
 #include <type_traits>
 #include <vector>
 
+#include "../search/test_support.hpp"
 #include "sphns/mpi/domain.hpp"
 
 namespace sphns::mpi::test {
 
-template <int D, class R>
-struct Config {
-  static constexpr int dim = D;
-  using real = R;
-};
-using AllConfigs =
-    ::testing::Types<Config<2, float>, Config<2, double>, Config<3, float>, Config<3, double>>;
+// The search tests' four configurations (Dim x Real).
+using sphns::test::AllConfigs;
+using sphns::test::Config;
 
 inline int world_rank() {
   int r = 0;
