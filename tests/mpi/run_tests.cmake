@@ -24,17 +24,16 @@ if(CMAKE_CXX_FLAGS MATCHES "fsanitize")
   set(_ranks 1 2 3 4)
   set(_dam_spacing 0.04)
 endif()
-# The end times of 500 steps (dam break: dt = 1e-4 s; the others have variable steps).
-foreach(pair IN ITEMS "dam:0.05" "tgv:1.1" "poiseuille:0.27")
-  string(REPLACE ":" ";" pair ${pair})
-  list(GET pair 0 _name)
-  list(GET pair 1 _end)
+# The end times of 500 steps, and of about 100 under the sanitizers (dam break: dt = 1e-4 s;
+# the others have variable steps): name:plain:sanitized.
+foreach(entry IN ITEMS "dam:0.05:0.01" "tgv:1.15:0.25" "poiseuille:0.27:0.06")
+  string(REPLACE ":" ";" entry ${entry})
+  list(GET entry 0 _name)
   if(_sanitized)
-    string(REGEX REPLACE "^0\\.05$" "0.01" _end ${_end})
-    string(REGEX REPLACE "^1\\.1$" "0.25" _end ${_end})
-    string(REGEX REPLACE "^0\\.27$" "0.06" _end ${_end})
+    list(GET entry 2 _end_${_name})
+  else()
+    list(GET entry 1 _end_${_name})
   endif()
-  set(_end_${_name} ${_end})
 endforeach()
 # name -> arguments of `sphns run`
 set(_case_dam_break --set time.end=${_end_dam} --set output.interval=0.025
