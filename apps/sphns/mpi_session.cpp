@@ -67,7 +67,7 @@ namespace {
 // Every rank's counts and times (a JSON object each) as one array on rank 0.
 template <int Dim>
 std::string rank_reports(const Solver<Dim, double>& solver) {
-  const auto* d = dynamic_cast<const mpi::SolverDistribution<Dim, double>*>(solver.distribution());
+  auto* d = dynamic_cast<mpi::SolverDistribution<Dim, double>*>(solver.distribution());
   const mpi::RankReport r = d->report();
   const SolverTimers& t = solver.timers();
   const nlohmann::ordered_json mine{{"rank", r.rank},
@@ -86,23 +86,12 @@ std::string rank_reports(const Solver<Dim, double>& solver) {
                                     {"migrated_points", r.comm.migrated_points},
                                     {"halo_exchanges", r.comm.halo_exchanges},
                                     {"halo_values", r.comm.halo_values}};
-  const std::string text = mine.dump();
-  const int length = static_cast<int>(text.size());
-  const int size = d->size();
-  std::vector<int> lengths(static_cast<std::size_t>(size)), offsets(lengths.size() + 1, 0);
-  MPI_Comm comm = d->domain().communicator();
-  MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm);
-  for (std::size_t r2 = 0; r2 < lengths.size(); ++r2)
-    offsets[r2 + 1] = offsets[r2] + lengths[r2];
-  std::string all(d->rank() == 0 ? static_cast<std::size_t>(offsets.back()) : 0, ' ');
-  MPI_Gatherv(text.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR,
-              0, comm);
+  const std::vector<std::string> all = d->gather_text(mine.dump());
   if (d->rank() != 0)
     return {};
   nlohmann::ordered_json array = nlohmann::ordered_json::array();
-  for (std::size_t r2 = 0; r2 < lengths.size(); ++r2)
-    array.push_back(nlohmann::ordered_json::parse(
-        all.substr(static_cast<std::size_t>(offsets[r2]), static_cast<std::size_t>(lengths[r2]))));
+  for (const std::string& text : all)
+    array.push_back(nlohmann::ordered_json::parse(text));
   return array.dump();
 }
 

@@ -24,6 +24,7 @@
 #include <utility>
 
 #include "../search/instantiate.hpp"
+#include "collectives.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/stopwatch.hpp"
 
@@ -60,17 +61,8 @@ std::string str(T v) {
   return s.str();
 }
 
-template <class T>
-MPI_Datatype mpi_type() {
-  if constexpr (std::same_as<T, float>)
-    return MPI_FLOAT;
-  else if constexpr (std::same_as<T, double>)
-    return MPI_DOUBLE;
-  else if constexpr (std::same_as<T, std::uint32_t>)
-    return MPI_UINT32_T;
-  else
-    return MPI_UINT64_T;
-}
+using detail::broadcast_text;
+using detail::mpi_type;
 
 // ---- errors agreed by all ranks -----------------------------------------------------------
 
@@ -107,14 +99,10 @@ void agree_on_error(MPI_Comm comm, int rank, const std::optional<LocalError>& lo
   const int failed = least[0];
   if (failed == INT_MAX)
     return;
-  int header[2] = {local ? static_cast<int>(local->kind) : 0,
-                   local ? static_cast<int>(local->message.size()) : 0};
-  MPI_Bcast(header, 2, MPI_INT, failed, comm);
-  std::string message(static_cast<std::size_t>(header[1]), '\0');
-  if (rank == failed)
-    message = local->message;
-  MPI_Bcast(message.data(), header[1], MPI_CHAR, failed, comm);
-  throw_error(static_cast<ErrorKind>(header[0]), message);
+  int kind = local ? static_cast<int>(local->kind) : 0;
+  MPI_Bcast(&kind, 1, MPI_INT, failed, comm);
+  const std::string message = broadcast_text(comm, failed, rank, local ? local->message : "");
+  throw_error(static_cast<ErrorKind>(kind), message);
 }
 
 void agree_on_error(MPI_Comm comm, int rank, const std::optional<LocalError>& local) {

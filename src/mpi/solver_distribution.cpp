@@ -7,6 +7,7 @@
 #include <string>
 
 #include "../search/instantiate.hpp"
+#include "collectives.hpp"
 #include "sphns/core/error.hpp"
 
 namespace sphns::mpi {
@@ -22,16 +23,7 @@ void SolverDistributionParams::validate() const {
 
 namespace {
 
-template <class T>
-MPI_Datatype datatype();
-template <>
-MPI_Datatype datatype<float>() {
-  return MPI_FLOAT;
-}
-template <>
-MPI_Datatype datatype<double>() {
-  return MPI_DOUBLE;
-}
+using detail::gather_values;
 
 template <int Dim, std::floating_point Real>
 DomainParams<Dim, Real> domain_params(const Solver<Dim, Real>& solver,
@@ -73,16 +65,12 @@ PointData<Dim, Real> to_points(const ParticleSet<Dim, Real>& set, std::size_t fi
   return p;
 }
 
-// Appends particle i of `set` to `p` (laid out as to_points does).
 template <int Dim, std::floating_point Real>
-void append_point(const ParticleSet<Dim, Real>& set, std::size_t i, PointData<Dim, Real>& p) {
-  for (int k = 0; k < Dim; ++k) {
-    p.position[k].push_back(set.position[k][i]);
-    p.fields[static_cast<std::size_t>(k)].push_back(set.velocity[k][i]);
-  }
-  p.fields[Dim].push_back(set.density[i]);
-  p.fields[Dim + 1].push_back(set.pressure[i]);
-  p.id.push_back(set.id[i]);
+std::array<Real, Dim> position_of(const ParticleSet<Dim, Real>& set, std::size_t i) {
+  std::array<Real, Dim> x;
+  for (int k = 0; k < Dim; ++k)
+    x[k] = set.position[k][i];
+  return x;
 }
 
 // Appends the points (positions, ids, fields as to_points lays them out) to `set`.
@@ -190,25 +178,10 @@ void SolverDistribution<Dim, Real>::select_boundary() {
   if (boundary_partition_ == domain_.stats().partitions)
     return;
   boundary_partition_ = domain_.stats().partitions;
-  std::vector<std::size_t> near;
-  for (std::size_t b = 0; b < boundary_all_.size(); ++b) {
-    std::array<Real, Dim> x;
-    for (int k = 0; k < Dim; ++k)
-      x[k] = boundary_all_.position[k][b];
-    if (domain_.near(x, rank()))
-      near.push_back(b);
-  }
   boundary_near_ = ParticleSet<Dim, Real>{};
-  boundary_near_.for_each_field([&](auto& field) { field.reserve(near.size()); });
-  ParticleSet<Dim, Real>& all = boundary_all_;
-  for (const std::size_t b : near) {
-    for (int k = 0; k < Dim; ++k) {
-      boundary_near_.position[k].push_back(all.position[k][b]);
-      boundary_near_.velocity[k].push_back(all.velocity[k][b]);
-    }
-    boundary_near_.density.push_back(all.density[b]);
-    boundary_near_.pressure.push_back(all.pressure[b]);
-    boundary_near_.id.push_back(all.id[b]);
+  for (std::size_t b = 0; b < boundary_all_.size(); ++b) {
+    if (domain_.near(position_of(boundary_all_, b), rank()))
+      boundary_near_.append(boundary_all_, b);
   }
 }
 
@@ -280,28 +253,25 @@ std::string SolverDistribution<Dim, Real>::first_error(const std::string& local)
   MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, domain_.communicator());
   if (first == size())
     return {};
-  std::string message = first == rank() ? local : std::string();
-  auto length = static_cast<std::uint64_t>(message.size());
-  MPI_Bcast(&length, 1, MPI_UINT64_T, first, domain_.communicator());
-  message.resize(length);
-  MPI_Bcast(message.data(), static_cast<int>(length), MPI_CHAR, first, domain_.communicator());
-  return "rank " + std::to_string(first) + ": " + message;
+  return "rank " + std::to_string(first) + ": " +
+         detail::broadcast_text(domain_.communicator(), first, rank(), local);
+}
+
+template <int Dim, std::floating_point Real>
+std::vector<std::string> SolverDistribution<Dim, Real>::gather_text(const std::string& local) {
+  std::vector<int> lengths;
+  const std::vector<char> all = gather_values(std::vector<char>(local.begin(), local.end()),
+                                              domain_.communicator(), rank(), size(), &lengths);
+  std::vector<std::string> texts;
+  auto next = all.begin();
+  for (const int n : lengths) {
+    texts.emplace_back(next, next + n);
+    next += n;
+  }
+  return texts;
 }
 
 namespace {
-
-// Concatenates every rank's `local` on rank 0, by rank.
-template <class T>
-std::vector<T> gather_values(const std::vector<T>& local, MPI_Datatype type, MPI_Comm comm,
-                             int rank, int size) {
-  const int count = static_cast<int>(local.size());
-  std::vector<int> counts(static_cast<std::size_t>(size)), offsets(counts.size() + 1, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  std::partial_sum(counts.begin(), counts.end(), offsets.begin() + 1);
-  std::vector<T> all(rank == 0 ? static_cast<std::size_t>(offsets.back()) : 0);
-  MPI_Gatherv(local.data(), count, type, all.data(), counts.data(), offsets.data(), type, 0, comm);
-  return all;
-}
 
 // Every rank's `mine` on rank 0, sorted by id (empty elsewhere). Collective.
 template <int Dim, std::floating_point Real>
@@ -309,10 +279,10 @@ PointData<Dim, Real> gather_by_id(const PointData<Dim, Real>& mine, MPI_Comm com
                                   int size) {
   PointData<Dim, Real> all;
   for (int k = 0; k < Dim; ++k)
-    all.position[k] = gather_values(mine.position[k], datatype<Real>(), comm, rank, size);
-  all.id = gather_values(mine.id, MPI_UINT32_T, comm, rank, size);
+    all.position[k] = gather_values(mine.position[k], comm, rank, size);
+  all.id = gather_values(mine.id, comm, rank, size);
   for (const std::vector<Real>& field : mine.fields)
-    all.fields.push_back(gather_values(field, datatype<Real>(), comm, rank, size));
+    all.fields.push_back(gather_values(field, comm, rank, size));
   if (rank != 0)
     return {};
   std::vector<std::size_t> order(all.size());
@@ -342,17 +312,15 @@ ParticleSet<Dim, Real> SolverDistribution<Dim, Real>::gather(const ParticleSet<D
   // taken from the rank whose subdomain holds it, with the state that rank gave it (dummy
   // walls: the extrapolated pressure and density).
   const MPI_Comm comm = domain_.communicator();
-  PointData<Dim, Real> walls = to_points(local, 0, 0);
+  ParticleSet<Dim, Real> walls;
   for (std::size_t b = local.fluid_end(); b < local.size(); ++b) {
-    std::array<Real, Dim> x;
-    for (int k = 0; k < Dim; ++k)
-      x[k] = local.position[k][b];
-    if (domain_.owner(x) == rank())
-      append_point(local, b, walls);
+    if (domain_.owner(position_of(local, b)) == rank())
+      walls.append(local, b);
   }
   const PointData<Dim, Real> fluid =
       gather_by_id(to_points(local, 0, local.n_fluid), comm, rank(), size());
-  const PointData<Dim, Real> boundary = gather_by_id(walls, comm, rank(), size());
+  const PointData<Dim, Real> boundary =
+      gather_by_id(to_points(walls, 0, walls.size()), comm, rank(), size());
   if (rank() != 0)
     return {};
   ParticleSet<Dim, Real> out;

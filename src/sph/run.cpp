@@ -137,20 +137,11 @@ ParticleSet<Dim, double> owned_piece(const ParticleSet<Dim, double>& local,
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return local.id[a] < local.id[b]; });
   ParticleSet<Dim, double> piece;
-  const auto take = [&](const ParticleSet<Dim, double>& from, std::size_t i) {
-    for (int k = 0; k < Dim; ++k) {
-      piece.position[k].push_back(from.position[k][i]);
-      piece.velocity[k].push_back(from.velocity[k][i]);
-    }
-    piece.density.push_back(from.density[i]);
-    piece.pressure.push_back(from.pressure[i]);
-    piece.id.push_back(from.id[i]);
-  };
   for (const std::size_t i : order)
-    take(local, i);
+    piece.append(local, i);
   piece.n_fluid = order.size();
   for (std::size_t b = all.n_fluid; with_boundary && b < all.size(); ++b)
-    take(all, b);
+    piece.append(all, b);
   return piece;
 }
 
@@ -230,6 +221,7 @@ class RunDriver {
   void write_snapshot(const ParticleSet<Dim, Real>& all);
   void write_probes();
   void write_checkpoint();
+  void write_checkpoint_files(std::string solver_state);  // rank 0's part
   detail::RunTimers timers_now() const;
   RunReport finish(RunStatus status, const std::string& message);
   void log_totals(const RunReport& r) const;
@@ -496,11 +488,17 @@ void RunDriver<Dim>::write_checkpoint() {
   const Stopwatch clock;
   std::ostringstream state;
   solver_->save_state(state);  // collective in a distributed run, written by rank 0
-  if (!root()) {
-    solver_->invalidate_search();
-    checkpoint_step_ = solver_->steps();
-    return;
-  }
+  if (root())
+    write_checkpoint_files(std::move(state).str());
+  solver_->invalidate_search();
+  checkpoint_step_ = solver_->steps();
+  output_seconds_ += clock.seconds();
+  if (root())
+    detail::write_run_timers(dir_ / "checkpoint_timers.json", timers_now());
+}
+
+template <int Dim>
+void RunDriver<Dim>::write_checkpoint_files(std::string solver_state) {
   series_->sync();  // the rows the checkpoint counts are on the disk before it
   if (probe_file_)
     probe_file_->sync();
@@ -514,12 +512,8 @@ void RunDriver<Dim>::write_checkpoint() {
   ck.probe_rows = probe_rows_;
   ck.next_probe = next_probe_;
   ck.snapshots = pvd_->entries();
-  ck.solver_state = std::move(state).str();
+  ck.solver_state = std::move(solver_state);
   detail::write_run_checkpoint(dir_ / "checkpoint.bin", ck);
-  solver_->invalidate_search();
-  checkpoint_step_ = solver_->steps();
-  output_seconds_ += clock.seconds();
-  detail::write_run_timers(dir_ / "checkpoint_timers.json", timers_now());
 }
 
 template <int Dim>

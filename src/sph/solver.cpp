@@ -1179,6 +1179,11 @@ void Solver<Dim, Real>::restore_state(std::istream& in) {
   initial_fluid_ = initial;
   time_ = t;
   dt_next_ = dt;
+  renumbered();
+}
+
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::renumbered() {
   sets_->invalidate();
   resize_work();
   update_row_keys();
@@ -1193,9 +1198,7 @@ void Solver<Dim, Real>::distribute(std::unique_ptr<Distribution<Dim, Real>> dist
   }
   distribution_ = std::move(distribution);
   particles_ = distribution_->distribute(particles_);
-  sets_->invalidate();
-  resize_work();
-  update_row_keys();
+  renumbered();
 }
 
 template <int Dim, std::floating_point Real>
@@ -1207,9 +1210,7 @@ void Solver<Dim, Real>::begin_distributed_step() {
   // lists and grids still hold, as in a serial step.
   if (particles_.n_fluid == owned && particles_.n_ghost == ghosts && particles_.id == before)
     return;
-  sets_->invalidate();  // new ghosts, new owned particles: a new numbering
-  resize_work();
-  update_row_keys();
+  renumbered();  // new ghosts, new owned particles
 }
 
 template <int Dim, std::floating_point Real>

@@ -7,6 +7,8 @@
 /// decomposed solver", gives the determinism argument.
 #include <concepts>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <mpi.h>
 
@@ -56,6 +58,8 @@ class SolverDistribution final : public Distribution<Dim, Real> {
   [[nodiscard]] const Domain<Dim, Real>& domain() const noexcept { return domain_; }
   /// This rank's counts and communication so far.
   [[nodiscard]] RankReport report() const;
+  /// Collective: every rank's `local` on rank 0, by rank (empty elsewhere).
+  [[nodiscard]] std::vector<std::string> gather_text(const std::string& local);
 
  private:
   void assemble(PointData<Dim, Real>& owned, ParticleSet<Dim, Real>& local);

@@ -75,6 +75,16 @@ struct ParticleSet {
     f(pressure);
     f(id);
   }
+  /// Appends particle i of `from` to every field (the block counts are the caller's to set).
+  void append(const ParticleSet& from, std::size_t i) {
+    for (int k = 0; k < Dim; ++k) {
+      position[k].push_back(from.position[k][i]);
+      velocity[k].push_back(from.velocity[k][i]);
+    }
+    density.push_back(from.density[i]);
+    pressure.push_back(from.pressure[i]);
+    id.push_back(from.id[i]);
+  }
   [[nodiscard]] std::size_t n_boundary() const noexcept { return size() - fluid_end(); }
   /// The positions lent to a neighbour search (moving block = fluid).
   [[nodiscard]] Positions<Dim, Real> positions() const noexcept {
@@ -359,6 +369,9 @@ class Solver {
   // the order (fluid before boundary, ascending id), so that sums run in the serial order.
   std::vector<std::uint32_t> row_key_;
   void update_row_keys();
+  // After the particles were replaced or renumbered: the search's structures dropped, the
+  // work arrays sized, the row keys made anew.
+  void renumbered();
   void begin_distributed_step();
   void check_halo_margin();
   // Throws SimulationDiverged on every rank when any rank has a message (the lowest rank's).
