@@ -14,6 +14,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "sph/pair_loop_simd.hpp"
@@ -145,34 +146,110 @@ struct Constants {
         one(hn::Set(d, hn::TFromD<D>(1))) {}
 };
 
-/// One block's particles i (a lane each) and their running sums.
+/// One block's particles i (a lane each) and their running sums (the last three: options).
 template <int Dim, class D>
 struct LaneState {
   using V = hn::Vec<D>;
   V x[Dim], v[Dim], acc[Dim], xs[Dim];
   V rho, p_rho2, sound, drho, max_mu;
+  V diffusion_sum, grad_c[Dim], div_r;
 };
 
-/// r_ij components and r_ij^2 = 0 + dx_0^2 + ... (the reference's sum, from 0).
-template <int Dim, class D, class VI>
+/// The options' constants as vectors (Extended loops only).
+template <int Dim, class D>
+struct OptionConstants {
+  using V = hn::Vec<D>;
+  V period[Dim], half_period[Dim], neg_half_period[Dim];
+  V m_four_nu, minus_two;
+  OptionConstants(D d, const PairLoopOptions<Dim, hn::TFromD<D>>& o)
+      : m_four_nu(hn::Set(d, o.m_four_nu)), minus_two(hn::Set(d, hn::TFromD<D>(-2))) {
+    for (int k = 0; k < Dim; ++k) {
+      period[k] = hn::Set(d, o.period[k]);
+      half_period[k] = hn::Set(d, o.half_period[k]);
+      neg_half_period[k] = hn::Set(d, -o.half_period[k]);
+    }
+  }
+};
+
+/// r_ij components and r_ij^2 = 0 + dx_0^2 + ... (the reference's sum, from 0); Extended:
+/// each periodic axis' component wrapped as MinimumImage::wrap does (the others it leaves).
+template <bool Extended, int Dim, class D, class VI>
 HWY_INLINE hn::Vec<D> displacement(D d, const LaneState<Dim, D>& s,
-                                   const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
-                                   hn::Vec<D>* dx) {
+                                   const PairLoopData<Dim, hn::TFromD<D>>& a,
+                                   const OptionConstants<Dim, D>* o, VI j, hn::Vec<D>* dx) {
   auto r2 = hn::Zero(d);
   for (int k = 0; k < Dim; ++k) {
     dx[k] = hn::Sub(s.x[k], hn::GatherIndex(d, a.x[k], j));
+    if constexpr (Extended) {
+      if (a.options.periodic[k]) {
+        // d > L/2: d - L; else d < -L/2: d + L; else d.
+        const auto below = hn::Lt(dx[k], o->neg_half_period[k]);
+        const auto above = hn::Gt(dx[k], o->half_period[k]);
+        dx[k] = hn::IfThenElse(above, hn::Sub(dx[k], o->period[k]),
+                               hn::IfThenElse(below, hn::Add(dx[k], o->period[k]), dx[k]));
+      }
+    }
     r2 = hn::Add(r2, hn::Mul(dx[k], dx[k]));
   }
   return r2;
 }
 
+/// Fourtakas et al.'s rho^H_ji of the reference (hydrostatic_difference in src/sph/solver.cpp),
+/// lane by lane with the same std::expm1 / std::log1p (no SIMD form rounds as they do).
+template <class D>
+HWY_INLINE hn::Vec<D> hydrostatic_difference(D d, hn::TFromD<D> rho0, hn::TFromD<D> rho0_g_over_b,
+                                             hn::Vec<D> z_ij) {
+  using Real = hn::TFromD<D>;
+  HWY_ALIGN Real z[hn::MaxLanes(D())];
+  hn::Store(z_ij, d, z);
+  for (std::size_t l = 0; l < hn::Lanes(d); ++l)
+    z[l] = rho0 * std::expm1(std::log1p(rho0_g_over_b * z[l]) / Real(7));
+  return hn::Load(d, z);
+}
+
+/// The options' sums of a pair that has passed the support test, lanes of `active`: Fickian
+/// shifting (V_j = m / rho_j) and density diffusion (difference = rho_j - rho_i).
+template <int Dim, class D, class M>
+HWY_INLINE void option_sums(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
+                            const OptionConstants<Dim, D>& oc, LaneState<Dim, D>& s, M active,
+                            hn::Vec<D> rho_j, hn::Vec<D> f, hn::Vec<D> r2, const hn::Vec<D>* dx) {
+  using V = hn::Vec<D>;
+  const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
+  if (o.diffusion != DensityDiffusion::none) {
+    V difference = hn::Sub(rho_j, s.rho);
+    if (o.diffusion == DensityDiffusion::fourtakas)
+      difference =
+          hn::Sub(difference, hydrostatic_difference(d, o.rho0, o.rho0_g_over_b, dx[Dim - 1]));
+    const V term = hn::Mul(hn::Mul(hn::Mul(oc.minus_two, difference), f), hn::Div(c.m, rho_j));
+    s.diffusion_sum = hn::IfThenElse(active, hn::Add(s.diffusion_sum, term), s.diffusion_sum);
+  }
+  if (o.shifting) {
+    const V vf = hn::Mul(hn::Div(c.m, rho_j), f);
+    for (int k = 0; k < Dim; ++k)
+      s.grad_c[k] = hn::IfThenElse(active, hn::Add(s.grad_c[k], hn::Mul(vf, dx[k])), s.grad_c[k]);
+    s.div_r = hn::IfThenElse(active, hn::Sub(s.div_r, hn::Mul(vf, r2)), s.div_r);
+  }
+}
+
+/// The reference's laminar_viscosity: m 4 nu F r^2 / (rho_sum (r^2 + eta^2)), added times dv.
+template <int Dim, class D, class M>
+HWY_INLINE void laminar_term(const Constants<D>& c, const OptionConstants<Dim, D>& oc,
+                             LaneState<Dim, D>& s, M active, hn::Vec<D> f, hn::Vec<D> r2,
+                             hn::Vec<D> rho_sum, const hn::Vec<D>* dv) {
+  const auto lam =
+      hn::Div(hn::Mul(hn::Mul(oc.m_four_nu, f), r2), hn::Mul(rho_sum, hn::Add(r2, c.eta2)));
+  for (int k = 0; k < Dim; ++k)
+    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(lam, dv[k])), s.acc[k]);
+}
+
 /// The reference's fluid_pair for the lanes of `pair` (j the fluid neighbours; other lanes 0).
-template <int Dim, class D, class Kernel, class VI, class M>
+template <bool Extended, int Dim, class D, class Kernel, class VI, class M>
 HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
-                            const Kernel& kernel, LaneState<Dim, D>& s, VI j, M pair) {
+                            const OptionConstants<Dim, D>* oc, const Kernel& kernel,
+                            LaneState<Dim, D>& s, VI j, M pair) {
   using V = hn::Vec<D>;
   V dx[Dim], dv[Dim];
-  const V r2 = displacement(d, s, a, j, dx);
+  const V r2 = displacement<Extended>(d, s, a, oc, j, dx);
   const auto active = hn::AndNot(hn::Ge(r2, c.support2), pair);
   V vdotr = hn::Zero(d);
   for (int k = 0; k < Dim; ++k) {
@@ -181,15 +258,19 @@ HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   }
   V w, f;
   kernel.evaluate(hn::Sqrt(r2), w, f);
-  const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, hn::GatherIndex(d, a.rho, j)));
+  const V rho_j = hn::GatherIndex(d, a.rho, j);
+  const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, rho_j));
   const V mu = hn::Div(hn::Mul(c.h, vdotr), hn::Add(r2, c.eta2));
   const V abs_mu = hn::Abs(mu);
   // std::max(max_mu, |mu|) is max_mu < |mu| ? |mu| : max_mu.
   s.max_mu = hn::IfThenElse(hn::And(active, hn::Lt(s.max_mu, abs_mu)), abs_mu, s.max_mu);
-  const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, a.sound, j));
-  const V visc =
-      hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
-                         hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
+  const bool laminar = Extended && a.options.laminar;
+  V visc = hn::Zero(d);
+  if (!laminar) {
+    const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, a.sound, j));
+    visc = hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
+                              hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
+  }
   const V pressure = hn::Add(hn::Add(s.p_rho2, hn::GatherIndex(d, a.p_rho2, j)), visc);
   const V coef = hn::Mul(hn::Mul(c.neg_m, pressure), f);
   const V xsph = hn::Mul(hn::Mul(c.m, inv_rho_mean), w);
@@ -198,6 +279,53 @@ HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
     s.xs[k] = hn::IfThenElse(active, hn::Sub(s.xs[k], hn::Mul(xsph, dv[k])), s.xs[k]);
   }
   s.drho = hn::IfThenElse(active, hn::Add(s.drho, hn::Mul(hn::Mul(c.m, vdotr), f)), s.drho);
+  if constexpr (Extended) {
+    if (laminar)
+      laminar_term(c, *oc, s, active, f, r2, hn::Add(s.rho, rho_j), dv);
+    option_sums(d, a, c, *oc, s, active, rho_j, f, r2, dx);
+  }
+}
+
+/// The reference's dummy_pair (Adami et al. 2012) for the lanes of `pair`; `b` = j - fluid_end
+/// (0 in the other lanes).
+template <int Dim, class D, class Kernel, class VI, class M>
+HWY_INLINE void dummy_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
+                            const OptionConstants<Dim, D>& oc, const Kernel& kernel,
+                            LaneState<Dim, D>& s, VI j, VI b, M pair) {
+  using V = hn::Vec<D>;
+  const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
+  V dx[Dim], dv[Dim];
+  const V r2 = displacement<true>(d, s, a, &oc, j, dx);
+  const auto active = hn::AndNot(hn::Ge(r2, c.support2), pair);
+  V vdotr = hn::Zero(d), vdotr_wall = hn::Zero(d);
+  for (int k = 0; k < Dim; ++k) {
+    dv[k] = hn::Sub(s.v[k], hn::GatherIndex(d, o.wall_v[k], b));
+    vdotr = hn::Add(vdotr, hn::Mul(dv[k], dx[k]));
+    vdotr_wall = hn::Add(vdotr_wall, hn::Mul(s.v[k], dx[k]));
+  }
+  V w, f;
+  kernel.evaluate(hn::Sqrt(r2), w, f);
+  const V rho_w = hn::GatherIndex(d, o.wall_rho, b);
+  const V mu = hn::Div(hn::Mul(c.h, o.no_slip ? vdotr : vdotr_wall), hn::Add(r2, c.eta2));
+  const V abs_mu = hn::Abs(mu);
+  s.max_mu = hn::IfThenElse(hn::And(active, hn::Lt(s.max_mu, abs_mu)), abs_mu, s.max_mu);
+  V visc = hn::Zero(d);
+  if (o.no_slip && !o.laminar) {
+    const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, o.wall_sound, b));
+    const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, rho_w));
+    visc = hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
+                              hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
+  }
+  // std::max(p, 0) is p < 0 ? 0 : p: the wall pushes and never pulls.
+  const V p_sum = hn::Add(s.p_rho2, hn::GatherIndex(d, o.wall_p_rho2, b));
+  const V pressure = hn::IfThenZeroElse(hn::Lt(p_sum, hn::Zero(d)), p_sum);
+  const V coef = hn::Mul(hn::Mul(c.neg_m, hn::Add(pressure, visc)), f);
+  for (int k = 0; k < Dim; ++k)
+    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(coef, dx[k])), s.acc[k]);
+  if (o.no_slip && o.laminar)
+    laminar_term(c, oc, s, active, f, r2, hn::Add(s.rho, rho_w), dv);
+  s.drho = hn::IfThenElse(active, hn::Add(s.drho, hn::Mul(hn::Mul(c.m, vdotr_wall), f)), s.drho);
+  option_sums(d, a, c, oc, s, active, rho_w, f, r2, dx);
 }
 
 /// x^n as the reference's int_power: 1 times x, n times.
@@ -210,12 +338,13 @@ HWY_INLINE V power(V one, V x, int n) {
 }
 
 /// The reference's boundary_pair (Monaghan's repulsion) for the lanes of `pair`.
-template <int Dim, class D, class VI, class M>
+template <bool Extended, int Dim, class D, class VI, class M>
 HWY_INLINE void boundary_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a,
-                               const Constants<D>& c, LaneState<Dim, D>& s, VI j, M pair) {
+                               const Constants<D>& c, const OptionConstants<Dim, D>* oc,
+                               LaneState<Dim, D>& s, VI j, M pair) {
   using V = hn::Vec<D>;
   V dx[Dim];
-  const V r2 = displacement(d, s, a, j, dx);
+  const V r2 = displacement<Extended>(d, s, a, oc, j, dx);
   const auto active = hn::AndNot(hn::Or(hn::Ge(r2, c.r0_2), hn::Ge(r2, c.support2)), pair);
   const V ratio = hn::Div(c.r0, hn::Sqrt(r2));
   const V fr =
@@ -225,74 +354,129 @@ HWY_INLINE void boundary_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a,
 }
 
 /// One phase of a block: `steps` vectors of entries, lane l valid while t < its length.
-template <int Dim, class D, class Kernel>
+template <bool Extended, int Dim, class D, class Kernel>
 HWY_INLINE void run_phase(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
-                          const Kernel& kernel, LaneState<Dim, D>& s,
-                          const std::int32_t* HWY_RESTRICT entries, std::int32_t steps,
-                          const std::int32_t* HWY_RESTRICT lengths) {
+                          const OptionConstants<Dim, D>* oc, const Kernel& kernel,
+                          LaneState<Dim, D>& s, const std::int32_t* HWY_RESTRICT entries,
+                          std::int32_t steps, const std::int32_t* HWY_RESTRICT lengths) {
   const hn::RebindToSigned<D> di;
   const std::size_t lanes = hn::Lanes(d);
   const auto length = load_indices(d, lengths);
   const auto fluid_end = hn::Set(di, static_cast<hn::TFromD<decltype(di)>>(a.fluid_end));
+  const bool dummy = Extended && a.options.dummy;
   for (std::int32_t t = 0; t < steps; ++t) {
     const auto j = load_indices(d, entries + static_cast<std::size_t>(t) * lanes);
     const auto valid = hn::Lt(hn::Set(di, t), length);
     const auto fluid = hn::And(valid, hn::Lt(j, fluid_end));
     const auto boundary = hn::AndNot(fluid, valid);
-    // Fluid-only arrays are read at 0 in the other lanes (their results are not used).
-    if (!hn::AllFalse(di, fluid))
-      fluid_pairs(d, a, c, kernel, s, hn::IfThenElseZero(fluid, j), hn::RebindMask(d, fluid));
-    if (!hn::AllFalse(di, boundary))
-      boundary_pairs(d, a, c, s, j, hn::RebindMask(d, boundary));
+    // Fluid-only arrays are read at 0 in the other lanes (their results are not used), the
+    // walls' arrays at wall 0.
+    if (!hn::AllFalse(di, fluid)) {
+      fluid_pairs<Extended>(d, a, c, oc, kernel, s, hn::IfThenElseZero(fluid, j),
+                            hn::RebindMask(d, fluid));
+    }
+    if (hn::AllFalse(di, boundary))
+      continue;
+    if constexpr (Extended) {
+      if (dummy) {
+        dummy_pairs(d, a, c, *oc, kernel, s, j, hn::IfThenElseZero(boundary, hn::Sub(j, fluid_end)),
+                    hn::RebindMask(d, boundary));
+        continue;
+      }
+    }
+    boundary_pairs<Extended>(d, a, c, oc, s, j, hn::RebindMask(d, boundary));
   }
 }
 
-template <int Dim, class D, class Kernel>
+/// A block's lanes loaded, their sums zeroed.
+template <int Dim, class D>
+HWY_INLINE void load_block(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, std::size_t i0,
+                           std::size_t count, LaneState<Dim, D>& s) {
+  for (int k = 0; k < Dim; ++k) {
+    s.x[k] = load_lanes(d, a.x[k] + i0, count);
+    s.v[k] = load_lanes(d, a.v[k] + i0, count);
+    s.acc[k] = hn::Zero(d);
+    s.xs[k] = hn::Zero(d);
+    s.grad_c[k] = hn::Zero(d);
+  }
+  s.rho = load_lanes(d, a.rho + i0, count);
+  s.p_rho2 = load_lanes(d, a.p_rho2 + i0, count);
+  s.sound = load_lanes(d, a.sound + i0, count);
+  s.drho = hn::Zero(d);
+  s.max_mu = hn::Zero(d);
+  s.diffusion_sum = hn::Zero(d);
+  s.div_r = hn::Zero(d);
+}
+
+/// A block's rates written as the reference's row end writes them.
+template <bool Extended, int Dim, class D>
+HWY_INLINE void store_block(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, std::size_t i0,
+                            std::size_t count, LaneState<Dim, D>& s) {
+  using Real = hn::TFromD<D>;
+  const PairLoopOptions<Dim, Real>& o = a.options;
+  s.acc[Dim - 1] = hn::Sub(s.acc[Dim - 1], hn::Set(d, a.g));
+  if constexpr (Extended) {
+    for (int k = 0; k < Dim; ++k)
+      s.acc[k] = hn::Add(s.acc[k], hn::Set(d, o.body[k]));
+  }
+  const auto eps = hn::Set(d, a.eps);
+  for (int k = 0; k < Dim; ++k) {
+    store_lanes(d, s.acc[k], a.accel[k] + i0, count);
+    store_lanes(d, hn::Add(s.v[k], hn::Mul(eps, s.xs[k])), a.drift[k] + i0, count);
+  }
+  if (Extended && o.diffusion != DensityDiffusion::none)
+    s.drho = hn::Add(s.drho, hn::Mul(hn::Set(d, o.diffusion_coef), s.diffusion_sum));
+  store_lanes(d, s.drho, a.drho + i0, count);
+  store_lanes(d, s.max_mu, a.max_mu + i0, count);
+  if (Extended && o.shifting) {
+    // Off at and near a free surface (Lind et al. 2012), as the reference.
+    const auto inside = hn::Ge(s.div_r, hn::Set(d, o.surface_div_r));
+    for (int k = 0; k < Dim; ++k)
+      store_lanes(d, hn::IfThenElseZero(inside, s.grad_c[k]), o.shift[k] + i0, count);
+  }
+}
+
+template <bool Extended, int Dim, class D, class Kernel>
 void run_blocks(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Kernel& kernel,
                 std::size_t first, std::size_t last) {
   const Constants<D> c(d, a);
+  const OptionConstants<Dim, D> option_constants(d, a.options);
+  const OptionConstants<Dim, D>* oc = Extended ? &option_constants : nullptr;
   const PairLoopLanes& layout = *a.lanes;
   const std::size_t lanes = hn::Lanes(d);
-  const auto eps = hn::Set(d, a.eps);
-  const auto g = hn::Set(d, a.g);
   for (std::size_t b = first; b < last; ++b) {
     const std::size_t i0 = b * lanes;
     const std::size_t count = std::min(lanes, a.n_fluid - i0);
     LaneState<Dim, D> s;
-    for (int k = 0; k < Dim; ++k) {
-      s.x[k] = load_lanes(d, a.x[k] + i0, count);
-      s.v[k] = load_lanes(d, a.v[k] + i0, count);
-      s.acc[k] = hn::Zero(d);
-      s.xs[k] = hn::Zero(d);
-    }
-    s.rho = load_lanes(d, a.rho + i0, count);
-    s.p_rho2 = load_lanes(d, a.p_rho2 + i0, count);
-    s.sound = load_lanes(d, a.sound + i0, count);
-    s.drho = hn::Zero(d);
-    s.max_mu = hn::Zero(d);
+    load_block(d, a, i0, count, s);
     const std::int32_t* entries = layout.entries.data() + layout.block_start[b];
     const std::int32_t* lengths = layout.lengths.data() + 2 * b * lanes;
     const std::int32_t fluid_steps = layout.steps[2 * b];
-    run_phase(d, a, c, kernel, s, entries, fluid_steps, lengths);
-    run_phase(d, a, c, kernel, s, entries + static_cast<std::size_t>(fluid_steps) * lanes,
-              layout.steps[2 * b + 1], lengths + lanes);
-    s.acc[Dim - 1] = hn::Sub(s.acc[Dim - 1], g);
-    for (int k = 0; k < Dim; ++k) {
-      store_lanes(d, s.acc[k], a.accel[k] + i0, count);
-      store_lanes(d, hn::Add(s.v[k], hn::Mul(eps, s.xs[k])), a.drift[k] + i0, count);
-    }
-    store_lanes(d, s.drho, a.drho + i0, count);
-    store_lanes(d, s.max_mu, a.max_mu + i0, count);
+    run_phase<Extended>(d, a, c, oc, kernel, s, entries, fluid_steps, lengths);
+    run_phase<Extended>(d, a, c, oc, kernel, s,
+                        entries + static_cast<std::size_t>(fluid_steps) * lanes,
+                        layout.steps[2 * b + 1], lengths + lanes);
+    store_block<Extended>(d, a, i0, count, s);
   }
 }
 
-template <int Dim, class Real>
-void blocks_any(const PairLoopData<Dim, Real>& a, std::size_t first, std::size_t last) {
+template <bool Extended, int Dim, class Real>
+void blocks_of(const PairLoopData<Dim, Real>& a, std::size_t first, std::size_t last) {
   const hn::ScalableTag<Real> d;
   if (a.kernel == KernelKind::cubic_spline) {
-    run_blocks(d, a, CubicSplineLanes<Dim, decltype(d)>(d, a.h), first, last);
+    run_blocks<Extended>(d, a, CubicSplineLanes<Dim, decltype(d)>(d, a.h), first, last);
   } else {
-    run_blocks(d, a, WendlandC2Lanes<Dim, decltype(d)>(d, a.h), first, last);
+    run_blocks<Extended>(d, a, WendlandC2Lanes<Dim, decltype(d)>(d, a.h), first, last);
+  }
+}
+
+// The paper's scheme compiled without the options' code, as the reference's pair_loop<false>.
+template <int Dim, class Real>
+void blocks_any(const PairLoopData<Dim, Real>& a, std::size_t first, std::size_t last) {
+  if (a.options.extended) {
+    blocks_of<true>(a, first, last);
+  } else {
+    blocks_of<false>(a, first, last);
   }
 }
 
@@ -436,7 +620,8 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
                                        const std::array<std::vector<Real>, Dim>& vel,
                                        const std::vector<Real>& rho,
                                        const std::vector<Real>& sound_speed,
-                                       const std::vector<Real>& p_over_rho2, int team) {
+                                       const std::vector<Real>& p_over_rho2, bool extended,
+                                       int team) {
   // The layout holds indices as int32 (the gathers' offsets).
   if (particles_.size() >= (std::size_t{1} << 31))
     return false;
@@ -480,6 +665,8 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   a.support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
   a.p1 = sph_.repulsion_p1;
   a.p2 = sph_.repulsion_p2;
+  if (extended)
+    set_pair_loop_options(a.options);
   // Chunks of blocks, statically scheduled: each particle's sums are its own lane's, so the
   // thread count changes nothing.
   constexpr std::size_t chunk = 8;
@@ -493,10 +680,41 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   return true;
 }
 
-#define SPHNS_INST(D, R)                                                          \
-  template bool Solver<D, R>::simd_pair_loop(                                     \
-      const std::array<std::vector<R>, D>&, const std::array<std::vector<R>, D>&, \
-      const std::vector<R>&, const std::vector<R>&, const std::vector<R>&, int);
+template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::set_pair_loop_options(detail::PairLoopOptions<Dim, Real>& o) {
+  // The constants of pair_loop<true>, with its expressions.
+  o.extended = true;
+  for (int k = 0; k < Dim; ++k) {
+    o.periodic[k] = std::isfinite(image_.length[k]);
+    o.period[k] = image_.length[k];
+    o.half_period[k] = image_.half[k];
+  }
+  o.body = body_acceleration();
+  o.laminar = sph_.viscosity_model == ViscosityModel::laminar;
+  o.m_four_nu = static_cast<Real>(4.0 * sph_.particle_mass * sph_.kinematic_viscosity);
+  o.diffusion = sph_.density_diffusion;
+  o.diffusion_coef =
+      static_cast<Real>(sph_.diffusion_delta * sph_.smoothing_length * sph_.sound_speed);
+  o.rho0 = static_cast<Real>(sph_.reference_density);
+  o.rho0_g_over_b = static_cast<Real>(7.0 * sph_.gravity / (sph_.sound_speed * sph_.sound_speed));
+  o.dummy = sph_.boundary == BoundaryModel::dummy;
+  o.no_slip = o.dummy && sph_.wall == WallCondition::no_slip;
+  o.wall_rho = wall_rho_.data();
+  o.wall_sound = wall_sound_.data();
+  o.wall_p_rho2 = wall_p_rho2_.data();
+  o.shifting = sph_.shifting > 0;
+  o.surface_div_r = static_cast<Real>(Dim) - Real(0.5);
+  for (int k = 0; k < Dim; ++k) {
+    o.wall_v[k] = wall_vel_[k].data();
+    o.shift[k] = shift_[k].data();
+  }
+}
+
+#define SPHNS_INST(D, R)                                                               \
+  template bool Solver<D, R>::simd_pair_loop(                                          \
+      const std::array<std::vector<R>, D>&, const std::array<std::vector<R>, D>&,      \
+      const std::vector<R>&, const std::vector<R>&, const std::vector<R>&, bool, int); \
+  template void Solver<D, R>::set_pair_loop_options(detail::PairLoopOptions<D, R>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST
 

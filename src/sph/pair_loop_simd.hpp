@@ -1,8 +1,11 @@
 #pragma once
-// The SIMD pair loop of the paper's scheme (private to sphns_sph; src/sph/pair_loop_simd.cpp).
+// The SIMD pair loop (private to sphns_sph; src/sph/pair_loop_simd.cpp): the paper's scheme,
+// and with PairLoopOptions::extended the options beyond it (dummy walls, laminar viscosity,
+// density diffusion, shifting, periodic axes, a body force).
 //
-// Solver::pair_loop<false> (src/sph/solver.cpp) is the plain reference. The SIMD loop computes
-// the same rates bit for bit: it runs ACROSS fluid particles, one lane per particle i, and each
+// Solver::pair_loop<false> (src/sph/solver.cpp) is the plain reference of the paper's scheme,
+// Solver::pair_loop<true> the one of the options. The SIMD loop computes the same rates bit for
+// bit: it runs ACROSS fluid particles, one lane per particle i, and each
 // lane walks its own neighbour row in list order with the reference's operations in the
 // reference's order (no fused multiply-adds: -ffp-contract=off; division and square root are
 // correctly rounded in every Highway target). Lanes whose row is done, or whose entry is beyond
@@ -15,6 +18,7 @@
 
 #include "sphns/search/neighbour_list.hpp"
 #include "sphns/sph/kernel.hpp"
+#include "sphns/sph/params.hpp"
 
 namespace sphns::detail {
 
@@ -39,6 +43,28 @@ struct PairLoopLanes {
   std::vector<std::int32_t> lengths;     ///< Per block: `lanes` phase-1 lengths, `lanes` phase-2.
 };
 
+/// The options of Solver::pair_loop<true>, for the SIMD loop (unused unless `extended`).
+template <int Dim, class Real>
+struct PairLoopOptions {
+  bool extended = false;             ///< Run the reference pair_loop<true>'s operations.
+  std::array<bool, Dim> periodic{};  ///< Axes wrapped by the minimum image (MinimumImage).
+  std::array<Real, Dim> period{}, half_period{};
+  std::array<Real, Dim> body{};  ///< Body acceleration added after gravity.
+  bool laminar = false;          ///< Laminar viscosity instead of the artificial one.
+  Real m_four_nu = 0;
+  DensityDiffusion diffusion = DensityDiffusion::none;
+  Real diffusion_coef = 0, rho0 = 0, rho0_g_over_b = 0;
+  bool dummy = false, no_slip = false;  ///< Dummy walls (Adami et al. 2012), no-slip or not.
+  // The walls' extrapolated state, wall b = particle fluid_end + b.
+  const Real* wall_rho = nullptr;
+  const Real* wall_sound = nullptr;
+  const Real* wall_p_rho2 = nullptr;
+  std::array<const Real*, Dim> wall_v{};
+  bool shifting = false;  ///< Writes grad C_i into `shift` (0 where div r_i < surface_div_r).
+  Real surface_div_r = 0;
+  std::array<Real*, Dim> shift{};
+};
+
 /// Everything one evaluation of the rates reads and writes, as raw arrays, and the constants of
 /// the reference pair loop (computed from SphParams with the reference's expressions).
 template <int Dim, class Real>
@@ -61,6 +87,7 @@ struct PairLoopData {
   std::array<Real*, Dim> drift{};
   Real* drho = nullptr;
   Real* max_mu = nullptr;
+  PairLoopOptions<Dim, Real> options;
 };
 
 /// Lanes of the dispatched target's Real vectors.

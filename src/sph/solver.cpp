@@ -873,10 +873,12 @@ void Solver<Dim, Real>::evaluate_rates(bool at_predictor) {
   const auto run = [&](const auto& kernel) {
     if (dummy)
       extrapolate_walls(kernel, pos, vel, rho, prs);
+    if (sph_.simd_pair_loop &&
+        simd_pair_loop(pos, vel, rho, snd, pr2, extended, team_size(sph_.threads)))
+      return;
     if (extended) {
       pair_loop<true>(kernel, pos, vel, rho, snd, pr2);
-    } else if (!sph_.simd_pair_loop ||
-               !simd_pair_loop(pos, vel, rho, snd, pr2, team_size(sph_.threads))) {
+    } else {
       pair_loop<false>(kernel, pos, vel, rho, snd, pr2);
     }
   };

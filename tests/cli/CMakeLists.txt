@@ -351,8 +351,14 @@ endforeach()
 
 # --- `sphns run`: signals, resume, checkpoints, the surge-front plot, failing writes (issue 11) -----
 # Each mode of run_resume.sh (see its header) is one test; a few seconds each in a release
-# build, longer under the sanitizers.
-foreach(mode signal-INT signal-TERM double-INT kill bad extend plot full not-a-directory)
+# build, longer under the sanitizers. There signal-TERM stands for the signal modes: signal-INT
+# and double-INT take its code paths, and the resumes of kill's history-dependent search run in
+# tests/sph/resume_test.cpp (Extension, Resume) under the sanitizers too (60 s of CI saved).
+set(run_modes signal-TERM bad extend plot full not-a-directory)
+if(NOT SPHNS_TESTS_SANITIZED)
+  list(APPEND run_modes signal-INT double-INT kill)
+endif()
+foreach(mode IN LISTS run_modes)
   add_test(NAME cli.run.${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:sphns_cli> ${mode}
                    ${CMAKE_CURRENT_BINARY_DIR}/work/run.${mode})

@@ -15,12 +15,11 @@ set(_sphns $<TARGET_FILE:sphns_cli>)
 set(_compare ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.sh)
 set(_out ${CMAKE_CURRENT_BINARY_DIR}/runs)
 set(_quiet --set output.vtk=false --set "output.progress=\"off\"" --set threads=1)
-if(CMAKE_CXX_FLAGS MATCHES "fsanitize")
-  set(_sanitized ON)
+set(_sanitized ${SPHNS_TESTS_SANITIZED})
+if(_sanitized)
   set(_ranks 3)
   set(_dam_spacing 0.08)
-  else()
-  set(_sanitized OFF)
+else()
   set(_ranks 1 2 3 4)
   set(_dam_spacing 0.04)
 endif()
@@ -56,8 +55,13 @@ foreach(case IN ITEMS dam_break taylor_green dummy_walls poiseuille)
     add_test(NAME mpi.run.${case}.np${ranks}
              COMMAND bash ${_compare} ${MPIEXEC_EXECUTABLE} ${ranks} ${_sphns}
                      ${_out}/${case}_serial ${_out}/${case}_np${ranks} ${_case_${case}})
+    # One thread a rank: a 1-rank run leaves the other core to another test.
+    set(_processors 2)
+    if(ranks EQUAL 1)
+      set(_processors 1)
+    endif()
     set_tests_properties(mpi.run.${case}.np${ranks} PROPERTIES
-      LABELS "mpi" TIMEOUT 600 PROCESSORS 2 FIXTURES_REQUIRED mpi_${case}_serial
+      LABELS "mpi" TIMEOUT 600 PROCESSORS ${_processors} FIXTURES_REQUIRED mpi_${case}_serial
       ENVIRONMENT "${SPHNS_MPI_TEST_ENVIRONMENT}")
   endforeach()
 endforeach()

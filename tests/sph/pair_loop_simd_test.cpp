@@ -1,7 +1,9 @@
-// The SIMD pair loop (src/sph/pair_loop_simd.cpp) against the plain loop, its reference: the
+// The SIMD pair loop (src/sph/pair_loop_simd.cpp) against the plain loops, its references: the
 // rates bit for bit on every compiled SIMD target, 2D and 3D, float and double, both kernels,
 // sorted and unsorted rows, exact and buffered lists; whole trajectories bit for bit; and the
-// same bits on 1 and 2 threads.
+// same bits on 1 and 2 threads. The same for the options' loop (pair_loop<true>): dummy walls
+// free- and no-slip, laminar viscosity, both density diffusions, shifting, periodic axes and a
+// body force.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include "solver_cases.hpp"
 #include "sphns/cases/dam_break.hpp"
 #include "sphns/search/simd.hpp"
+#include "sphns/sph/run.hpp"
 #include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
@@ -52,7 +55,7 @@ RunConfig small_case(int dim) {
 template <int Dim, class Real>
 std::unique_ptr<sphns::Solver<Dim, Real>> make_solver(const RunConfig& c,
                                                       const std::function<void(SphParams&)>& edit) {
-  const auto cloud = sphns::make_dam_break<Dim, Real>(c.geometry);
+  const auto cloud = sphns::make_dam_break<Dim, Real>(c.dam_break_geometry());
   SphParams sp = c.sph_params();
   edit(sp);
   double top = 0;
@@ -197,6 +200,163 @@ TYPED_TEST(PairLoopSimd, TrajectoriesAreThePlainLoopsBitForBit) {
   const auto& t = simd->timers();
   EXPECT_GT(t.pair_loop, 0.0);
   EXPECT_LT(t.pair_loop, t.total);
+}
+
+// The options of pair_loop<true>, each configuration with the edit that takes its last option
+// away (the comparison must see that option: without it the rates change).
+struct OptionCase {
+  const char* name;
+  std::function<void(RunConfig&)> with;
+  std::function<void(RunConfig&)> without_last;
+};
+void dummy_no_slip(RunConfig& c) {
+  c.sph.boundary = sphns::BoundaryModel::dummy;
+  c.sph.wall = sphns::WallCondition::no_slip;
+}
+const OptionCase option_cases[] = {
+    {"dummy free-slip", [](RunConfig& c) { c.sph.boundary = sphns::BoundaryModel::dummy; },
+     [](RunConfig&) {}},
+    {"dummy no-slip", dummy_no_slip,
+     [](RunConfig& c) { c.sph.boundary = sphns::BoundaryModel::dummy; }},
+    {"dummy no-slip, laminar",
+     [](RunConfig& c) {
+       dummy_no_slip(c);
+       c.sph.viscosity_model = sphns::ViscosityModel::laminar;
+       c.sph.kinematic_viscosity = 0.05;
+     },
+     dummy_no_slip},
+    {"dummy no-slip, Molteni",
+     [](RunConfig& c) {
+       dummy_no_slip(c);
+       c.sph.density_diffusion = sphns::DensityDiffusion::molteni;
+     },
+     dummy_no_slip},
+    {"dummy free-slip, Fourtakas, shifting",
+     [](RunConfig& c) {
+       c.sph.boundary = sphns::BoundaryModel::dummy;
+       c.sph.shifting = 2;
+       c.sph.density_diffusion = sphns::DensityDiffusion::fourtakas;
+     },
+     [](RunConfig& c) {
+       c.sph.boundary = sphns::BoundaryModel::dummy;
+       c.sph.shifting = 2;
+     }},
+    {"repulsive, laminar, body force",
+     [](RunConfig& c) {
+       c.sph.viscosity_model = sphns::ViscosityModel::laminar;
+       c.sph.body_acceleration_x = 3;
+     },
+     [](RunConfig& c) { c.sph.viscosity_model = sphns::ViscosityModel::laminar; }},
+};
+
+// Rates of a restored state through every target against the plain options' loop.
+template <int Dim, class Real>
+void expect_options_rates(const RunConfig& c, const RunConfig& without, const std::string& what) {
+  const auto plain_loop = [](SphParams& p) { p.simd_pair_loop = false; };
+  auto reference = make_solver<Dim, Real>(c, plain_loop);
+  advance(*reference, 40);
+  std::ostringstream state(std::ios::binary);
+  reference->save_state(state);
+  const auto restored = [&](const RunConfig& config, const std::function<void(SphParams&)>& edit) {
+    auto s = make_solver<Dim, Real>(config, edit);
+    std::istringstream in(state.str(), std::ios::binary);
+    s->restore_state(in);
+    return s;
+  };
+  const auto expected = restored(c, plain_loop)->rates();
+  const auto other = restored(without, plain_loop)->rates();
+  bool differs = false;
+  for (int k = 0; k < Dim; ++k)
+    differs = differs || !same_bits(expected.acceleration[k], other.acceleration[k]);
+  differs = differs || !same_bits(expected.density_rate, other.density_rate);
+  ASSERT_TRUE(differs) << what << ": the last option changes nothing";
+  for (const auto& target : sphns::available_simd_targets()) {
+    sphns::force_simd_target(target);
+    auto simd = restored(c, [](SphParams&) {});
+    expect_same_rates<Dim, Real>(simd->rates(), expected, what + " on " + target);
+    sphns::reset_simd_target();
+  }
+}
+
+TYPED_TEST(PairLoopSimd, OptionsRatesAreThePlainOptionsLoopsBitForBitOnEveryTarget) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  for (const OptionCase& oc : option_cases) {
+    for (const bool sorted : {true, false}) {
+      RunConfig c = small_case(Dim);
+      c.sph.sort_neighbours = sorted;
+      c.search.method = Method::cell_verlet;
+      c.search.alpha = 1.2;  // buffered lists: the skin's pairs reach the loop
+      RunConfig without = c;
+      oc.with(c);
+      oc.without_last(without);
+      c.validate();
+      without.validate();
+      expect_options_rates<Dim, Real>(c, without,
+                                      std::string(oc.name) + (sorted ? ", sorted" : ", unsorted"));
+    }
+  }
+}
+
+TYPED_TEST(PairLoopSimd, OptionsTrajectoriesAreThePlainOptionsLoopsBitForBit) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  RunConfig c = small_case(Dim);
+  c.time.variable = true;
+  dummy_no_slip(c);
+  c.sph.density_diffusion = sphns::DensityDiffusion::fourtakas;
+  c.sph.shifting = 2;  // moves the particles by grad C (not part of rates())
+  c.validate();
+  auto plain = make_solver<Dim, Real>(c, [](SphParams& p) { p.simd_pair_loop = false; });
+  auto simd = make_solver<Dim, Real>(c, [](SphParams&) {});
+  advance(*plain, 100);
+  advance(*simd, 100);
+  expect_same_state(*plain, *simd, "100 steps, dummy no-slip walls, Fourtakas, shifting");
+  const auto& p = simd->particles();
+  // The floor under the column carries the extrapolated hydrostatic pressure.
+  EXPECT_GT(*std::max_element(p.pressure.begin() + static_cast<std::ptrdiff_t>(p.n_fluid),
+                              p.pressure.end()),
+            Real(0));
+}
+
+// The periodic flows (2D, double: make_case_solver), periodic axes wrapped in the loop: the
+// Taylor-Green vortex (both axes, laminar, shifting) and the Poiseuille flow (x, dummy walls,
+// laminar, body force).
+TEST(PairLoopSimdOptions, PeriodicFlowsAreThePlainOptionsLoopsBitForBit) {
+  const std::vector<std::string> taylor_green = {"case.name=taylor-green",
+                                                 "case.spacing=0.05",
+                                                 "sph.gravity=0",
+                                                 "sph.kernel=wendland-c2",
+                                                 "sph.h_factor=2",
+                                                 "sph.viscosity_model=laminar",
+                                                 "sph.kinematic_viscosity=0.01",
+                                                 "sph.background_pressure=1000",
+                                                 "sph.shifting=10",
+                                                 "time.variable=true"};
+  const std::vector<std::string> poiseuille = {"case.name=poiseuille",
+                                               "case.length=0.001",
+                                               "case.spacing=1e-4",
+                                               "sph.gravity=0",
+                                               "sph.body_acceleration_x=0.0001",
+                                               "sph.viscosity_model=laminar",
+                                               "sph.kinematic_viscosity=1e-6",
+                                               "sph.boundary=dummy",
+                                               "sph.wall=no-slip",
+                                               "sph.xsph=0",
+                                               "time.variable=true"};
+  for (const auto& sets : {taylor_green, poiseuille}) {
+    SCOPED_TRACE(sets.front());
+    const RunConfig c = sphns::load_run_config(std::nullopt, sets);
+    auto simd = sphns::make_case_solver<2>(c);
+    SphParams sp = simd->sph_params();
+    sp.simd_pair_loop = false;
+    sphns::Solver<2, double> plain(simd->particles(), sp, simd->time_params(), c.search_params<2>(),
+                                   simd->domain());
+    advance(plain, 60);
+    advance(*simd, 60);
+    expect_same_state(plain, *simd, sets.front() + ", 60 steps");
+    EXPECT_GT(plain.time(), 0.0);
+  }
 }
 
 TEST(PairLoopSimdThreads, OneAndTwoThreadsGiveTheSameBits) {

@@ -28,7 +28,9 @@ namespace sphns {
 
 namespace detail {
 struct PairLoopLanes;  // the SIMD pair loop's layout of the rows (src/sph/pair_loop_simd.hpp)
-}
+template <int Dim, class Real>
+struct PairLoopOptions;  // its options beyond the paper's scheme (the same header)
+}  // namespace detail
 
 /// The run cannot go on: a field became NaN/infinite or too many particles left the domain.
 /// Thrown by Solver::step() after the offending step; the state is that of the failed step.
@@ -291,12 +293,14 @@ class Solver {
                  const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
                  const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2);
   // The pressures enter the momentum equation through p / rho^2 (p_over_rho2), per particle.
-  // The SIMD form of pair_loop<false> (src/sph/pair_loop_simd.cpp), bit-identical to it, on
+  // The SIMD form of pair_loop<extended> (src/sph/pair_loop_simd.cpp), bit-identical to it, on
   // `team` threads; false (nothing done) where it does not apply (2^31 particles or more).
   bool simd_pair_loop(const std::array<std::vector<Real>, Dim>& pos,
                       const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
                       const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2,
-                      int team);
+                      bool extended, int team);
+  // pair_loop<true>'s options and constants for the SIMD loop.
+  void set_pair_loop_options(detail::PairLoopOptions<Dim, Real>& options);
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
   // Adami et al. (2012): the wall particles' pressure, density, sound speed and (no-slip)
