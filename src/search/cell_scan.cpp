@@ -267,11 +267,18 @@ HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32
   return cols.candidates;
 }
 
-/// Makes room for `len` unconditional writes (plus a full vector) at position w.
+/// Makes room for `len` unconditional writes (plus a full vector) at position w. The buffer
+/// arrives with the size of the previous search's list (about this one's): it grows by a
+/// sixteenth at a time within its capacity, and doubles the capacity only when that is full.
+/// (Growing to twice the size reallocated at every Verlet rebuild, the size being the exact
+/// count of the last list: fresh pages, a copy and a zero fill, 60% of sorted-verlet's
+/// rebuild in the dam break at t = 1 s.)
 HWY_INLINE void reserve_room(std::vector<Index>& v, std::size_t w, std::size_t len) {
   const std::size_t need = w + len + scan_padding;
-  if (v.size() < need)
-    v.resize(std::max(need, 2 * v.size()));
+  if (v.size() >= need)
+    return;
+  const std::size_t grown = std::max(need, v.size() + v.size() / 16 + 1024);
+  v.resize(grown <= v.capacity() ? grown : std::max(grown, 2 * v.capacity()));
 }
 
 /// The SIMD filter of one range, in the mode its image code asks for.

@@ -67,7 +67,7 @@ bool CellVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
       fill_row(positions, i, pot.indices);
       pot.close_row();
     }
-    state_.mark_all_built(positions);
+    state_.mark_all_built(positions, list_radius_);
     ++stats.full_rebuilds;
     stats.refreshed_particles += positions.n_moving;
   } else if (decision == State::Decision::some) {

@@ -323,13 +323,15 @@ bool SortedVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& po
   const auto& p = this->params_;
   auto& stats = this->stats_;
   using State = detail::VerletState<Dim, Real>;
-  const bool rebuild = state_.decide(positions, p.verlet, refresh_) != State::Decision::none;
+  const int threads = std::max(1, thread_count(p.threads));
+  const bool rebuild =
+      state_.decide(positions, p.verlet, refresh_, threads) != State::Decision::none;
   if (rebuild) {
     const Real rl = State::list_radius(positions, p.verlet_radius());
     const auto before = cells_.stats().distance_evaluations;
     cells_.find_within(positions, rl, ListKind::full, state_.potential());
     stats.distance_evaluations += cells_.stats().distance_evaluations - before;
-    state_.mark_all_built(positions);
+    state_.mark_all_built(positions, rl);
     ++stats.full_rebuilds;
     stats.refreshed_particles += positions.n_moving;
   }

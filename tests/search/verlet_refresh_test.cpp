@@ -69,7 +69,7 @@ MotionResult<Dim, Real> run_random_motion(const SearchParams<Dim, Real>& params,
 TYPED_TEST(VerletRefresh, SafePolicyNeverMissesANeighbour) {
   constexpr int Dim = TypeParam::dim;
   using Real = typename TypeParam::real;
-  for (Method m : {Method::verlet_list, Method::cell_verlet}) {
+  for (Method m : {Method::verlet_list, Method::cell_verlet, Method::sorted_verlet}) {
     for (double skin : {0.05, 0.2}) {
       SearchParams<Dim, Real> p;
       p.method = m;
@@ -82,6 +82,45 @@ TYPED_TEST(VerletRefresh, SafePolicyNeverMissesANeighbour) {
       EXPECT_GT(r.rebuilds, 1u) << "the motion must trigger rebuilds";
       EXPECT_LT(r.rebuilds, 40u) << "the lists must be reused between rebuilds";
     }
+  }
+}
+
+// The safe criterion's second bound (VerletState::decide): particles that move together keep
+// their lists however far they travel (2 max |D| = 0.44 is past the skin, 0.1, but the relative
+// displacements are rounding), and one particle leaving the block by more than the skin
+// triggers a rebuild. Exact against the oracle at every step.
+TYPED_TEST(VerletRefresh, SafePolicyKeepsTheListsOfATranslatingBlock) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  for (Method m : {Method::verlet_list, Method::cell_verlet, Method::sorted_verlet}) {
+    auto cloud = uniform_random<Dim, Real>(Dim == 2 ? 600 : 800, Real(Dim == 2 ? 4 : 2.2), 5);
+    SearchParams<Dim, Real> p;
+    p.method = m;
+    p.radius = Real(0.4);
+    p.verlet.skin = Real(0.1);
+    auto search = make_search(p);
+    NeighbourList list;
+    const auto exact = [&](const char* when) {
+      search->find_neighbours(cloud.positions(), list);
+      list.sort_rows();
+      const auto rows = oracle(cloud.positions(), p.radius);
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const auto got = list.neighbours(i);
+        ASSERT_EQ(std::vector<Index>(got.begin(), got.end()), rows[i])
+            << to_string(m) << ", " << when << ", row " << i;
+      }
+    };
+    for (int s = 0; s < 10; ++s) {  // 9 x 0.0245: |D| = 0.22, 2 |D| = 0.44 < rl = 0.5
+      exact("translated block");
+      for (int k = 0; k < Dim; ++k) {
+        for (auto& x : cloud.coord[k])
+          x += Real(k == 0 ? 0.02 : 0.01);
+      }
+    }
+    EXPECT_EQ(search->stats().full_rebuilds, 1u) << to_string(m);
+    cloud.coord[0][7] += Real(0.11);  // one particle moves by more than the skin
+    exact("one particle moved out");
+    EXPECT_EQ(search->stats().full_rebuilds, 2u) << to_string(m);
   }
 }
 

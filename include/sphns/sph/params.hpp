@@ -142,11 +142,12 @@ struct SphParams {
   /// The pairs summed and their order are exactly those of the filtered lists, so results are
   /// bit-identical. Ignored for methods without Verlet lists.
   bool buffered_lists = true;
-  /// Evaluate the rates of the paper's scheme (artificial viscosity, no density diffusion) with
-  /// the SIMD pair loop (src/sph/pair_loop_simd.cpp: Highway, the best target the CPU runs):
-  /// one lane per fluid particle, each walking its own row with the plain loop's operations in
-  /// its order, so the rates are bit-identical to the plain loop's on every target (tested).
-  /// false runs the plain loop, the reference. The extended options always run the plain loop.
+  /// Evaluate the rates with the SIMD pair loop (src/sph/pair_loop_simd.cpp: Highway, the best
+  /// target the CPU runs): one lane per fluid particle, each walking its own row with the plain
+  /// loop's operations in its order, so the rates are bit-identical to the plain loop's on every
+  /// target (tested), for the paper's scheme and for every option (dummy walls, laminar
+  /// viscosity, density diffusion, shifting, periodic axes, body force). false runs the plain
+  /// loops, the references.
   bool simd_pair_loop = true;
   /// OpenMP threads of the solver's loops, passed to each loop's num_threads clause (0: OpenMP's
   /// default, omp_get_max_threads()); the search has its own SearchParams::threads. The solver
