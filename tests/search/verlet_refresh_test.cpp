@@ -66,6 +66,16 @@ MotionResult<Dim, Real> run_random_motion(const SearchParams<Dim, Real>& params,
   return r;
 }
 
+/// `method` at radius rc with a skin (the safe policy unless told otherwise).
+template <int Dim, class Real>
+SearchParams<Dim, Real> verlet_params(Method method, double rc, double skin) {
+  SearchParams<Dim, Real> p;
+  p.method = method;
+  p.radius = static_cast<Real>(rc);
+  p.verlet.skin = static_cast<Real>(skin);
+  return p;
+}
+
 TYPED_TEST(VerletRefresh, SafePolicyNeverMissesANeighbour) {
   constexpr int Dim = TypeParam::dim;
   using Real = typename TypeParam::real;
@@ -94,10 +104,7 @@ TYPED_TEST(VerletRefresh, SafePolicyKeepsTheListsOfATranslatingBlock) {
   using Real = typename TypeParam::real;
   for (Method m : {Method::verlet_list, Method::cell_verlet, Method::sorted_verlet}) {
     auto cloud = uniform_random<Dim, Real>(Dim == 2 ? 600 : 800, Real(Dim == 2 ? 4 : 2.2), 5);
-    SearchParams<Dim, Real> p;
-    p.method = m;
-    p.radius = Real(0.4);
-    p.verlet.skin = Real(0.1);
+    const auto p = verlet_params<Dim, Real>(m, 0.4, 0.1);
     auto search = make_search(p);
     NeighbourList list;
     const auto exact = [&](const char* when) {
@@ -224,10 +231,7 @@ TYPED_TEST(VerletRefresh, ParticleCountChangeForcesARebuild) {
   using Real = typename TypeParam::real;
   auto cloud = uniform_random<Dim, Real>(300, Real(2), 4);
   for (Method m : {Method::verlet_list, Method::cell_verlet, Method::cell_list}) {
-    SearchParams<Dim, Real> p;
-    p.method = m;
-    p.radius = Real(0.3);
-    p.verlet.skin = Real(0.05);
+    const auto p = verlet_params<Dim, Real>(m, 0.3, 0.05);
     auto search = make_search(p);
     NeighbourList list;
     auto c = cloud;
