@@ -167,6 +167,22 @@ struct Constants {
         one(hn::Set(d, hn::TFromD<D>(1))) {}
 };
 
+/// The reference's artificial_viscosity (Monaghan 1992): approaching pairs only.
+template <class D>
+HWY_INLINE hn::Vec<D> artificial_viscosity(D d, const Constants<D>& c, hn::Vec<D> vdotr,
+                                           hn::Vec<D> mu, hn::Vec<D> c_sum,
+                                           hn::Vec<D> inv_rho_mean) {
+  return hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
+                            hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
+}
+
+/// std::max(max_mu, |mu|), i.e. max_mu < |mu| ? |mu| : max_mu, in the lanes of `active`.
+template <class V, class M>
+HWY_INLINE V largest_mu(V max_mu, V mu, M active) {
+  const V abs_mu = hn::Abs(mu);
+  return hn::IfThenElse(hn::And(active, hn::Lt(max_mu, abs_mu)), abs_mu, max_mu);
+}
+
 /// One block's particles i (a lane each) and their running sums (the last three: options).
 template <int Dim, class D>
 struct LaneState {
@@ -282,15 +298,12 @@ HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   const V rho_j = hn::GatherIndex(d, a.rho, j);
   const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, rho_j));
   const V mu = hn::Div(hn::Mul(c.h, vdotr), hn::Add(r2, c.eta2));
-  const V abs_mu = hn::Abs(mu);
-  // std::max(max_mu, |mu|) is max_mu < |mu| ? |mu| : max_mu.
-  s.max_mu = hn::IfThenElse(hn::And(active, hn::Lt(s.max_mu, abs_mu)), abs_mu, s.max_mu);
+  s.max_mu = largest_mu(s.max_mu, mu, active);
   const bool laminar = Extended && a.options.laminar;
   V visc = hn::Zero(d);
   if (!laminar) {
     const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, a.sound, j));
-    visc = hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
-                              hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
+    visc = artificial_viscosity(d, c, vdotr, mu, c_sum, inv_rho_mean);
   }
   const V pressure = hn::Add(hn::Add(s.p_rho2, hn::GatherIndex(d, a.p_rho2, j)), visc);
   const V coef = hn::Mul(hn::Mul(c.neg_m, pressure), f);
@@ -328,14 +341,11 @@ HWY_INLINE void dummy_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   kernel.evaluate(hn::Sqrt(r2), w, f);
   const V rho_w = hn::GatherIndex(d, o.wall_rho, b);
   const V mu = hn::Div(hn::Mul(c.h, o.no_slip ? vdotr : vdotr_wall), hn::Add(r2, c.eta2));
-  const V abs_mu = hn::Abs(mu);
-  s.max_mu = hn::IfThenElse(hn::And(active, hn::Lt(s.max_mu, abs_mu)), abs_mu, s.max_mu);
+  s.max_mu = largest_mu(s.max_mu, mu, active);
   V visc = hn::Zero(d);
   if (o.no_slip && !o.laminar) {
     const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, o.wall_sound, b));
-    const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, rho_w));
-    visc = hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
-                              hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
+    visc = artificial_viscosity(d, c, vdotr, mu, c_sum, hn::Div(c.two, hn::Add(s.rho, rho_w)));
   }
   // std::max(p, 0) is p < 0 ? 0 : p: the wall pushes and never pulls.
   const V p_sum = hn::Add(s.p_rho2, hn::GatherIndex(d, o.wall_p_rho2, b));
