@@ -298,9 +298,8 @@ TYPED_TEST_SUITE(PeriodicVerlet, PeriodicVerletCases, CaseName);
 
 static_assert(std::size(all_methods) == 7, "PeriodicCases must name every method");
 
-TYPED_TEST(Periodic, SeamPairsAtAndJustInsideTheCutOff) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
+template <int Dim, class Real>
+void seam_pairs_at_and_just_inside_the_cut_off(Method m) {
   const Real rc = 1;
   // 2, 3, 4 and 7 cells of side rc per axis; the last one also with an open axis.
   for (double length : {2.2, 3.3, 4.6, 7.7}) {
@@ -320,13 +319,12 @@ TYPED_TEST(Periodic, SeamPairsAtAndJustInsideTheCutOff) {
       ASSERT_EQ(found, s.neighbour) << "the construction: pair " << s.i << ", " << s.j;
     }
     const PeriodicInput<Dim, Real> input{"seam L=" + std::to_string(length), c, rc, domain};
-    expect_exact(TypeParam::method, input);
+    expect_exact(m, input);
   }
 }
 
-TYPED_TEST(Periodic, CornerPairAtTheCutOffAcrossTwoSeams) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
+template <int Dim, class Real>
+void corner_pair_at_the_cut_off_across_two_seams(Method m) {
   // L = 4, rc = 1.25: d = (-0.75, -1) across the corner, d^2 = 1.5625 = rc^2 exactly
   // (excluded); the same pair one ulp closer on axis 1 is included.
   const Real rc = Real(1.25);
@@ -351,20 +349,17 @@ TYPED_TEST(Periodic, CornerPairAtTheCutOffAcrossTwoSeams) {
   const auto rows = periodic_oracle(c.positions(), rc, domain);
   ASSERT_EQ(std::count(rows[0].begin(), rows[0].end(), Index{1}), 0);
   ASSERT_EQ(std::count(rows[2].begin(), rows[2].end(), Index{3}), 1);
-  expect_exact(TypeParam::method, PeriodicInput<Dim, Real>{"corner", c, rc, domain});
+  expect_exact(m, PeriodicInput<Dim, Real>{"corner", c, rc, domain});
 }
 
-TYPED_TEST(Periodic, JitteredInputsFewAndManyCellsMixedAxes) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
+template <int Dim, class Real>
+void jittered_inputs_few_and_many_cells_mixed_axes(Method m) {
   for (const auto& input : periodic_inputs<Dim, Real>())
-    expect_exact(TypeParam::method, input);
+    expect_exact(m, input);
 }
 
-TYPED_TEST(Periodic, MovingStepsWrappedAcrossTheSeamByTheCaller) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
-  const Method m = TypeParam::method;
+template <int Dim, class Real>
+void moving_steps_wrapped_across_the_seam_by_the_caller(Method m) {
   for (auto input : periodic_inputs<Dim, Real>()) {
     if (input.name != "three_cells" && input.name != "many_cells" && input.name != "mixed_first")
       continue;
@@ -403,10 +398,8 @@ TYPED_TEST(Periodic, MovingStepsWrappedAcrossTheSeamByTheCaller) {
   }
 }
 
-TYPED_TEST(PeriodicVerlet, DisplacementAcrossTheSeamIsTheWrappedOne) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
-  const Method m = TypeParam::method;
+template <int Dim, class Real>
+void displacement_across_the_seam_is_the_wrapped_one(Method m) {
   auto input = periodic_inputs<Dim, Real>()[2];  // four_cells
   const auto& box = *input.domain.box;
   const Real rc = input.radius;
@@ -442,11 +435,10 @@ void expect_error(F&& f, const std::vector<std::string>& words, const std::strin
   }
 }
 
-TYPED_TEST(Periodic, PeriodicAxisWithoutABoxOrWithTooLargeARadiusIsRejected) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
+template <int Dim, class Real>
+void periodic_axis_without_a_box_or_with_too_large_a_radius_is_rejected(Method m) {
   SearchParams<Dim, Real> p;
-  p.method = TypeParam::method;
+  p.method = m;
   p.radius = 1;
   p.verlet.skin = Real(0.2);
   p.domain.periodic[Dim - 1] = true;
@@ -461,12 +453,10 @@ TYPED_TEST(Periodic, PeriodicAxisWithoutABoxOrWithTooLargeARadiusIsRejected) {
   }
 }
 
-TYPED_TEST(Periodic, ParticleOnTheUpperFaceOrOutsideIsRejected) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
-  for (auto p :
-       method_configurations(TypeParam::method, Real(1),
-                             make_domain<Dim, Real>(-1.0, filled<Dim>(3.3), all_axes<Dim>()))) {
+template <int Dim, class Real>
+void particle_on_the_upper_face_or_outside_is_rejected(Method m) {
+  for (auto p : method_configurations(
+           m, Real(1), make_domain<Dim, Real>(-1.0, filled<Dim>(3.3), all_axes<Dim>()))) {
     const auto& box = *p.domain.box;
     const auto clean = jittered_in<Dim, Real>(p.domain, 0.5, 8);
     // x == hi on the last axis (periodic: excluded), then x < lo on axis 0.
@@ -490,21 +480,45 @@ TYPED_TEST(Periodic, ParticleOnTheUpperFaceOrOutsideIsRejected) {
   }
 }
 
-TYPED_TEST(Periodic, OpenAxisOfAMixedDomainKeepsItsUpperFace) {
-  constexpr int Dim = TypeParam::dim;
-  using Real = typename TypeParam::real;
+template <int Dim, class Real>
+void open_axis_of_a_mixed_domain_keeps_its_upper_face(Method m) {
   std::array<bool, Dim> periodic{};
   periodic[0] = true;
   const auto domain = make_domain<Dim, Real>(0.0, filled<Dim>(3.3), periodic);
   auto c = jittered_in<Dim, Real>(domain, 0.5, 9);
   c.coord[Dim - 1][2] = domain.box->upper[Dim - 1];  // on the open axis's upper face: inside
   const auto rows = periodic_oracle(c.positions(), Real(1), domain);
-  for (const auto& p : method_configurations(TypeParam::method, Real(1), domain)) {
+  for (const auto& p : method_configurations(m, Real(1), domain)) {
     NeighbourList list;
     make_search(p)->find_neighbours(c.positions(), list);
     EXPECT_EQ(compare_with_oracle(list, rows, describe(p)), 0u);
   }
 }
+
+// --- the typed tests: the bodies above are templates of (Dim, Real) only, with the method a
+// run-time argument, so each is compiled 4 times rather than once per method (compile time).
+
+#define SPHNS_PERIODIC_TEST(Suite, Name, body)                         \
+  TYPED_TEST(Suite, Name) {                                            \
+    body<TypeParam::dim, typename TypeParam::real>(TypeParam::method); \
+  }
+SPHNS_PERIODIC_TEST(Periodic, SeamPairsAtAndJustInsideTheCutOff,
+                    seam_pairs_at_and_just_inside_the_cut_off)
+SPHNS_PERIODIC_TEST(Periodic, CornerPairAtTheCutOffAcrossTwoSeams,
+                    corner_pair_at_the_cut_off_across_two_seams)
+SPHNS_PERIODIC_TEST(Periodic, JitteredInputsFewAndManyCellsMixedAxes,
+                    jittered_inputs_few_and_many_cells_mixed_axes)
+SPHNS_PERIODIC_TEST(Periodic, MovingStepsWrappedAcrossTheSeamByTheCaller,
+                    moving_steps_wrapped_across_the_seam_by_the_caller)
+SPHNS_PERIODIC_TEST(PeriodicVerlet, DisplacementAcrossTheSeamIsTheWrappedOne,
+                    displacement_across_the_seam_is_the_wrapped_one)
+SPHNS_PERIODIC_TEST(Periodic, PeriodicAxisWithoutABoxOrWithTooLargeARadiusIsRejected,
+                    periodic_axis_without_a_box_or_with_too_large_a_radius_is_rejected)
+SPHNS_PERIODIC_TEST(Periodic, ParticleOnTheUpperFaceOrOutsideIsRejected,
+                    particle_on_the_upper_face_or_outside_is_rejected)
+SPHNS_PERIODIC_TEST(Periodic, OpenAxisOfAMixedDomainKeepsItsUpperFace,
+                    open_axis_of_a_mixed_domain_keeps_its_upper_face)
+#undef SPHNS_PERIODIC_TEST
 
 // --- the sparse grid on periodic axes -------------------------------------------------------
 

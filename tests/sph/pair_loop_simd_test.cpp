@@ -249,17 +249,24 @@ const OptionCase option_cases[] = {
      [](RunConfig& c) { c.sph.viscosity_model = sphns::ViscosityModel::laminar; }},
 };
 
-// Rates of a restored state through every target against the plain options' loop.
+// A state in motion: `c` advanced 40 steps by the plain loop, saved.
 template <int Dim, class Real>
-void expect_options_rates(const RunConfig& c, const RunConfig& without, const std::string& what) {
-  const auto plain_loop = [](SphParams& p) { p.simd_pair_loop = false; };
-  auto reference = make_solver<Dim, Real>(c, plain_loop);
+std::string state_in_motion(const RunConfig& c) {
+  auto reference = make_solver<Dim, Real>(c, [](SphParams& p) { p.simd_pair_loop = false; });
   advance(*reference, 40);
   std::ostringstream state(std::ios::binary);
   reference->save_state(state);
+  return state.str();
+}
+
+// Rates of the saved `state` through every target against the plain options' loop.
+template <int Dim, class Real>
+void expect_options_rates(const RunConfig& c, const RunConfig& without, const std::string& state,
+                          const std::string& what) {
+  const auto plain_loop = [](SphParams& p) { p.simd_pair_loop = false; };
   const auto restored = [&](const RunConfig& config, const std::function<void(SphParams&)>& edit) {
     auto s = make_solver<Dim, Real>(config, edit);
-    std::istringstream in(state.str(), std::ios::binary);
+    std::istringstream in(state, std::ios::binary);
     s->restore_state(in);
     return s;
   };
@@ -282,6 +289,7 @@ TYPED_TEST(PairLoopSimd, OptionsRatesAreThePlainOptionsLoopsBitForBitOnEveryTarg
   constexpr int Dim = TypeParam::dim;
   using Real = typename TypeParam::real;
   for (const OptionCase& oc : option_cases) {
+    std::string state;  // one state per option set, for both row orders (saves time under ASan)
     for (const bool sorted : {true, false}) {
       RunConfig c = small_case(Dim);
       c.sph.sort_neighbours = sorted;
@@ -292,7 +300,9 @@ TYPED_TEST(PairLoopSimd, OptionsRatesAreThePlainOptionsLoopsBitForBitOnEveryTarg
       oc.without_last(without);
       c.validate();
       without.validate();
-      expect_options_rates<Dim, Real>(c, without,
+      if (state.empty())
+        state = state_in_motion<Dim, Real>(c);
+      expect_options_rates<Dim, Real>(c, without, state,
                                       std::string(oc.name) + (sorted ? ", sorted" : ", unsorted"));
     }
   }
