@@ -5,7 +5,7 @@ add_executable(csv_points_tests csv_points_test.cpp)
 target_link_libraries(csv_points_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 target_compile_definitions(csv_points_tests
                            PRIVATE SPHNS_CLI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(csv_points_tests DISCOVERY_TIMEOUT 60)
+sphns_gtests(csv_points_tests)
 
 if(NOT TARGET sphns_cli)
   return()  # the program is not built (SPHNS_BUILD_APPS=OFF)
@@ -47,6 +47,14 @@ function(sphns_cli_test name)
 endfunction()
 
 set(all_methods brute-force verlet-list cell-list cell-verlet sorted-cells sorted-verlet auto)
+# The method x precision matrices below check the program's glue, which is the same for every
+# method (the factory takes the method at run time). Under the sanitizers, where each run starts
+# a process at ~0.5 s, they use two methods, a plain and a Verlet one; search_tests check every
+# method's code under the sanitizers.
+set(matrix_methods ${all_methods})
+if(SPHNS_TESTS_SANITIZED)
+  set(matrix_methods brute-force sorted-verlet)
+endif()
 # method_arguments(<method> <out>): --method <method>, and a skin for the Verlet methods.
 function(method_arguments method out)
   set(args --method ${method})
@@ -58,7 +66,7 @@ endfunction()
 
 # --- exact pair files, every method --------------------------------------------------------------
 # small2d.csv / small3d.csv hold pairs exactly at the radius, which must not appear.
-foreach(method IN LISTS all_methods)
+foreach(method IN LISTS matrix_methods)
   method_arguments(${method} method_args)
   foreach(precision double float)
     set(common neighbours --radius 1 ${method_args} --precision ${precision})
@@ -120,7 +128,7 @@ sphns_cli_test(cell-list.explicit_dim_small_cap MODE pairs
 # periodic2d.csv: pairs across the x and y seams of the box [0, 10) x [0, 4), one pair exactly at
 # the radius across the x seam (excluded); see the file's header.
 set(box2d --box 0,10,0,4)
-foreach(method IN LISTS all_methods)
+foreach(method IN LISTS matrix_methods)
   method_arguments(${method} method_args)
   foreach(precision double float)
     set(common neighbours --input ${data}/periodic2d.csv --radius 1 ${method_args} ${box2d}

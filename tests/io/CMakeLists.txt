@@ -2,4 +2,4 @@
 # and the number formatters.
 add_executable(io_tests atomic_file_test.cpp text_test.cpp)
 target_link_libraries(io_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
-gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+sphns_gtests(io_tests TIMEOUT 120)

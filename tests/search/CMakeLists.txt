@@ -11,4 +11,4 @@ add_executable(search_tests
 )
 target_link_libraries(search_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 # Passive OpenMP waiting: the 2-thread cases must not spin against a loaded CI machine.
-gtest_discover_tests(search_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+sphns_gtests(search_tests SHARDS 6 TIMEOUT 1500 ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -17,8 +17,10 @@ target_compile_definitions(sph_tests PRIVATE SPHNS_SOURCE_DIR="${PROJECT_SOURCE_
 # One OpenMP thread that sleeps when idle: CTest runs tests side by side on 2 cores, and
 # spinning OpenMP barriers of oversubscribed threads slow a test down 20x. The determinism test
 # sets its own thread counts.
-gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# Under the sanitizers without the three 1 s still-tank runs (70 s there): their physics is
+# checked by the plain pass, their code by the shorter solver tests.
+sphns_gtests(sph_tests SHARDS 3 TIMEOUT 1500 SANITIZED_EXCLUDE "*StillTank*"
+  ENVIRONMENT "OMP_NUM_THREADS=1" "OMP_WAIT_POLICY=PASSIVE")
 
 # The command line: error paths exit with status 2 and a message naming the key.
 if(TARGET sphns_cli)

@@ -12,7 +12,7 @@ add_executable(study_tests
 target_link_libraries(study_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 # The key-table test reads docs/cli.md.
 target_compile_definitions(study_tests PRIVATE SPHNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+sphns_gtests(study_tests SHARDS 2 TIMEOUT 1200)
 
 if(TARGET sphns_cli)
   set(_study $<TARGET_FILE:sphns_cli> study)
