@@ -54,6 +54,16 @@ function(sphns_gtests target)
 endfunction()
 
 set(SPHNS_TEST_FOLDERS search cli io consumer sph study python mpi CACHE STRING "Test folders to build")
+get_property(base_options DIRECTORY PROPERTY COMPILE_OPTIONS)
 foreach(folder IN LISTS SPHNS_TEST_FOLDERS)
+  # Under the sanitizers the test sources compile at -O0 (the library keeps the preset's -O1),
+  # in half the time (41 -> 18.5 s for one file), except search's: its oracles (brute force
+  # over every pair) are most of its run time, which -O0 nearly doubled (245 -> 417 s for the
+  # whole sanitizer pass). The other folders' run time is the library's.
+  if(SPHNS_TESTS_SANITIZED AND NOT folder STREQUAL "search")
+    set_property(DIRECTORY PROPERTY COMPILE_OPTIONS ${base_options} -O0)
+  else()
+    set_property(DIRECTORY PROPERTY COMPILE_OPTIONS "${base_options}")
+  endif()
   add_subdirectory(${folder})
 endforeach()
