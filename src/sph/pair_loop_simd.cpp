@@ -231,17 +231,16 @@ HWY_INLINE hn::Vec<D> displacement(D d, const LaneState<Dim, D>& s,
   return r2;
 }
 
-/// Fourtakas et al.'s rho^H_ji of the reference (hydrostatic_difference in src/sph/solver.cpp),
-/// lane by lane with the same std::expm1 / std::log1p (no SIMD form rounds as they do).
+/// Fourtakas et al.'s rho^H_ji: HydrostaticDifference::operator()'s Horner scheme, the same
+/// operations in the same order in every lane.
 template <class D>
-HWY_INLINE hn::Vec<D> hydrostatic_difference(D d, hn::TFromD<D> rho0, hn::TFromD<D> rho0_g_over_b,
+HWY_INLINE hn::Vec<D> hydrostatic_difference(D d, const HydrostaticDifference<hn::TFromD<D>>& h,
                                              hn::Vec<D> z_ij) {
-  using Real = hn::TFromD<D>;
-  HWY_ALIGN Real z[hn::MaxLanes(D())];
-  hn::Store(z_ij, d, z);
-  for (std::size_t l = 0; l < hn::Lanes(d); ++l)
-    z[l] = rho0 * std::expm1(std::log1p(rho0_g_over_b * z[l]) / Real(7));
-  return hn::Load(d, z);
+  const auto x = hn::Mul(hn::Set(d, h.rho0_g_over_b), z_ij);
+  auto p = hn::Set(d, h.c.back());
+  for (std::size_t k = h.c.size() - 2; k >= 1; --k)
+    p = hn::Add(hn::Mul(p, x), hn::Set(d, h.c[k]));
+  return hn::Mul(p, x);
 }
 
 /// The options' sums of a pair that has passed the support test, lanes of `active`: Fickian
@@ -255,8 +254,7 @@ HWY_INLINE void option_sums(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   if (o.diffusion != DensityDiffusion::none) {
     V difference = hn::Sub(rho_j, s.rho);
     if (o.diffusion == DensityDiffusion::fourtakas)
-      difference =
-          hn::Sub(difference, hydrostatic_difference(d, o.rho0, o.rho0_g_over_b, dx[Dim - 1]));
+      difference = hn::Sub(difference, hydrostatic_difference(d, *o.hydrostatic, dx[Dim - 1]));
     const V term = hn::Mul(hn::Mul(hn::Mul(oc.minus_two, difference), f), hn::Div(c.m, rho_j));
     s.diffusion_sum = hn::IfThenElse(active, hn::Add(s.diffusion_sum, term), s.diffusion_sum);
   }
@@ -722,8 +720,7 @@ void Solver<Dim, Real>::set_pair_loop_options(detail::PairLoopOptions<Dim, Real>
   o.diffusion = sph_.density_diffusion;
   o.diffusion_coef =
       static_cast<Real>(sph_.diffusion_delta * sph_.smoothing_length * sph_.sound_speed);
-  o.rho0 = static_cast<Real>(sph_.reference_density);
-  o.rho0_g_over_b = static_cast<Real>(7.0 * sph_.gravity / (sph_.sound_speed * sph_.sound_speed));
+  o.hydrostatic = &hydrostatic_;
   o.dummy = sph_.boundary == BoundaryModel::dummy;
   o.no_slip = o.dummy && sph_.wall == WallCondition::no_slip;
   o.wall_rho = wall_rho_.data();

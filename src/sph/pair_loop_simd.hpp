@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sphns/search/neighbour_list.hpp"
+#include "sphns/sph/hydrostatic.hpp"
 #include "sphns/sph/kernel.hpp"
 #include "sphns/sph/params.hpp"
 
@@ -53,7 +54,8 @@ struct PairLoopOptions {
   bool laminar = false;          ///< Laminar viscosity instead of the artificial one.
   Real m_four_nu = 0;
   DensityDiffusion diffusion = DensityDiffusion::none;
-  Real diffusion_coef = 0, rho0 = 0, rho0_g_over_b = 0;
+  Real diffusion_coef = 0;
+  const HydrostaticDifference<Real>* hydrostatic = nullptr;  ///< Fourtakas' rho^H_ji.
   bool dummy = false, no_slip = false;  ///< Dummy walls (Adami et al. 2012), no-slip or not.
   // The walls' extrapolated state, wall b = particle fluid_end + b.
   const Real* wall_rho = nullptr;

@@ -43,12 +43,14 @@ void SphParams::validate(const std::string& prefix) const {
   positive(prefix, "kinematic_viscosity", kinematic_viscosity);
   if (!std::isfinite(diffusion_delta) || diffusion_delta < 0 || diffusion_delta > 1)
     bad(prefix, "delta", "must be in [0, 1]", diffusion_delta);
-  // Fourtakas' hydrostatic density difference rho0 ((1 + rho0 g z_ij / B)^(1/7) - 1) needs a
-  // positive base over the whole support, |z_ij| < 2h: 1 - 14 g h / c0^2 > 0.
+  // Fourtakas' hydrostatic density difference rho0 ((1 + x)^(1/7) - 1), x = rho0 g z_ij / B,
+  // is a binomial series in x (HydrostaticDifference) over the support, |z_ij| < 2h, where
+  // |x| <= 14 g h / c0^2; the series is kept to |x| <= 0.25 (c0 = 10 sqrt(g H) gives ~1e-3).
   if (density_diffusion == DensityDiffusion::fourtakas &&
-      14 * gravity * smoothing_length >= sound_speed * sound_speed) {
+      !(14 * gravity * smoothing_length <= 0.25 * sound_speed * sound_speed)) {
     bad(prefix, "density_diffusion",
-        "fourtakas needs c0^2 > 14 g h (the hydrostatic correction over 2h)", sound_speed);
+        "fourtakas needs c0^2 >= 56 g h (the hydrostatic correction's series over 2h)",
+        sound_speed);
   }
   if (!std::isfinite(xsph_epsilon) || xsph_epsilon < 0 || xsph_epsilon > 1) {
     bad(prefix, "xsph", "must be in [0, 1]", xsph_epsilon);

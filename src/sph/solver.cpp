@@ -73,16 +73,6 @@ Real density_diffusion(Real difference, Real f, Real volume_j) {
   return Real(-2) * difference * f * volume_j;
 }
 
-// The hydrostatic density difference of Fourtakas et al. (2019), rho^H_ji = rho^H_j - rho^H_i,
-// from the Tait equation: rho0 ((1 + rho0 g z_ij / B)^(1/7) - 1), z_ij = z_i - z_j, g > 0
-// along -z (j below i: positive, as rho_j - rho_i of a fluid at rest). expm1(log1p(x) / 7)
-// keeps the digits that pow(1 + x, 1/7) - 1 loses for x ~ 1e-4 in float.
-// rho0_g_over_b = rho0 g / B = 7 g / c0^2.
-template <std::floating_point Real>
-Real hydrostatic_difference(Real rho0, Real rho0_g_over_b, Real z_ij) {
-  return rho0 * std::expm1(std::log1p(rho0_g_over_b * z_ij) / Real(7));
-}
-
 // r_ij = r_i - r_j into dx (minimum image when Wrap: the search's operations, so that a pair's
 // cut at 2h is the search's) and its squared length, summed over the axes in order.
 template <bool Wrap, int Dim, std::floating_point Real>
@@ -201,6 +191,12 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   sph_.validate();
   time_params_.validate();
   domain_.box.validate("solver domain");
+  if (sph_.density_diffusion == DensityDiffusion::fourtakas) {
+    // rho0 g / B = 7 g / c0^2 (Tait, B = rho0 c0^2 / 7); pairs are at most 2h apart.
+    hydrostatic_ = HydrostaticDifference<Real>(
+        sph_.reference_density, 7.0 * sph_.gravity / (sph_.sound_speed * sph_.sound_speed),
+        2.0 * sph_.smoothing_length);
+  }
   if (!(domain_.max_lost_fraction >= 0 && domain_.max_lost_fraction <= 1)) {
     throw InvalidParameter("max_lost_fraction must be in [0, 1]");
   }
@@ -542,9 +538,8 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const DensityDiffusion diffusion = Extended ? sph_.density_diffusion : DensityDiffusion::none;
   const Real diffusion_coef =
       static_cast<Real>(sph_.diffusion_delta * sph_.smoothing_length * sph_.sound_speed);
-  const Real rho0 = static_cast<Real>(sph_.reference_density);
-  const Real rho0_g_over_b =
-      static_cast<Real>(7.0 * sph_.gravity / (sph_.sound_speed * sph_.sound_speed));
+  // Fourtakas et al. (2019)'s rho^H_ji = rho^H_j - rho^H_i, z_ij = z_i - z_j (g along -z).
+  const HydrostaticDifference<Real>& hydrostatic = hydrostatic_;
   const Index* indices = list_.indices.data();
   const std::size_t* offsets = list_.offsets.data();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
@@ -630,7 +625,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         if (diffusion != DensityDiffusion::none) {
           Real difference = rho[j] - rhoi;
           if (diffusion == DensityDiffusion::fourtakas)
-            difference -= hydrostatic_difference(rho0, rho0_g_over_b, dx[Dim - 1]);
+            difference -= hydrostatic(dx[Dim - 1]);
           diffusion_sum += density_diffusion(difference, f, m / rho[j]);
         }
       }
@@ -679,7 +674,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
         // particle out of the wall (DualSPHysics' full Fourtakas term with mDBC does the same).
         Real difference = rho_w - rhoi;
         if (diffusion == DensityDiffusion::fourtakas)
-          difference -= hydrostatic_difference(rho0, rho0_g_over_b, dx[Dim - 1]);
+          difference -= hydrostatic(dx[Dim - 1]);
         diffusion_sum += density_diffusion(difference, f, m / rho_w);
       }
       if (shifting)

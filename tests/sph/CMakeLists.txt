@@ -10,6 +10,7 @@ add_executable(sph_tests
   physics_options_test.cpp
   validation_cases_test.cpp
   pair_loop_simd_test.cpp
+  hydrostatic_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
 # The key-table test reads docs/cli.md.

@@ -382,11 +382,14 @@ TEST(PhysicsOptions, BadValuesNameTheKey) {
   s = SphParams{};
   s.diffusion_delta = std::nan("");
   EXPECT_THROW(s.validate(), sphns::InvalidParameter);
-  // Fourtakas' rho^H needs 1 + rho0 g z / B > 0 over the support: c0^2 > 14 g h.
+  // Fourtakas' rho^H is a series in x = rho0 g z / B, |x| <= 0.25 over the support:
+  // c0^2 >= 56 g h.
   s = SphParams{};
   s.density_diffusion = DensityDiffusion::fourtakas;
-  s.sound_speed = std::sqrt(14 * s.gravity * s.smoothing_length) * 0.99;
+  s.sound_speed = std::sqrt(56 * s.gravity * s.smoothing_length) * 0.99;
   EXPECT_THROW(s.validate(), sphns::InvalidParameter);
+  s.sound_speed = std::sqrt(56 * s.gravity * s.smoothing_length) * 1.01;
+  EXPECT_NO_THROW(s.validate());
 }
 
 }  // namespace

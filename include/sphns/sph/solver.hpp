@@ -22,6 +22,7 @@
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/search/point_sets.hpp"
 #include "sphns/sph/distribution.hpp"
+#include "sphns/sph/hydrostatic.hpp"
 #include "sphns/sph/params.hpp"
 
 namespace sphns {
@@ -354,6 +355,7 @@ class Solver {
   std::vector<Real> wall_sound_;
   std::vector<Real> wall_p_rho2_;
   std::array<std::vector<Real>, Dim> wall_vel_{};  // v_w = -v~_w (no-slip)
+  HydrostaticDifference<Real> hydrostatic_;        // Fourtakas' rho^H (density_diffusion)
   MinimumImage<Dim, Real> image_;                  // periodic axes of the domain
   std::array<std::vector<Real>, Dim> shift_{};     // grad C_i of the last evaluation (shifting)
 
