@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -134,6 +135,114 @@ void copy_rows(const NeighbourList& from, NeighbourList& to, bool sort, const st
     if (sort)
       sort_row(dst + off[i], dst + off[i + 1], key);
   }
+}
+
+// The most threads transpose_rows takes (its per-row counts live on the stack).
+constexpr std::size_t max_transpose_threads = 64;
+
+// Pass 1 of transpose_rows, row i: counts its entries with rows of their own (j < rows) per
+// source range [first[t], first[t + 1]) into start[t * rows + i], made exclusive prefixes
+// (where range t's entries go), and writes its other entries (walls, ghosts) behind them in
+// ascending order. Returns the number of entries with rows.
+std::size_t lay_out_row(const NeighbourList& from, std::size_t i, std::size_t T,
+                        const std::size_t* first, std::uint32_t* start, Index* dst) {
+  const std::size_t rows = from.size();
+  const std::size_t b = from.offsets[i], e = from.offsets[i + 1];
+  std::array<std::uint32_t, max_transpose_threads> count{};
+  std::size_t with_rows = 0;
+  for (std::size_t q = b; q < e; ++q) {
+    const Index j = from.indices[q];
+    if (j < rows) {
+      std::size_t t = 0;
+      while (j >= first[t + 1])
+        ++t;
+      ++count[t];
+      ++with_rows;
+    }
+  }
+  std::uint32_t sum = 0;
+  for (std::size_t t = 0; t < T; ++t) {
+    start[t * rows + i] = sum;
+    sum += count[t];
+  }
+  Index* other = dst + b + with_rows;
+  for (std::size_t q = b; q < e; ++q) {
+    if (from.indices[q] >= rows)
+      *other++ = from.indices[q];
+  }
+  sort_row(dst + b + with_rows, dst + e, nullptr);
+  return with_rows;
+}
+
+// Rows sorted ascending by transposition, for a symmetric list: j is in row i exactly when i is
+// in row j, as after a full rebuild (every row the exact set within one radius, whose squared
+// distance is symmetric bit for bit). The entries of row i that have rows of their own (j <
+// rows) are then the j whose rows hold i: reading rows j in ascending order and appending j to
+// each row i it holds writes those parts ascending with no comparison (the insertion sort
+// mispredicts at nearly every element of a row's ~9 interleaved cell runs: 4.5% of the step at
+// t = 1 s). Thread t reads the rows of its range of j; its entries of row i go after those of
+// the ranges before, counted from row i itself. The other entries (walls, ghosts) follow,
+// insertion-sorted. Returns false, leaving `to` to be rewritten, if the list is not symmetric
+// after all (a count does not match).
+bool transpose_rows(const NeighbourList& from, NeighbourList& to, int threads,
+                    std::vector<std::uint32_t>& scratch) {
+  const std::size_t rows = from.size();
+  const auto T = static_cast<std::size_t>(std::max(1, threads));
+  if (T > max_transpose_threads)
+    return false;
+  to.kind = from.kind;
+  to.offsets.assign(from.offsets.begin(), from.offsets.end());
+  to.indices.resize(from.indices.size());
+  if (rows == 0)
+    return true;
+  std::array<std::size_t, max_transpose_threads + 1> first{};
+  for (std::size_t t = 0; t <= T; ++t)
+    first[t] = rows * t / T;
+  scratch.resize((2 * T + 1) * rows);
+  std::uint32_t* start = scratch.data();     // T x rows: where range t's entries begin
+  std::uint32_t* cursor = start + T * rows;  // T x rows: where they have got to
+  std::uint32_t* with_rows = start + 2 * T * rows;
+  const std::size_t* off = from.offsets.data();
+  Index* dst = to.indices.data();
+  const auto n = static_cast<std::ptrdiff_t>(rows);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    with_rows[i] = static_cast<std::uint32_t>(
+        lay_out_row(from, static_cast<std::size_t>(i), T, first.data(), start, dst));
+  }
+  std::memcpy(cursor, start, T * rows * sizeof(std::uint32_t));
+  int overflow = 0;
+  const auto ranges = static_cast<std::ptrdiff_t>(T);
+#pragma omp parallel for schedule(static, 1) num_threads(threads) reduction(| : overflow)
+  for (std::ptrdiff_t t = 0; t < ranges; ++t) {
+    std::uint32_t* at = cursor + static_cast<std::size_t>(t) * rows;
+    const auto tt = static_cast<std::size_t>(t);
+    for (std::size_t j = first[tt]; j < first[tt + 1]; ++j) {
+      for (std::size_t q = off[j]; q < off[j + 1]; ++q) {
+        const Index i = from.indices[q];
+        if (i >= rows)
+          continue;
+        const std::uint32_t pos = at[i]++;
+        const std::uint32_t end = tt + 1 < T ? start[(tt + 1) * rows + i] : with_rows[i];
+        if (pos >= end) {
+          overflow = 1;  // not symmetric: never write outside the range's part of row i
+          continue;
+        }
+        dst[off[i] + pos] = static_cast<Index>(j);
+      }
+    }
+  }
+  if (overflow != 0)
+    return false;
+  // Every part filled exactly (with the counts from row i, a part left short is asymmetry too).
+  for (std::size_t t = 0; t < T; ++t) {
+    for (std::size_t i = 0; i < rows; ++i) {
+      const std::uint32_t end = t + 1 < T ? start[(t + 1) * rows + i] : with_rows[i];
+      if (cursor[t * rows + i] != end)
+        return false;
+    }
+  }
+  return true;
 }
 
 // Whether every id is below `bound` and none repeats.
@@ -437,10 +546,22 @@ void Solver<Dim, Real>::find_neighbours(const std::array<std::vector<Real>, Dim>
     if (buffered()) {
       // Buffered lists: the pair loops cut at 2h themselves, so the potential lists are used
       // as they are, copied (and sorted) only when the search rebuilt them.
+      const SearchStats before = sets_->stats();
       const bool rebuilt = sets_->update_potential_lists();
       const NeighbourList& potential = *sets_->search().potential_list();
       if (rebuilt || list_.size() != potential.size()) {
-        copy_rows(potential, list_, sph_.sort_neighbours, key, team_size(sph_.threads));
+        // A full rebuild gives a symmetric list (every row the exact set within rl), which
+        // transpose_rows sorts without comparisons; partial refreshes (the paper's policy)
+        // and the distributed runs' key order take the insertion sort.
+        const SearchStats& after = sets_->stats();
+        const bool full =
+            after.full_rebuilds > before.full_rebuilds &&
+            after.refreshed_particles - before.refreshed_particles == potential.size();
+        const int team = team_size(sph_.threads);
+        if (!(sph_.sort_neighbours && key == nullptr && full &&
+              transpose_rows(potential, list_, team, transpose_scratch_))) {
+          copy_rows(potential, list_, sph_.sort_neighbours, key, team);
+        }
         ++list_version_;
       }
     } else {

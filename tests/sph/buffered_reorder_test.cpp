@@ -82,6 +82,49 @@ TEST(BufferedLists, GiveTheTrajectoriesOfFilteredListsBitForBit) {
   }
 }
 
+// After a full rebuild the solver sorts the potential list by transposing it (transpose_rows in
+// src/sph/solver.cpp: rows j read in ascending order, j appended to each row it holds, the
+// entries without rows, walls, insertion-sorted behind). Every list the pair loops get must be
+// the search's potential list with each row sorted ascending: with 1, 2 and 3 threads (3
+// source ranges of unequal size), repulsive walls (sources only: sorted behind) and dummy walls
+// (queries too, their rows transposed with the fluid's).
+TEST(BufferedLists, RowsAreTheSearchsPotentialRowsSorted) {
+  for (const int threads : {1, 2, 3}) {
+    for (const bool dummy : {false, true}) {
+      SCOPED_TRACE("threads " + std::to_string(threads) + (dummy ? " dummy" : " repulsive"));
+      RunConfig c = small_dam_break();
+      c.threads = threads;
+      c.search.buffered_lists = true;
+      c.search.alpha = 1.03;   // a thin skin: many rebuilds in a few steps
+      c.time.variable = true;  // larger steps than the fixed 1e-4 s: the column moves
+      if (dummy)
+        c.sph.boundary = sphns::BoundaryModel::dummy;
+      auto solver = sphns::make_case_solver<2>(c);
+      const std::size_t n_fluid = solver->particles().n_fluid;
+      std::size_t checked = 0, with_walls = 0;
+      solver->set_search_observer(
+          [&](const sphns::Positions<2, double>&, const sphns::NeighbourList& list) {
+            const sphns::NeighbourList& potential = *solver->search().potential_list();
+            ASSERT_EQ(list.offsets, potential.offsets);
+            for (std::size_t i = 0; i < list.size(); ++i) {
+              const auto row = list.neighbours(i);
+              const auto from = potential.neighbours(i);
+              std::vector<sphns::Index> expected(from.begin(), from.end());
+              std::sort(expected.begin(), expected.end());
+              ASSERT_TRUE(std::equal(row.begin(), row.end(), expected.begin(), expected.end()))
+                  << "row " << i << " after " << checked << " searches";
+              with_walls += !expected.empty() && expected.back() >= n_fluid;
+            }
+            ++checked;
+          });
+      run_steps(*solver, 150);
+      EXPECT_EQ(checked, 300u);
+      EXPECT_GT(with_walls, 0u) << "the rows next to the walls hold wall entries";
+      EXPECT_GT(solver->search().stats().full_rebuilds, 5u);
+    }
+  }
+}
+
 TEST(BufferedLists, AreIgnoredForMethodsWithoutVerletLists) {
   RunConfig c = small_dam_break();
   c.search.method = Method::sorted_cells;

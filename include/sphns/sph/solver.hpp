@@ -374,6 +374,7 @@ class Solver {
   // Rows are sorted by row_key_[j] when it is not empty (distributed runs): the rank of j in
   // the order (fluid before boundary, ascending id), so that sums run in the serial order.
   std::vector<std::uint32_t> row_key_;
+  std::vector<std::uint32_t> transpose_scratch_;  // transpose_rows' counts and cursors
   void update_row_keys();
   // After the particles were replaced or renumbered: the search's structures dropped, the
   // work arrays sized, the row keys made anew.
