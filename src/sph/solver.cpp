@@ -148,7 +148,8 @@ std::size_t lay_out_row(const NeighbourList& from, std::size_t i, std::size_t T,
                         const std::size_t* first, std::uint32_t* start, Index* dst) {
   const std::size_t rows = from.size();
   const std::size_t b = from.offsets[i], e = from.offsets[i + 1];
-  std::array<std::uint32_t, max_transpose_threads> count{};
+  std::array<std::uint32_t, max_transpose_threads> count;  // the first T used
+  std::fill_n(count.begin(), T, 0u);
   std::size_t with_rows = 0;
   for (std::size_t q = b; q < e; ++q) {
     const Index j = from.indices[q];
