@@ -240,7 +240,7 @@ class Solver {
   [[nodiscard]] const SolverDomain<Dim, Real>& domain() const noexcept { return domain_; }
   /// Neighbour pairs (full list entries) of the last search.
   [[nodiscard]] std::size_t last_pair_count() const noexcept { return list_.pair_count(); }
-  /// Bytes held by particles, rates, neighbour list and search structures.
+  /// Bytes held by particles, rates, neighbour list, its sort's scratch and search structures.
   [[nodiscard]] std::size_t bytes() const noexcept;
 
   /// Writes a binary checkpoint: every particle field, time, step count, lost count and the
