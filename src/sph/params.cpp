@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "sphns/core/error.hpp"
+#include "sphns/sph/hydrostatic.hpp"
 
 namespace sphns {
 
@@ -45,9 +46,10 @@ void SphParams::validate(const std::string& prefix) const {
     bad(prefix, "delta", "must be in [0, 1]", diffusion_delta);
   // Fourtakas' hydrostatic density difference rho0 ((1 + x)^(1/7) - 1), x = rho0 g z_ij / B,
   // is a binomial series in x (HydrostaticDifference) over the support, |z_ij| < 2h, where
-  // |x| <= 14 g h / c0^2; the series is kept to |x| <= 0.25 (c0 = 10 sqrt(g H) gives ~1e-3).
+  // |x| <= 14 g h / c0^2; the series is kept to |x| <= hydrostatic_max_x = 0.25 (c0 = 10
+  // sqrt(g H) gives ~1e-3).
   if (density_diffusion == DensityDiffusion::fourtakas &&
-      !(14 * gravity * smoothing_length <= 0.25 * sound_speed * sound_speed)) {
+      !(14 * gravity * smoothing_length <= hydrostatic_max_x * sound_speed * sound_speed)) {
     bad(prefix, "density_diffusion",
         "fourtakas needs c0^2 >= 56 g h (the hydrostatic correction's series over 2h)",
         sound_speed);

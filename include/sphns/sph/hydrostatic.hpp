@@ -14,6 +14,10 @@
 
 namespace sphns {
 
+/// The largest |x| = 7 g z_max / c0^2 that HydrostaticDifference serves; SphParams::validate
+/// asks the same of sph.sound_speed (c0^2 >= 56 g h with z_max = 2h).
+inline constexpr double hydrostatic_max_x = 0.25;
+
 /// rho^H_ji = rho0 ((1 + x)^(1/7) - 1), x = (rho0 g / B) z_ij: the Tait equation's density
 /// difference between two particles z_ij apart along -g in a fluid at rest (B = rho0 c0^2 / 7,
 /// so rho0 g / B = 7 g / c0^2).
@@ -26,7 +30,7 @@ namespace sphns {
 /// the exact form needs expm1 and log1p per pair (accurate for x ~ 1e-4, where pow loses the
 /// digits), which no SIMD target has; the series is a few multiplies and adds in every lane.
 /// |x| is at most 7 g z_max / c0^2; the constructor throws InvalidParameter when that exceeds
-/// 0.25 (c0 far below the weakly compressible regime, c0 >= 10 sqrt(g H)).
+/// hydrostatic_max_x (c0 far below the weakly compressible regime, c0 >= 10 sqrt(g H)).
 template <std::floating_point Real>
 struct HydrostaticDifference {
   Real rho0_g_over_b = 0;  ///< x per unit z_ij.
@@ -37,10 +41,11 @@ struct HydrostaticDifference {
   HydrostaticDifference(double rho0, double rho0_g_over_b_, double z_max)
       : rho0_g_over_b(static_cast<Real>(rho0_g_over_b_)) {
     const long double x_max = std::abs(static_cast<long double>(rho0_g_over_b_) * z_max);
-    if (!(x_max <= 0.25L)) {
+    if (!(x_max <= hydrostatic_max_x)) {
       std::ostringstream m;
       m << "Fourtakas density diffusion: 7 g 2h / c0^2 = " << static_cast<double>(x_max)
-        << " exceeds 0.25 (sph.sound_speed too low for the Tait equation's hydrostatic term)";
+        << " exceeds " << hydrostatic_max_x
+        << " (sph.sound_speed too low for the Tait equation's hydrostatic term)";
       throw InvalidParameter(m.str());
     }
     const long double a = 1.0L / 7.0L;
