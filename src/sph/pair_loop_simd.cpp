@@ -15,7 +15,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "sph/pair_loop_simd.hpp"
 
@@ -208,15 +210,167 @@ struct OptionConstants {
   }
 };
 
+/// A fluid neighbour's fields in the lanes (the order of PairLoopData::record).
+template <int Dim, class D>
+struct NeighbourFields {
+  using V = hn::Vec<D>;
+  V x[Dim], v[Dim], rho, sound, p_rho2;
+};
+
+/// Whether the lanes read the fluid neighbours' records (PairLoopData::record) instead of
+/// gathering each field: double lanes of a fixed count 2, 4 or 8 (record_chunk's cases).
+/// (HWY_SCALAR has no shuffles; its gathers are plain loads.)
+template <class D>
+constexpr bool reads_records() {
+#if HWY_HAVE_SCALABLE || HWY_TARGET == HWY_SCALAR
+  return false;
+#else
+  constexpr std::size_t n = hn::MaxLanes(D());
+  return sizeof(hn::TFromD<D>) == 8 && (n == 2 || n == 4 || n == 8);
+#endif
+}
+
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+
+/// Fields [c, c + 4) of four double records as four 256-bit vectors, field q's lane l being
+/// rec[l][c + q]: a 4 x 4 transpose (InterleaveLower/Upper act within each 128-bit half,
+/// the Concat ops across them).
+template <class D4>
+HWY_INLINE void transpose4(D4 d, const double* const* rec, std::size_t c, hn::Vec<D4>* f) {
+  const auto r0 = hn::LoadU(d, rec[0] + c), r1 = hn::LoadU(d, rec[1] + c);
+  const auto r2 = hn::LoadU(d, rec[2] + c), r3 = hn::LoadU(d, rec[3] + c);
+  const auto t0 = hn::InterleaveLower(d, r0, r1);  // r0[0] r1[0] r0[2] r1[2]
+  const auto t1 = hn::InterleaveLower(d, r2, r3);
+  const auto t2 = hn::InterleaveUpper(d, r0, r1);  // r0[1] r1[1] r0[3] r1[3]
+  const auto t3 = hn::InterleaveUpper(d, r2, r3);
+  f[0] = hn::ConcatLowerLower(d, t1, t0);
+  f[1] = hn::ConcatLowerLower(d, t3, t2);
+  f[2] = hn::ConcatUpperUpper(d, t1, t0);
+  f[3] = hn::ConcatUpperUpper(d, t3, t2);
+}
+
+/// Fields [c, c + 4) of the lanes' records (rec[l]: lane l's), one vector per field.
+template <class D>
+HWY_INLINE void record_chunk(D d, const double* const* rec, std::size_t c, hn::Vec<D>* f) {
+  constexpr std::size_t n = hn::MaxLanes(D());
+  if constexpr (n == 2) {
+    for (std::size_t q = 0; q < 4; q += 2) {
+      const auto r0 = hn::LoadU(d, rec[0] + c + q), r1 = hn::LoadU(d, rec[1] + c + q);
+      f[q] = hn::InterleaveLower(d, r0, r1);
+      f[q + 1] = hn::InterleaveUpper(d, r0, r1);
+    }
+  } else if constexpr (n == 4) {
+    transpose4(d, rec, c, f);
+  } else {
+    const hn::Half<D> dh;
+    hn::Vec<decltype(dh)> lower[4], upper[4];
+    transpose4(dh, rec, c, lower);
+    transpose4(dh, rec + 4, c, upper);
+    for (std::size_t q = 0; q < 4; ++q)
+      f[q] = hn::Combine(d, upper[q], lower[q]);
+  }
+}
+
+/// The fluid neighbours j's fields: from their records where reads_records, otherwise one
+/// gather per field. The same values either way (loads, no arithmetic).
+/// Fields [0, chunks 4) of the records of particles j (reads_records only).
+template <int Dim, class D, class VI>
+HWY_INLINE void read_records(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
+                             std::size_t chunks, hn::Vec<D>* f) {
+  constexpr std::size_t lanes = hn::MaxLanes(D());
+  HWY_ALIGN hn::TFromD<hn::RebindToSigned<D>> index[lanes];
+  hn::Store(j, hn::RebindToSigned<D>(), index);
+  const double* rec[lanes];
+  for (std::size_t l = 0; l < lanes; ++l)
+    rec[l] = a.record + static_cast<std::size_t>(index[l]) * record_stride<Dim>;
+  for (std::size_t c = 0; c < chunks; ++c)
+    record_chunk(d, rec, 4 * c, f + 4 * c);
+}
+
+/// The record's fields as NeighbourFields.
+template <int Dim, class D>
+HWY_INLINE void unpack_record(const hn::Vec<D>* f, NeighbourFields<Dim, D>& n) {
+  for (int k = 0; k < Dim; ++k) {
+    n.x[k] = f[k];
+    n.v[k] = f[Dim + k];
+  }
+  n.rho = f[2 * Dim];
+  n.sound = f[2 * Dim + 1];
+  n.p_rho2 = f[2 * Dim + 2];
+}
+#endif
+
+template <int Dim, class D, class VI>
+HWY_INLINE void load_neighbours(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
+                                NeighbourFields<Dim, D>& n) {
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+  if constexpr (reads_records<D>()) {
+    hn::Vec<D> f[record_stride<Dim>];
+    read_records(d, a, j, record_stride<Dim> / 4, f);
+    unpack_record(f, n);
+    return;
+  }
+#endif
+  for (int k = 0; k < Dim; ++k) {
+    n.x[k] = hn::GatherIndex(d, a.x[k], j);
+    n.v[k] = hn::GatherIndex(d, a.v[k], j);
+  }
+  n.rho = hn::GatherIndex(d, a.rho, j);
+  n.sound = hn::GatherIndex(d, a.sound, j);
+  n.p_rho2 = hn::GatherIndex(d, a.p_rho2, j);
+}
+
+/// Dummy wall particles j = fluid_end + b: their positions and extrapolated state
+/// (PairLoopOptions' wall arrays, at b) in NeighbourFields, from their records or gathered.
+template <int Dim, class D, class VI>
+HWY_INLINE void load_walls(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j, VI b,
+                           NeighbourFields<Dim, D>& n) {
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+  if constexpr (reads_records<D>()) {
+    hn::Vec<D> f[record_stride<Dim>];
+    read_records(d, a, j, record_stride<Dim> / 4, f);
+    unpack_record(f, n);
+    return;
+  }
+#endif
+  const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
+  for (int k = 0; k < Dim; ++k) {
+    n.x[k] = hn::GatherIndex(d, a.x[k], j);
+    n.v[k] = hn::GatherIndex(d, o.wall_v[k], b);
+  }
+  n.rho = hn::GatherIndex(d, o.wall_rho, b);
+  n.sound = hn::GatherIndex(d, o.wall_sound, b);
+  n.p_rho2 = hn::GatherIndex(d, o.wall_p_rho2, b);
+}
+
+/// Positions x_j of any particles j (boundary ones included): the first chunk of their records
+/// or gathered.
+template <int Dim, class D, class VI>
+HWY_INLINE void load_positions(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
+                               hn::Vec<D>* xj) {
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+  if constexpr (reads_records<D>()) {
+    hn::Vec<D> f[4];
+    read_records(d, a, j, 1, f);
+    for (int k = 0; k < Dim; ++k)
+      xj[k] = f[k];
+    return;
+  }
+#endif
+  for (int k = 0; k < Dim; ++k)
+    xj[k] = hn::GatherIndex(d, a.x[k], j);
+}
+
 /// r_ij components and r_ij^2 = 0 + dx_0^2 + ... (the reference's sum, from 0); Extended:
 /// each periodic axis' component wrapped as MinimumImage::wrap does (the others it leaves).
-template <bool Extended, int Dim, class D, class VI>
+template <bool Extended, int Dim, class D>
 HWY_INLINE hn::Vec<D> displacement(D d, const LaneState<Dim, D>& s,
                                    const PairLoopData<Dim, hn::TFromD<D>>& a,
-                                   const OptionConstants<Dim, D>* o, VI j, hn::Vec<D>* dx) {
+                                   const OptionConstants<Dim, D>* o, const hn::Vec<D>* xj,
+                                   hn::Vec<D>* dx) {
   auto r2 = hn::Zero(d);
   for (int k = 0; k < Dim; ++k) {
-    dx[k] = hn::Sub(s.x[k], hn::GatherIndex(d, a.x[k], j));
+    dx[k] = hn::Sub(s.x[k], xj[k]);
     if constexpr (Extended) {
       if (a.options.periodic[k]) {
         // d > L/2: d - L; else d < -L/2: d + L; else d.
@@ -283,27 +437,29 @@ HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
                             const OptionConstants<Dim, D>* oc, const Kernel& kernel,
                             LaneState<Dim, D>& s, VI j, M pair) {
   using V = hn::Vec<D>;
+  NeighbourFields<Dim, D> n;
+  load_neighbours(d, a, j, n);
   V dx[Dim], dv[Dim];
-  const V r2 = displacement<Extended>(d, s, a, oc, j, dx);
+  const V r2 = displacement<Extended>(d, s, a, oc, n.x, dx);
   const auto active = hn::AndNot(hn::Ge(r2, c.support2), pair);
   V vdotr = hn::Zero(d);
   for (int k = 0; k < Dim; ++k) {
-    dv[k] = hn::Sub(s.v[k], hn::GatherIndex(d, a.v[k], j));
+    dv[k] = hn::Sub(s.v[k], n.v[k]);
     vdotr = hn::Add(vdotr, hn::Mul(dv[k], dx[k]));
   }
   V w, f;
   kernel.evaluate(hn::Sqrt(r2), w, f);
-  const V rho_j = hn::GatherIndex(d, a.rho, j);
+  const V rho_j = n.rho;
   const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, rho_j));
   const V mu = hn::Div(hn::Mul(c.h, vdotr), hn::Add(r2, c.eta2));
   s.max_mu = largest_mu(s.max_mu, mu, active);
   const bool laminar = Extended && a.options.laminar;
   V visc = hn::Zero(d);
   if (!laminar) {
-    const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, a.sound, j));
+    const V c_sum = hn::Add(s.sound, n.sound);
     visc = artificial_viscosity(d, c, vdotr, mu, c_sum, inv_rho_mean);
   }
-  const V pressure = hn::Add(hn::Add(s.p_rho2, hn::GatherIndex(d, a.p_rho2, j)), visc);
+  const V pressure = hn::Add(hn::Add(s.p_rho2, n.p_rho2), visc);
   const V coef = hn::Mul(hn::Mul(c.neg_m, pressure), f);
   const V xsph = hn::Mul(hn::Mul(c.m, inv_rho_mean), w);
   for (int k = 0; k < Dim; ++k) {
@@ -326,27 +482,29 @@ HWY_INLINE void dummy_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
                             LaneState<Dim, D>& s, VI j, VI b, M pair) {
   using V = hn::Vec<D>;
   const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
+  NeighbourFields<Dim, D> n;
+  load_walls(d, a, j, b, n);
   V dx[Dim], dv[Dim];
-  const V r2 = displacement<true>(d, s, a, &oc, j, dx);
+  const V r2 = displacement<true>(d, s, a, &oc, n.x, dx);
   const auto active = hn::AndNot(hn::Ge(r2, c.support2), pair);
   V vdotr = hn::Zero(d), vdotr_wall = hn::Zero(d);
   for (int k = 0; k < Dim; ++k) {
-    dv[k] = hn::Sub(s.v[k], hn::GatherIndex(d, o.wall_v[k], b));
+    dv[k] = hn::Sub(s.v[k], n.v[k]);
     vdotr = hn::Add(vdotr, hn::Mul(dv[k], dx[k]));
     vdotr_wall = hn::Add(vdotr_wall, hn::Mul(s.v[k], dx[k]));
   }
   V w, f;
   kernel.evaluate(hn::Sqrt(r2), w, f);
-  const V rho_w = hn::GatherIndex(d, o.wall_rho, b);
+  const V rho_w = n.rho;
   const V mu = hn::Div(hn::Mul(c.h, o.no_slip ? vdotr : vdotr_wall), hn::Add(r2, c.eta2));
   s.max_mu = largest_mu(s.max_mu, mu, active);
   V visc = hn::Zero(d);
   if (o.no_slip && !o.laminar) {
-    const V c_sum = hn::Add(s.sound, hn::GatherIndex(d, o.wall_sound, b));
+    const V c_sum = hn::Add(s.sound, n.sound);
     visc = artificial_viscosity(d, c, vdotr, mu, c_sum, hn::Div(c.two, hn::Add(s.rho, rho_w)));
   }
   // std::max(p, 0) is p < 0 ? 0 : p: the wall pushes and never pulls.
-  const V p_sum = hn::Add(s.p_rho2, hn::GatherIndex(d, o.wall_p_rho2, b));
+  const V p_sum = hn::Add(s.p_rho2, n.p_rho2);
   const V pressure = hn::IfThenZeroElse(hn::Lt(p_sum, hn::Zero(d)), p_sum);
   const V coef = hn::Mul(hn::Mul(c.neg_m, hn::Add(pressure, visc)), f);
   for (int k = 0; k < Dim; ++k)
@@ -372,8 +530,9 @@ HWY_INLINE void boundary_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a,
                                const Constants<D>& c, const OptionConstants<Dim, D>* oc,
                                LaneState<Dim, D>& s, VI j, M pair) {
   using V = hn::Vec<D>;
-  V dx[Dim];
-  const V r2 = displacement<Extended>(d, s, a, oc, j, dx);
+  V xj[Dim], dx[Dim];
+  load_positions(d, a, j, xj);
+  const V r2 = displacement<Extended>(d, s, a, oc, xj, dx);
   const auto active = hn::AndNot(hn::Or(hn::Ge(r2, c.r0_2), hn::Ge(r2, c.support2)), pair);
   const V ratio = hn::Div(c.r0, hn::Sqrt(r2));
   const V fr =
@@ -612,6 +771,38 @@ void fill_block(const NeighbourList& list, std::size_t b, PairLoopLanes& out) {
 
 }  // namespace
 
+template <int Dim, class Real>
+void fill_records(const PairLoopData<Dim, Real>& a, Real* record, std::size_t n_particles) {
+  constexpr std::size_t stride = record_stride<Dim>;
+  const PairLoopOptions<Dim, Real>& o = a.options;
+  const bool walls = o.extended && o.dummy;
+  const auto n = static_cast<std::ptrdiff_t>(n_particles);
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t q = 0; q < n; ++q) {
+    const auto i = static_cast<std::size_t>(q);
+    Real* r = record + i * stride;
+    std::fill(r, r + stride, Real(0));
+    for (int k = 0; k < Dim; ++k)
+      r[k] = a.x[k][i];
+    if (i < a.fluid_end) {
+      for (int k = 0; k < Dim; ++k)
+        r[Dim + k] = a.v[k][i];
+      r[2 * Dim] = a.rho[i];
+      r[2 * Dim + 1] = a.sound[i];
+      r[2 * Dim + 2] = a.p_rho2[i];
+    } else if (walls) {
+      const std::size_t b = i - a.fluid_end;
+      for (int k = 0; k < Dim; ++k)
+        r[Dim + k] = o.wall_v[k][b];
+      r[2 * Dim] = o.wall_rho[b];
+      r[2 * Dim + 1] = o.wall_sound[b];
+      r[2 * Dim + 2] = o.wall_p_rho2[b];
+    }
+  }
+}
+template void fill_records(const PairLoopData<2, double>&, double*, std::size_t);
+template void fill_records(const PairLoopData<3, double>&, double*, std::size_t);
+
 void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, std::size_t fluid_end,
                            bool sorted, std::size_t lanes, int threads, PairLoopLanes& out) {
   const std::size_t blocks = (n_fluid + lanes - 1) / lanes;
@@ -692,15 +883,31 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   a.p2 = sph_.repulsion_p2;
   if (extended)
     set_pair_loop_options(a.options);
+  Real* record = nullptr;
+  if constexpr (std::is_same_v<Real, double>) {
+    // 64-byte aligned, so that a 2D record is one cache line.
+    constexpr std::size_t align = 64 / sizeof(Real);
+    records_.resize(particles_.size() * detail::record_stride<Dim> + align);
+    const auto address = reinterpret_cast<std::uintptr_t>(records_.data());
+    record = records_.data() + (align - address / sizeof(Real) % align) % align;
+    a.record = record;
+  }
   // Chunks of blocks, statically scheduled: each particle's sums are its own lane's, so the
   // thread count changes nothing.
   constexpr std::size_t chunk = 8;
   const std::size_t blocks = lanes_->block_start.size() - 1;
   const std::ptrdiff_t chunks = static_cast<std::ptrdiff_t>((blocks + chunk - 1) / chunk);
-#pragma omp parallel for schedule(static) num_threads(team)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const std::size_t first = static_cast<std::size_t>(c) * chunk;
-    detail::pair_loop_blocks(a, first, std::min(blocks, first + chunk));
+#pragma omp parallel num_threads(team)
+  {
+    if constexpr (std::is_same_v<Real, double>) {
+      // A work-shared loop: its barrier comes before any block reads a neighbour's record.
+      detail::fill_records(a, record, particles_.size());
+    }
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+      const std::size_t first = static_cast<std::size_t>(c) * chunk;
+      detail::pair_loop_blocks(a, first, std::min(blocks, first + chunk));
+    }
   }
   return true;
 }

@@ -67,6 +67,13 @@ struct PairLoopOptions {
   std::array<Real*, Dim> shift{};
 };
 
+/// Values per particle in PairLoopData::record: x, v, rho, c, p / rho^2, then zeros to a
+/// multiple of 4 (8 in 2D: one 64-byte line in double; 12 in 3D). A fluid particle's are its
+/// own; a dummy wall particle's its position and its extrapolated state (PairLoopOptions' wall
+/// arrays); a repulsive wall particle's its position and zeros.
+template <int Dim>
+inline constexpr std::size_t record_stride = (2 * Dim + 3 + 3) / 4 * 4;
+
 /// Everything one evaluation of the rates reads and writes, as raw arrays, and the constants of
 /// the reference pair loop (computed from SphParams with the reference's expressions).
 template <int Dim, class Real>
@@ -76,8 +83,13 @@ struct PairLoopData {
   const Real* rho = nullptr;         ///< Densities, fluid particles.
   const Real* sound = nullptr;       ///< c_i, fluid particles.
   const Real* p_rho2 = nullptr;      ///< p_i / rho_i^2, fluid particles.
-  std::size_t n_fluid = 0;           ///< Rows (owned fluid).
-  std::size_t fluid_end = 0;         ///< Fluid neighbours: j < fluid_end (ghosts included).
+  /// Particle j's record (record_stride) at record + j record_stride, every particle (double
+  /// only; null for float). The lanes of a neighbour step load one record each and transpose
+  /// them, where seven gathers would touch seven arrays (src/sph/pair_loop_simd.cpp,
+  /// load_neighbours).
+  const Real* record = nullptr;
+  std::size_t n_fluid = 0;    ///< Rows (owned fluid).
+  std::size_t fluid_end = 0;  ///< Fluid neighbours: j < fluid_end (ghosts included).
   const PairLoopLanes* lanes = nullptr;
 
   KernelKind kernel = KernelKind::cubic_spline;
@@ -99,6 +111,11 @@ std::size_t pair_loop_lanes();
 /// The rates of fluid blocks [first, last) (of data.lanes' layout).
 template <int Dim, class Real>
 void pair_loop_blocks(const PairLoopData<Dim, Real>& data, std::size_t first, std::size_t last);
+
+/// Writes the records (record_stride's layout) of particles [0, n_particles) from a's arrays
+/// into `record`, as a work-shared loop (`omp for`) of the calling parallel region.
+template <int Dim, class Real>
+void fill_records(const PairLoopData<Dim, Real>& a, Real* record, std::size_t fluid_end);
 
 /// Lays out the rows of `list` (n_fluid rows; `sorted`: the fluid neighbours, j < fluid_end,
 /// before the boundary ones) for `lanes` lanes, on `threads` threads. Requires every index <

@@ -534,7 +534,8 @@ double Solver<Dim, Real>::viscous_step_bound() const noexcept {
 template <int Dim, std::floating_point Real>
 std::size_t Solver<Dim, Real>::bytes() const noexcept {
   const std::size_t work = (4 * Dim + 6) * drho_.capacity() * sizeof(Real);
-  const std::size_t scratch = transpose_scratch_.capacity() * sizeof(std::uint32_t);
+  const std::size_t scratch =
+      transpose_scratch_.capacity() * sizeof(std::uint32_t) + records_.capacity() * sizeof(Real);
   return particles_.bytes() + work + list_.bytes() + sets_->bytes() + scratch;
 }
 
