@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <type_traits>
 
 #include "sph/pair_loop_simd.hpp"
 
@@ -217,16 +216,18 @@ struct NeighbourFields {
   V x[Dim], v[Dim], rho, sound, p_rho2;
 };
 
-/// Whether the lanes read the fluid neighbours' records (PairLoopData::record) instead of
-/// gathering each field: double lanes of a fixed count 2, 4 or 8 (record_chunk's cases).
-/// (HWY_SCALAR has no shuffles; its gathers are plain loads.)
+/// Whether the lanes read the neighbours' records (PairLoopData::record) instead of gathering
+/// each field: double lanes of a fixed count 2, 4 or 8, float lanes of 4, 8 or 16
+/// (record_chunk's cases). HWY_SCALAR has no shuffles (its gathers are plain loads).
 template <class D>
 constexpr bool reads_records() {
 #if HWY_HAVE_SCALABLE || HWY_TARGET == HWY_SCALAR
   return false;
 #else
   constexpr std::size_t n = hn::MaxLanes(D());
-  return sizeof(hn::TFromD<D>) == 8 && (n == 2 || n == 4 || n == 8);
+  if constexpr (sizeof(hn::TFromD<D>) == 8)
+    return n == 2 || n == 4 || n == 8;
+  return n == 4 || n == 8 || n == 16;
 #endif
 }
 
@@ -249,42 +250,100 @@ HWY_INLINE void transpose4(D4 d, const double* const* rec, std::size_t c, hn::Ve
   f[3] = hn::ConcatUpperUpper(d, t3, t2);
 }
 
-/// Fields [c, c + 4) of the lanes' records (rec[l]: lane l's), one vector per field.
+/// Pairs of float lanes interleaved as 64-bit lanes (InterleaveLower/Upper of u64).
 template <class D>
-HWY_INLINE void record_chunk(D d, const double* const* rec, std::size_t c, hn::Vec<D>* f) {
+HWY_INLINE hn::Vec<D> interleave_pairs(D d, hn::Vec<D> a, hn::Vec<D> b, bool upper) {
+  const hn::Repartition<std::uint64_t, D> du;
+  const auto a64 = hn::BitCast(du, a), b64 = hn::BitCast(du, b);
+  return hn::BitCast(d,
+                     upper ? hn::InterleaveUpper(du, a64, b64) : hn::InterleaveLower(du, a64, b64));
+}
+
+/// A 4 x 4 transpose within each 128-bit block of four float rows: block k of out[q] holds
+/// field 4k + q of rows r0..r3 (a 128-bit vector: field q; a 256-bit one: q, then q + 4).
+template <class D>
+HWY_INLINE void transpose_blocks(D d, hn::Vec<D> r0, hn::Vec<D> r1, hn::Vec<D> r2, hn::Vec<D> r3,
+                                 hn::Vec<D>* out) {
+  const auto t0 = hn::InterleaveLower(d, r0, r1);  // r0[0] r1[0] r0[1] r1[1] per block
+  const auto t1 = hn::InterleaveUpper(d, r0, r1);  // r0[2] r1[2] r0[3] r1[3] per block
+  const auto t2 = hn::InterleaveLower(d, r2, r3);
+  const auto t3 = hn::InterleaveUpper(d, r2, r3);
+  out[0] = interleave_pairs(d, t0, t2, false);
+  out[1] = interleave_pairs(d, t0, t2, true);
+  out[2] = interleave_pairs(d, t1, t3, false);
+  out[3] = interleave_pairs(d, t1, t3, true);
+}
+
+/// Fields [c, c + 8) of eight float records as eight 256-bit vectors (an 8 x 8 transpose).
+template <class D8>
+HWY_INLINE void transpose8(D8 d, const float* const* rec, std::size_t c, hn::Vec<D8>* f) {
+  hn::Vec<D8> low[4], high[4];  // rows 0-3 and 4-7: fields q (lower block), q + 4 (upper)
+  transpose_blocks(d, hn::LoadU(d, rec[0] + c), hn::LoadU(d, rec[1] + c), hn::LoadU(d, rec[2] + c),
+                   hn::LoadU(d, rec[3] + c), low);
+  transpose_blocks(d, hn::LoadU(d, rec[4] + c), hn::LoadU(d, rec[5] + c), hn::LoadU(d, rec[6] + c),
+                   hn::LoadU(d, rec[7] + c), high);
+  for (std::size_t q = 0; q < 4; ++q) {
+    f[q] = hn::ConcatLowerLower(d, high[q], low[q]);
+    f[q + 4] = hn::ConcatUpperUpper(d, high[q], low[q]);
+  }
+}
+
+/// Fields a record_chunk call delivers: 4 for double and for 4 float lanes, 8 for wider floats.
+template <class D>
+constexpr std::size_t chunk_fields() {
+  return sizeof(hn::TFromD<D>) == 8 || hn::MaxLanes(D()) == 4 ? 4 : 8;
+}
+
+/// Fields [c, c + chunk_fields) of the lanes' records (rec[l]: lane l's), one vector per field.
+template <class D>
+HWY_INLINE void record_chunk(D d, const hn::TFromD<D>* const* rec, std::size_t c, hn::Vec<D>* f) {
   constexpr std::size_t n = hn::MaxLanes(D());
-  if constexpr (n == 2) {
-    for (std::size_t q = 0; q < 4; q += 2) {
-      const auto r0 = hn::LoadU(d, rec[0] + c + q), r1 = hn::LoadU(d, rec[1] + c + q);
-      f[q] = hn::InterleaveLower(d, r0, r1);
-      f[q + 1] = hn::InterleaveUpper(d, r0, r1);
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    if constexpr (n == 2) {
+      for (std::size_t q = 0; q < 4; q += 2) {
+        const auto r0 = hn::LoadU(d, rec[0] + c + q), r1 = hn::LoadU(d, rec[1] + c + q);
+        f[q] = hn::InterleaveLower(d, r0, r1);
+        f[q + 1] = hn::InterleaveUpper(d, r0, r1);
+      }
+    } else if constexpr (n == 4) {
+      transpose4(d, rec, c, f);
+    } else {
+      const hn::Half<D> dh;
+      hn::Vec<decltype(dh)> lower[4], upper[4];
+      transpose4(dh, rec, c, lower);
+      transpose4(dh, rec + 4, c, upper);
+      for (std::size_t q = 0; q < 4; ++q)
+        f[q] = hn::Combine(d, upper[q], lower[q]);
     }
   } else if constexpr (n == 4) {
-    transpose4(d, rec, c, f);
+    transpose_blocks(d, hn::LoadU(d, rec[0] + c), hn::LoadU(d, rec[1] + c),
+                     hn::LoadU(d, rec[2] + c), hn::LoadU(d, rec[3] + c), f);
+  } else if constexpr (n == 8) {
+    transpose8(d, rec, c, f);
   } else {
     const hn::Half<D> dh;
-    hn::Vec<decltype(dh)> lower[4], upper[4];
-    transpose4(dh, rec, c, lower);
-    transpose4(dh, rec + 4, c, upper);
-    for (std::size_t q = 0; q < 4; ++q)
+    hn::Vec<decltype(dh)> lower[8], upper[8];
+    transpose8(dh, rec, c, lower);
+    transpose8(dh, rec + 8, c, upper);
+    for (std::size_t q = 0; q < 8; ++q)
       f[q] = hn::Combine(d, upper[q], lower[q]);
   }
 }
 
-/// The fluid neighbours j's fields: from their records where reads_records, otherwise one
-/// gather per field. The same values either way (loads, no arithmetic).
-/// Fields [0, chunks 4) of the records of particles j (reads_records only).
+/// Fields [0, fields) of the records of particles j, fields a multiple of chunk_fields
+/// (reads_records only).
 template <int Dim, class D, class VI>
 HWY_INLINE void read_records(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
-                             std::size_t chunks, hn::Vec<D>* f) {
+                             std::size_t fields, hn::Vec<D>* f) {
+  using Real = hn::TFromD<D>;
   constexpr std::size_t lanes = hn::MaxLanes(D());
   HWY_ALIGN hn::TFromD<hn::RebindToSigned<D>> index[lanes];
   hn::Store(j, hn::RebindToSigned<D>(), index);
-  const double* rec[lanes];
+  const Real* rec[lanes];
   for (std::size_t l = 0; l < lanes; ++l)
-    rec[l] = a.record + static_cast<std::size_t>(index[l]) * record_stride<Dim>;
-  for (std::size_t c = 0; c < chunks; ++c)
-    record_chunk(d, rec, 4 * c, f + 4 * c);
+    rec[l] = a.record + static_cast<std::size_t>(index[l]) * record_stride<Dim, Real>;
+  for (std::size_t c = 0; c < fields; c += chunk_fields<D>())
+    record_chunk(d, rec, c, f + c);
 }
 
 /// The record's fields as NeighbourFields.
@@ -305,8 +364,8 @@ HWY_INLINE void load_neighbours(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, 
                                 NeighbourFields<Dim, D>& n) {
 #if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
   if constexpr (reads_records<D>()) {
-    hn::Vec<D> f[record_stride<Dim>];
-    read_records(d, a, j, record_stride<Dim> / 4, f);
+    hn::Vec<D> f[record_stride<Dim, hn::TFromD<D>>];
+    read_records(d, a, j, record_stride<Dim, hn::TFromD<D>>, f);
     unpack_record(f, n);
     return;
   }
@@ -327,8 +386,8 @@ HWY_INLINE void load_walls(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
                            NeighbourFields<Dim, D>& n) {
 #if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
   if constexpr (reads_records<D>()) {
-    hn::Vec<D> f[record_stride<Dim>];
-    read_records(d, a, j, record_stride<Dim> / 4, f);
+    hn::Vec<D> f[record_stride<Dim, hn::TFromD<D>>];
+    read_records(d, a, j, record_stride<Dim, hn::TFromD<D>>, f);
     unpack_record(f, n);
     return;
   }
@@ -350,8 +409,8 @@ HWY_INLINE void load_positions(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, V
                                hn::Vec<D>* xj) {
 #if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
   if constexpr (reads_records<D>()) {
-    hn::Vec<D> f[4];
-    read_records(d, a, j, 1, f);
+    hn::Vec<D> f[chunk_fields<D>()];
+    read_records(d, a, j, chunk_fields<D>(), f);
     for (int k = 0; k < Dim; ++k)
       xj[k] = f[k];
     return;
@@ -773,7 +832,7 @@ void fill_block(const NeighbourList& list, std::size_t b, PairLoopLanes& out) {
 
 template <int Dim, class Real>
 void fill_records(const PairLoopData<Dim, Real>& a, Real* record, std::size_t n_particles) {
-  constexpr std::size_t stride = record_stride<Dim>;
+  constexpr std::size_t stride = record_stride<Dim, Real>;
   const PairLoopOptions<Dim, Real>& o = a.options;
   const bool walls = o.extended && o.dummy;
   const auto n = static_cast<std::ptrdiff_t>(n_particles);
@@ -800,8 +859,9 @@ void fill_records(const PairLoopData<Dim, Real>& a, Real* record, std::size_t n_
     }
   }
 }
-template void fill_records(const PairLoopData<2, double>&, double*, std::size_t);
-template void fill_records(const PairLoopData<3, double>&, double*, std::size_t);
+#define SPHNS_FILL(D, R) template void fill_records(const PairLoopData<D, R>&, R*, std::size_t);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_FILL)
+#undef SPHNS_FILL
 
 void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, std::size_t fluid_end,
                            bool sorted, std::size_t lanes, int threads, PairLoopLanes& out) {
@@ -883,15 +943,12 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   a.p2 = sph_.repulsion_p2;
   if (extended)
     set_pair_loop_options(a.options);
-  Real* record = nullptr;
-  if constexpr (std::is_same_v<Real, double>) {
-    // 64-byte aligned, so that a 2D record is one cache line.
-    constexpr std::size_t align = 64 / sizeof(Real);
-    records_.resize(particles_.size() * detail::record_stride<Dim> + align);
-    const auto address = reinterpret_cast<std::uintptr_t>(records_.data());
-    record = records_.data() + (align - address / sizeof(Real) % align) % align;
-    a.record = record;
-  }
+  // 64-byte aligned, so that a record takes no more cache lines than its size needs.
+  constexpr std::size_t align = 64 / sizeof(Real);
+  records_.resize(particles_.size() * detail::record_stride<Dim, Real> + align);
+  const auto address = reinterpret_cast<std::uintptr_t>(records_.data());
+  Real* const record = records_.data() + (align - address / sizeof(Real) % align) % align;
+  a.record = record;
   // Chunks of blocks, statically scheduled: each particle's sums are its own lane's, so the
   // thread count changes nothing.
   constexpr std::size_t chunk = 8;
@@ -899,10 +956,8 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   const std::ptrdiff_t chunks = static_cast<std::ptrdiff_t>((blocks + chunk - 1) / chunk);
 #pragma omp parallel num_threads(team)
   {
-    if constexpr (std::is_same_v<Real, double>) {
-      // A work-shared loop: its barrier comes before any block reads a neighbour's record.
-      detail::fill_records(a, record, particles_.size());
-    }
+    // A work-shared loop: its barrier comes before any block reads a neighbour's record.
+    detail::fill_records(a, record, particles_.size());
 #pragma omp for schedule(static)
     for (std::ptrdiff_t c = 0; c < chunks; ++c) {
       const std::size_t first = static_cast<std::size_t>(c) * chunk;

@@ -68,11 +68,13 @@ struct PairLoopOptions {
 };
 
 /// Values per particle in PairLoopData::record: x, v, rho, c, p / rho^2, then zeros to a
-/// multiple of 4 (8 in 2D: one 64-byte line in double; 12 in 3D). A fluid particle's are its
-/// own; a dummy wall particle's its position and its extrapolated state (PairLoopOptions' wall
+/// multiple of 4 in double (8 in 2D: one 64-byte line; 12 in 3D) and of 8 in float (8 in 2D,
+/// 16 in 3D), the widths the SIMD loop's transposes take. A fluid particle's are its own; a
+/// dummy wall particle's its position and its extrapolated state (PairLoopOptions' wall
 /// arrays); a repulsive wall particle's its position and zeros.
-template <int Dim>
-inline constexpr std::size_t record_stride = (2 * Dim + 3 + 3) / 4 * 4;
+template <int Dim, class Real>
+inline constexpr std::size_t record_stride = sizeof(Real) == 8 ? (2 * Dim + 3 + 3) / 4 * 4
+                                                               : (2 * Dim + 3 + 7) / 8 * 8;
 
 /// Everything one evaluation of the rates reads and writes, as raw arrays, and the constants of
 /// the reference pair loop (computed from SphParams with the reference's expressions).
@@ -83,10 +85,9 @@ struct PairLoopData {
   const Real* rho = nullptr;         ///< Densities, fluid particles.
   const Real* sound = nullptr;       ///< c_i, fluid particles.
   const Real* p_rho2 = nullptr;      ///< p_i / rho_i^2, fluid particles.
-  /// Particle j's record (record_stride) at record + j record_stride, every particle (double
-  /// only; null for float). The lanes of a neighbour step load one record each and transpose
-  /// them, where seven gathers would touch seven arrays (src/sph/pair_loop_simd.cpp,
-  /// load_neighbours).
+  /// Particle j's record (record_stride) at record + j record_stride, every particle. The
+  /// lanes of a neighbour step load one record each and transpose them, where seven gathers
+  /// would touch seven arrays (src/sph/pair_loop_simd.cpp, load_neighbours).
   const Real* record = nullptr;
   std::size_t n_fluid = 0;    ///< Rows (owned fluid).
   std::size_t fluid_end = 0;  ///< Fluid neighbours: j < fluid_end (ghosts included).

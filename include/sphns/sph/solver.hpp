@@ -369,7 +369,7 @@ class Solver {
   double observer_seconds_ = 0;                   // observer time within the current step
   std::vector<Index> order_;                      // scratch of reorder_particles
   std::unique_ptr<detail::PairLoopLanes> lanes_;  // scratch of simd_pair_loop
-  std::vector<Real> records_;       // simd_pair_loop's per-particle records (double; scratch)
+  std::vector<Real> records_;                     // simd_pair_loop's per-particle records (scratch)
   std::uint64_t list_version_ = 0;  // counts the writes to list_ (simd_pair_loop's layout cache)
   std::unique_ptr<Distribution<Dim, Real>> distribution_;
   // Rows are sorted by row_key_[j] when it is not empty (distributed runs): the rank of j in
