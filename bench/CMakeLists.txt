@@ -4,6 +4,9 @@
 # interleaved, inside the running solver.
 add_executable(sphns_solver_bench solver_bench.cpp)
 target_link_libraries(sphns_solver_bench PRIVATE sphns::sphns sphns_warnings)
+# The same case in single precision (Solver<2, float>): ms per step and pair loop.
+add_executable(sphns_float_step_bench float_step_bench.cpp)
+target_link_libraries(sphns_float_step_bench PRIVATE sphns::sphns sphns_warnings)
 
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

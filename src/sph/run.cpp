@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "../io/config_table.hpp"
+#include "../search/instantiate.hpp"
 #include "run_checkpoint.hpp"
 #include "run_probes.hpp"
 #include "run_summary.hpp"
@@ -632,27 +634,28 @@ namespace {
 // The dam break (Fig. 11), fluid at rest in hydrostatic balance. The domain: the boundary's
 // bounding box grown by rc (and by a wall height upwards, room for the splash). A fluid
 // particle outside it has left the channel and is taken out.
-template <int Dim>
-std::unique_ptr<Solver<Dim, double>> make_dam_break_solver(const RunConfig& c,
-                                                           const SphParams& sp) {
-  const PointCloud<Dim, double> cloud = make_dam_break<Dim, double>(c.dam_break_geometry());
+template <int Dim, std::floating_point Real>
+std::unique_ptr<Solver<Dim, Real>> make_dam_break_solver(const RunConfig& c, const SphParams& sp) {
+  const PointCloud<Dim, Real> cloud = make_dam_break<Dim, Real>(c.dam_break_geometry());
   const double d0 = c.geometry.spacing;
   double top = 0;
   for (std::size_t i = 0; i < cloud.n_moving; ++i)
-    top = std::max(top, cloud.coord[Dim - 1][i]);
-  ParticleSet<Dim, double> particles = make_hydrostatic_particles(cloud, sp, top + 0.5 * d0);
-  SolverDomain<Dim, double> domain;
+    top = std::max(top, double(cloud.coord[Dim - 1][i]));
+  ParticleSet<Dim, Real> particles = make_hydrostatic_particles(cloud, sp, top + 0.5 * d0);
+  SolverDomain<Dim, Real> domain;
   const double rc = 2 * sp.smoothing_length;
   for (int k = 0; k < Dim; ++k) {
     const auto& x = cloud.coord[k];
     const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-    domain.box.lower[k] = *lo - rc;
-    domain.box.upper[k] = *hi + rc;
+    double upper = *hi + rc;
+    if (k == Dim - 1)
+      upper += std::max(c.geometry.wall_height, c.geometry.column_height);
+    domain.box.lower[k] = static_cast<Real>(*lo - rc);
+    domain.box.upper[k] = static_cast<Real>(upper);
   }
-  domain.box.upper[Dim - 1] += std::max(c.geometry.wall_height, c.geometry.column_height);
   domain.max_lost_fraction = c.sph.max_lost_fraction;
-  return std::make_unique<Solver<Dim, double>>(std::move(particles), sp, c.time,
-                                               c.search_params<Dim>(), domain);
+  return std::make_unique<Solver<Dim, Real>>(std::move(particles), sp, c.time,
+                                             c.search_params<Dim, Real>(), domain);
 }
 
 // The periodic validation flows (2D): the Taylor-Green box, periodic on both axes, started
@@ -701,10 +704,24 @@ std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& c) {
     if (c.case_name != "dam-break")
       return make_periodic_solver(c, sp);
   }
-  return make_dam_break_solver<Dim>(c, sp);
+  return make_dam_break_solver<Dim, double>(c, sp);
 }
 template std::unique_ptr<Solver<2, double>> make_case_solver<2>(const RunConfig&);
 template std::unique_ptr<Solver<3, double>> make_case_solver<3>(const RunConfig&);
+
+template <int Dim, std::floating_point Real>
+std::unique_ptr<Solver<Dim, Real>> make_dam_break_case_solver(const RunConfig& c) {
+  if (c.case_name != "dam-break") {
+    detail::fail_key(c.origin, "case.name",
+                     "must be dam-break for a solver in float (got " + c.case_name + ")");
+  }
+  c.validate();
+  return make_dam_break_solver<Dim, Real>(c, c.sph_params());
+}
+#define SPHNS_INST(D, R) \
+  template std::unique_ptr<Solver<D, R>> make_dam_break_case_solver<D, R>(const RunConfig&);
+SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
+#undef SPHNS_INST
 
 RunReport run_simulation(const RunConfig& config, std::ostream& log, bool terminal,
                          const RunControl& control) {

@@ -430,21 +430,24 @@ SphParams RunConfig::sph_params() const {
   return p;
 }
 
-template <int Dim>
-SearchParams<Dim, double> RunConfig::search_params() const {
-  SearchParams<Dim, double> p;
+template <int Dim, std::floating_point Real>
+SearchParams<Dim, Real> RunConfig::search_params() const {
+  SearchParams<Dim, Real> p;
+  const double radius = 2.0 * smoothing_length();
   p.method = search.method;
-  p.radius = 2.0 * smoothing_length();
+  p.radius = static_cast<Real>(radius);
   p.list_kind = ListKind::full;
-  p.verlet.skin = (search.alpha - 1.0) * p.radius;
+  p.verlet.skin = static_cast<Real>((search.alpha - 1.0) * radius);
   p.verlet.refresh = search.refresh;
-  p.grid.cell_size = search.cell_size;
+  p.grid.cell_size = static_cast<Real>(search.cell_size);
   p.grid.update = search.cell_update;
   p.threads = threads;
   return p;
 }
-template SearchParams<2, double> RunConfig::search_params<2>() const;
-template SearchParams<3, double> RunConfig::search_params<3>() const;
+template SearchParams<2, double> RunConfig::search_params<2, double>() const;
+template SearchParams<3, double> RunConfig::search_params<3, double>() const;
+template SearchParams<2, float> RunConfig::search_params<2, float>() const;
+template SearchParams<3, float> RunConfig::search_params<3, float>() const;
 
 namespace {
 

@@ -308,4 +308,49 @@ TEST(Solver3D, DamBreakRunsAndConservesParticles) {
   EXPECT_LT(vz_min, -0.05);  // the column starts to fall (gravity along -z)
 }
 
+TEST(FloatCase, IsTheDoubleCaseRoundedAndStepsAlike) {
+  // make_dam_break_case_solver<2, float>: the same particles as make_case_solver<2>, each
+  // position the double one rounded to float, the same domain to float's precision; 50 steps
+  // later both columns have fallen alike (within 1e-5 m, where they fell 1.2e-4 m).
+  const RunConfig c = small_dam_break();
+  auto wide = sphns::make_case_solver<2>(c);
+  auto narrow = sphns::make_dam_break_case_solver<2, float>(c);
+  const auto& pw = wide->particles();
+  const auto& pn = narrow->particles();
+  ASSERT_EQ(pn.size(), pw.size());
+  ASSERT_EQ(pn.n_fluid, pw.n_fluid);
+  for (std::size_t i = 0; i < pw.size(); ++i) {
+    for (int k = 0; k < 2; ++k)
+      ASSERT_EQ(pn.position[k][i], static_cast<float>(pw.position[k][i])) << i;
+  }
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(narrow->domain().box.lower[k], wide->domain().box.lower[k], 1e-6);
+    EXPECT_NEAR(narrow->domain().box.upper[k], wide->domain().box.upper[k], 1e-6);
+  }
+  const std::vector<double> y0 = pw.position[1];
+  for (int s = 0; s < 50; ++s) {
+    wide->step();
+    narrow->step();
+  }
+  double fall = 0, gap = 0;
+  for (std::size_t i = 0; i < pw.n_fluid; ++i) {
+    const double y = wide->particles().position[1][i];
+    fall = std::max(fall, y0[i] - y);
+    gap = std::max(gap, std::abs(y - double(narrow->particles().position[1][i])));
+  }
+  EXPECT_GT(fall, 5e-5);  // 0.5 g t^2 = 1.2e-4 m after 5 ms
+  EXPECT_LT(gap, 1e-5);
+}
+
+TEST(FloatCase, RefusesACaseOtherThanTheDamBreak) {
+  RunConfig c = small_dam_break();
+  c.case_name = "taylor-green";
+  try {
+    (void)sphns::make_dam_break_case_solver<2, float>(c);
+    FAIL() << "expected a refusal";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("case.name"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

@@ -4,6 +4,7 @@
 /// with every output, interruptible and resumable.
 
 #include <array>
+#include <concepts>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -25,6 +26,13 @@ namespace sphns {
 /// drives the steps itself. Thread counts come from `threads` (SphParams / SearchParams).
 template <int Dim>
 [[nodiscard]] std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& config);
+
+/// make_case_solver's dam break in precision Real (every particle field and length in Real):
+/// for single-precision library use and benchmarks (sphns run computes in double). Throws
+/// InvalidConfig naming case.name for any other case.
+template <int Dim, std::floating_point Real>
+[[nodiscard]] std::unique_ptr<Solver<Dim, Real>> make_dam_break_case_solver(
+    const RunConfig& config);
 
 /// Creates output.directory and writes config.toml (the effective configuration) into it,
 /// atomically. Throws OutputError naming the directory or the file when either cannot be

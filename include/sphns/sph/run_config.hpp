@@ -160,9 +160,9 @@ struct RunConfig {
   [[nodiscard]] double sound_speed() const noexcept;
   /// The solver's parameters: h = h_factor d0, m = rho0 d0^dim, c0, D, r0.
   [[nodiscard]] SphParams sph_params() const;
-  /// The search parameters (radius 2h, skin (alpha - 1) rc, full lists).
-  template <int Dim>
-  [[nodiscard]] SearchParams<Dim, double> search_params() const;
+  /// The search parameters (radius 2h, skin (alpha - 1) rc, full lists), lengths in Real.
+  template <int Dim, std::floating_point Real = double>
+  [[nodiscard]] SearchParams<Dim, Real> search_params() const;
 };
 
 /// One key of a configuration table (`sphns run`'s, or the [study] keys of `sphns study`), as the
