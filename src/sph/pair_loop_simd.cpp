@@ -288,6 +288,19 @@ HWY_INLINE void transpose8(D8 d, const float* const* rec, std::size_t c, hn::Vec
   }
 }
 
+/// The widest vectors as two halves: `transpose` (of Fields fields) on half vectors for lanes
+/// [0, n / 2) (records rec) and [n / 2, n), combined.
+template <std::size_t Fields, class D, class T, class Transpose>
+HWY_INLINE void by_halves(D d, const T* const* rec, std::size_t c, hn::Vec<D>* f,
+                          Transpose transpose) {
+  const hn::Half<D> dh;
+  hn::Vec<decltype(dh)> lower[Fields], upper[Fields];
+  transpose(dh, rec, c, lower);
+  transpose(dh, rec + hn::MaxLanes(D()) / 2, c, upper);
+  for (std::size_t q = 0; q < Fields; ++q)
+    f[q] = hn::Combine(d, upper[q], lower[q]);
+}
+
 /// Fields a record_chunk call delivers: 4 for double and for 4 float lanes, 8 for wider floats.
 template <class D>
 constexpr std::size_t chunk_fields() {
@@ -308,12 +321,8 @@ HWY_INLINE void record_chunk(D d, const hn::TFromD<D>* const* rec, std::size_t c
     } else if constexpr (n == 4) {
       transpose4(d, rec, c, f);
     } else {
-      const hn::Half<D> dh;
-      hn::Vec<decltype(dh)> lower[4], upper[4];
-      transpose4(dh, rec, c, lower);
-      transpose4(dh, rec + 4, c, upper);
-      for (std::size_t q = 0; q < 4; ++q)
-        f[q] = hn::Combine(d, upper[q], lower[q]);
+      by_halves<4>(d, rec, c, f,
+                   [](auto dh, auto r, auto at, auto* out) { transpose4(dh, r, at, out); });
     }
   } else if constexpr (n == 4) {
     transpose_blocks(d, hn::LoadU(d, rec[0] + c), hn::LoadU(d, rec[1] + c),
@@ -321,12 +330,8 @@ HWY_INLINE void record_chunk(D d, const hn::TFromD<D>* const* rec, std::size_t c
   } else if constexpr (n == 8) {
     transpose8(d, rec, c, f);
   } else {
-    const hn::Half<D> dh;
-    hn::Vec<decltype(dh)> lower[8], upper[8];
-    transpose8(dh, rec, c, lower);
-    transpose8(dh, rec + 8, c, upper);
-    for (std::size_t q = 0; q < 8; ++q)
-      f[q] = hn::Combine(d, upper[q], lower[q]);
+    by_halves<8>(d, rec, c, f,
+                 [](auto dh, auto r, auto at, auto* out) { transpose8(dh, r, at, out); });
   }
 }
 
@@ -359,31 +364,21 @@ HWY_INLINE void unpack_record(const hn::Vec<D>* f, NeighbourFields<Dim, D>& n) {
 }
 #endif
 
-template <int Dim, class D, class VI>
-HWY_INLINE void load_neighbours(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
-                                NeighbourFields<Dim, D>& n) {
-#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
-  if constexpr (reads_records<D>()) {
-    hn::Vec<D> f[record_stride<Dim, hn::TFromD<D>>];
-    read_records(d, a, j, record_stride<Dim, hn::TFromD<D>>, f);
-    unpack_record(f, n);
-    return;
-  }
-#endif
-  for (int k = 0; k < Dim; ++k) {
-    n.x[k] = hn::GatherIndex(d, a.x[k], j);
-    n.v[k] = hn::GatherIndex(d, a.v[k], j);
-  }
-  n.rho = hn::GatherIndex(d, a.rho, j);
-  n.sound = hn::GatherIndex(d, a.sound, j);
-  n.p_rho2 = hn::GatherIndex(d, a.p_rho2, j);
-}
+/// Where a neighbour's fields other than its position are gathered from when records are not
+/// read: the fluid's arrays (PairLoopData, at j) or the dummy walls' (PairLoopOptions, at
+/// b = j - fluid_end).
+template <int Dim, class Real>
+struct FieldArrays {
+  std::array<const Real*, Dim> v;
+  const Real *rho, *sound, *p_rho2;
+};
 
-/// Dummy wall particles j = fluid_end + b: their positions and extrapolated state
-/// (PairLoopOptions' wall arrays, at b) in NeighbourFields, from their records or gathered.
+/// Particles j's fields: from their records where reads_records, otherwise gathered (positions
+/// at j, the rest from `arrays` at `at`). The same values either way (loads, no arithmetic).
 template <int Dim, class D, class VI>
-HWY_INLINE void load_walls(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j, VI b,
-                           NeighbourFields<Dim, D>& n) {
+HWY_INLINE void load_fields(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
+                            const FieldArrays<Dim, hn::TFromD<D>>& arrays, VI at,
+                            NeighbourFields<Dim, D>& n) {
 #if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
   if constexpr (reads_records<D>()) {
     hn::Vec<D> f[record_stride<Dim, hn::TFromD<D>>];
@@ -392,14 +387,13 @@ HWY_INLINE void load_walls(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
     return;
   }
 #endif
-  const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
   for (int k = 0; k < Dim; ++k) {
     n.x[k] = hn::GatherIndex(d, a.x[k], j);
-    n.v[k] = hn::GatherIndex(d, o.wall_v[k], b);
+    n.v[k] = hn::GatherIndex(d, arrays.v[k], at);
   }
-  n.rho = hn::GatherIndex(d, o.wall_rho, b);
-  n.sound = hn::GatherIndex(d, o.wall_sound, b);
-  n.p_rho2 = hn::GatherIndex(d, o.wall_p_rho2, b);
+  n.rho = hn::GatherIndex(d, arrays.rho, at);
+  n.sound = hn::GatherIndex(d, arrays.sound, at);
+  n.p_rho2 = hn::GatherIndex(d, arrays.p_rho2, at);
 }
 
 /// Positions x_j of any particles j (boundary ones included): the first chunk of their records
@@ -497,7 +491,7 @@ HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
                             LaneState<Dim, D>& s, VI j, M pair) {
   using V = hn::Vec<D>;
   NeighbourFields<Dim, D> n;
-  load_neighbours(d, a, j, n);
+  load_fields(d, a, j, {a.v, a.rho, a.sound, a.p_rho2}, j, n);
   V dx[Dim], dv[Dim];
   const V r2 = displacement<Extended>(d, s, a, oc, n.x, dx);
   const auto active = hn::AndNot(hn::Ge(r2, c.support2), pair);
@@ -542,7 +536,7 @@ HWY_INLINE void dummy_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   using V = hn::Vec<D>;
   const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
   NeighbourFields<Dim, D> n;
-  load_walls(d, a, j, b, n);
+  load_fields(d, a, j, {o.wall_v, o.wall_rho, o.wall_sound, o.wall_p_rho2}, b, n);
   V dx[Dim], dv[Dim];
   const V r2 = displacement<true>(d, s, a, &oc, n.x, dx);
   const auto active = hn::AndNot(hn::Ge(r2, c.support2), pair);

@@ -87,7 +87,7 @@ struct PairLoopData {
   const Real* p_rho2 = nullptr;      ///< p_i / rho_i^2, fluid particles.
   /// Particle j's record (record_stride) at record + j record_stride, every particle. The
   /// lanes of a neighbour step load one record each and transpose them, where seven gathers
-  /// would touch seven arrays (src/sph/pair_loop_simd.cpp, load_neighbours).
+  /// would touch seven arrays (src/sph/pair_loop_simd.cpp, load_fields).
   const Real* record = nullptr;
   std::size_t n_fluid = 0;    ///< Rows (owned fluid).
   std::size_t fluid_end = 0;  ///< Fluid neighbours: j < fluid_end (ghosts included).
