@@ -64,14 +64,14 @@ void plot_validation(const RunConfig& config, const std::string& script, const s
 // one with sensors, the hydrostatic profile of a still tank (a column that fills its channel,
 // dummy walls), the decay of the Taylor-Green vortex, the profile of the Poiseuille flow.
 void plot_case(const RunConfig& c) {
-  if (c.case_name == "taylor-green") {
+  if (c.case_kind() == sphns::CaseKind::taylor_green) {
     plot_validation(
         c, "validate_taylor_green.py", "taylor_green",
         {"--velocity", shortest(c.flow_velocity), "--length", shortest(c.cell_length), "--reynolds",
          shortest(c.flow_velocity * c.cell_length / c.sph.kinematic_viscosity)});
     return;
   }
-  if (c.case_name == "poiseuille") {
+  if (c.case_kind() == sphns::CaseKind::poiseuille) {
     plot_validation(c, "validate_poiseuille.py", "poiseuille", {});
     return;
   }

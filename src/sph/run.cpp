@@ -663,7 +663,7 @@ std::unique_ptr<Solver<Dim, Real>> make_dam_break_solver(const RunConfig& c, con
 // equation); the Poiseuille channel, periodic along x, from rest.
 std::unique_ptr<Solver<2, double>> make_periodic_solver(const RunConfig& c, const SphParams& sp) {
   const PeriodicCellGeometry cell = c.periodic_cell();
-  const bool vortex = c.case_name == "taylor-green";
+  const bool vortex = c.case_kind() == CaseKind::taylor_green;
   const PointCloud<2, double> cloud =
       vortex ? make_taylor_green_box<double>(cell) : make_poiseuille_channel<double>(cell);
   ParticleSet<2, double> particles = make_hydrostatic_particles(cloud, sp, 0.0);
@@ -701,7 +701,7 @@ std::unique_ptr<Solver<Dim, double>> make_case_solver(const RunConfig& c) {
   c.validate();
   const SphParams sp = c.sph_params();
   if constexpr (Dim == 2) {
-    if (c.case_name != "dam-break")
+    if (c.case_kind() != CaseKind::dam_break)
       return make_periodic_solver(c, sp);
   }
   return make_dam_break_solver<Dim, double>(c, sp);
@@ -711,7 +711,7 @@ template std::unique_ptr<Solver<3, double>> make_case_solver<3>(const RunConfig&
 
 template <int Dim, std::floating_point Real>
 std::unique_ptr<Solver<Dim, Real>> make_dam_break_case_solver(const RunConfig& c) {
-  if (c.case_name != "dam-break") {
+  if (c.case_kind() != CaseKind::dam_break) {
     detail::fail_key(c.origin, "case.name",
                      "must be dam-break for a solver in float (got " + c.case_name + ")");
   }

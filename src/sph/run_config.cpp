@@ -60,15 +60,24 @@ RunKey with_context(RunKey k, std::vector<std::string> context) {
   return k;
 }
 
+// case.name's values and their cases.
+constexpr std::pair<std::string_view, CaseKind> case_names[] = {
+    {"dam-break", CaseKind::dam_break},
+    {"taylor-green", CaseKind::taylor_green},
+    {"poiseuille", CaseKind::poiseuille},
+};
+
 // The top-level key and [case].
 void add_case_keys(KeyTable<RunConfig>& t) {
+  TextKind names;
+  for (const auto& [name, kind] : case_names)
+    names.values.push_back(name);
   t.push_back(key(
       "threads", int_in(0, 1024), [](auto& c) -> auto& { return c.threads; },
       "OpenMP threads of the solver's loops and the search (0: OpenMP's default)", "2"));
   t.push_back(with_context(
       key(
-          "case.name", TextKind{{"dam-break", "taylor-green", "poiseuille"}},
-          [](auto& c) -> auto& { return c.case_name; },
+          "case.name", names, [](auto& c) -> auto& { return c.case_name; },
           "the case: the paper's dam break (also a still tank), or a periodic validation flow",
           "\"taylor-green\""),
       {"sph.gravity=0"}));
@@ -345,11 +354,31 @@ void apply_entries(const ConfigInput& input, RunConfig& run, study::StudyOptions
 
 }  // namespace detail
 
+std::optional<CaseKind> find_case(std::string_view name) noexcept {
+  for (const auto& [known, kind] : detail::case_names) {
+    if (name == known)
+      return kind;
+  }
+  return std::nullopt;
+}
+
+CaseKind RunConfig::case_kind() const {
+  const auto kind = find_case(case_name);
+  if (!kind)
+    detail::fail_key(origin, "case.name", "is not a case: \"" + case_name + "\"");
+  return *kind;
+}
+
 double RunConfig::reference_speed() const noexcept {
-  if (case_name == "taylor-green")
-    return flow_velocity;
-  if (case_name == "poiseuille")
-    return poiseuille_flow().max_velocity();
+  // An unchecked name takes the dam break's scale (validate() refuses it).
+  switch (find_case(case_name).value_or(CaseKind::dam_break)) {
+    case CaseKind::taylor_green:
+      return flow_velocity;
+    case CaseKind::poiseuille:
+      return poiseuille_flow().max_velocity();
+    case CaseKind::dam_break:
+      break;
+  }
   return std::sqrt(sph.gravity * depth());
 }
 
@@ -474,7 +503,7 @@ void check_periodic_case(const RunConfig& c) {
     detail::config_fail(detail::Where{detail::origin_of(c.origin, "case.spacing"), "case"},
                         e.what());
   }
-  if (c.case_name == "poiseuille") {
+  if (c.case_kind() == CaseKind::poiseuille) {
     if (!(c.sph.body_acceleration_x > 0)) {
       detail::fail_key(c.origin, "sph.body_acceleration_x",
                        "must be > 0 for poiseuille (the drive F of the flow)");
@@ -494,7 +523,7 @@ void check_periodic_case(const RunConfig& c) {
 void check_sensors(const RunConfig& c) {
   if (!c.output.sensors)
     return;
-  if (c.case_name != "dam-break" || c.sph.boundary != BoundaryModel::dummy) {
+  if (c.case_kind() != CaseKind::dam_break || c.sph.boundary != BoundaryModel::dummy) {
     detail::fail_key(c.origin, "output.sensors",
                      "needs case.name = \"dam-break\" with sph.boundary = \"dummy\" (repulsive "
                      "walls carry no pressure)");
@@ -511,7 +540,7 @@ void check_sensors(const RunConfig& c) {
 // The case's cross-field checks.
 void check_case(const RunConfig& c) {
   check_sensors(c);
-  if (c.case_name != "dam-break") {
+  if (c.case_kind() != CaseKind::dam_break) {
     check_periodic_case(c);
     return;
   }

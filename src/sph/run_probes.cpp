@@ -11,10 +11,10 @@ namespace sphns::detail {
 
 template <int Dim>
 RunProbes<Dim>::RunProbes(const RunConfig& c, const Solver<Dim, double>& solver) {
-  if (c.case_name == "taylor-green") {
+  if (c.case_kind() == CaseKind::taylor_green) {
     kind_ = Kind::taylor_green;
     taylor_green_ = c.taylor_green_flow();
-  } else if (c.case_name == "poiseuille") {
+  } else if (c.case_kind() == CaseKind::poiseuille) {
     kind_ = Kind::poiseuille;
     poiseuille_ = c.poiseuille_flow();
   } else if (c.output.sensors) {

@@ -55,6 +55,23 @@ TEST(RunConfig, DefaultsAreThePapersDamBreak) {
   EXPECT_DOUBLE_EQ(sp.particle_mass, 1000 * 0.04 * 0.04);
 }
 
+TEST(RunConfig, CaseKindIsTheNamedCase) {
+  const std::vector<std::string> vortex = {"case.name=taylor-green", "sph.gravity=0"};
+  EXPECT_EQ(load_run_config(std::nullopt, {}).case_kind(), sphns::CaseKind::dam_break);
+  EXPECT_EQ(load_run_config(std::nullopt, vortex).case_kind(), sphns::CaseKind::taylor_green);
+  EXPECT_EQ(sphns::find_case("poiseuille"), sphns::CaseKind::poiseuille);
+  EXPECT_FALSE(sphns::find_case("sloshing").has_value());
+  // A name set by hand, past the reader's check: refused, naming the key.
+  sphns::RunConfig c;
+  c.case_name = "sloshing";
+  try {
+    (void)c.case_kind();
+    FAIL() << "expected InvalidParameter";
+  } catch (const sphns::InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("case.name"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RunConfig, FileAndOverridesApplyInOrder) {
   const auto f = write_file("ok.toml",
                             "threads = 2\n[case]\nspacing = 0.1\ncolumn_width = 5\n"

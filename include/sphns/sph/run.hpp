@@ -29,7 +29,7 @@ template <int Dim>
 
 /// make_case_solver's dam break in precision Real (every particle field and length in Real):
 /// for single-precision library use and benchmarks (sphns run computes in double). Throws
-/// InvalidConfig naming case.name for any other case.
+/// InvalidParameter naming case.name for any other case.
 template <int Dim, std::floating_point Real>
 [[nodiscard]] std::unique_ptr<Solver<Dim, Real>> make_dam_break_case_solver(
     const RunConfig& config);

@@ -8,6 +8,7 @@
 /// "Configuration keys" (generated from the same table as the parser, run_config_keys(), and
 /// tested to match).
 
+#include <concepts>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -106,6 +107,13 @@ struct MpiConfig {
   double rebalance_threshold = 0.1;  ///< re-partition above max / mean - 1
 };
 
+/// The cases RunConfig::case_name names (their names: "dam-break", "taylor-green",
+/// "poiseuille").
+enum class CaseKind { dam_break, taylor_green, poiseuille };
+
+/// The case named `name`, or none.
+[[nodiscard]] std::optional<CaseKind> find_case(std::string_view name) noexcept;
+
 /// The whole configuration of a run.
 struct RunConfig {
   /// "dam-break" (the paper's, and the experiments'), "taylor-green", "poiseuille"
@@ -138,6 +146,8 @@ struct RunConfig {
   /// The speed c0 is scaled by: sqrt(g H) (dam break), U (Taylor-Green), the steady maximum
   /// F L^2 / (8 nu) (Poiseuille).
   [[nodiscard]] double reference_speed() const noexcept;
+  /// case_name as a CaseKind; an unknown name throws InvalidParameter naming case.name.
+  [[nodiscard]] CaseKind case_kind() const;
   /// The dam break's geometry as the case generator gets it: with dummy walls the lattice
   /// layout and as many layers as the kernel support needs, ceil(2h / d0 - 1/2).
   [[nodiscard]] DamBreakGeometry dam_break_geometry() const;
