@@ -116,7 +116,7 @@ void pair_loop_blocks(const PairLoopData<Dim, Real>& data, std::size_t first, st
 /// Writes the records (record_stride's layout) of particles [0, n_particles) from a's arrays
 /// into `record`, as a work-shared loop (`omp for`) of the calling parallel region.
 template <int Dim, class Real>
-void fill_records(const PairLoopData<Dim, Real>& a, Real* record, std::size_t fluid_end);
+void fill_records(const PairLoopData<Dim, Real>& a, Real* record, std::size_t n_particles);
 
 /// Lays out the rows of `list` (n_fluid rows; `sorted`: the fluid neighbours, j < fluid_end,
 /// before the boundary ones) for `lanes` lanes, on `threads` threads. Requires every index <

@@ -713,7 +713,7 @@ template <int Dim, std::floating_point Real>
 std::unique_ptr<Solver<Dim, Real>> make_dam_break_case_solver(const RunConfig& c) {
   if (c.case_kind() != CaseKind::dam_break) {
     detail::fail_key(c.origin, "case.name",
-                     "must be dam-break for a solver in float (got " + c.case_name + ")");
+                     "must be dam-break for make_dam_break_case_solver (got " + c.case_name + ")");
   }
   c.validate();
   return make_dam_break_solver<Dim, Real>(c, c.sph_params());

@@ -62,18 +62,11 @@ std::unique_ptr<sphns::Solver<Dim, Real>> make_solver(const RunConfig& c,
   for (std::size_t i = 0; i < cloud.n_moving; ++i)
     top = std::max(top, double(cloud.coord[Dim - 1][i]));
   auto particles = sphns::make_hydrostatic_particles(cloud, sp, top + 0.5 * c.geometry.spacing);
-  const auto wide = c.search_params<Dim>();
-  sphns::SearchParams<Dim, Real> search;
-  search.method = wide.method;
-  search.verlet.skin = static_cast<Real>(wide.verlet.skin);
-  search.verlet.refresh = wide.verlet.refresh;
-  search.grid.cell_size = static_cast<Real>(wide.grid.cell_size);
-  search.threads = wide.threads;
   sphns::SolverDomain<Dim, Real> domain;  // nothing leaves it in these few steps
   domain.box.lower.fill(Real(-10));
   domain.box.upper.fill(Real(10));
-  return std::make_unique<sphns::Solver<Dim, Real>>(std::move(particles), sp, c.time, search,
-                                                    domain);
+  return std::make_unique<sphns::Solver<Dim, Real>>(std::move(particles), sp, c.time,
+                                                    c.search_params<Dim, Real>(), domain);
 }
 
 template <int Dim, class Real>
