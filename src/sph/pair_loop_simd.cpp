@@ -735,6 +735,12 @@ std::size_t LanesF() {
 std::size_t LanesD() {
   return hn::Lanes(hn::ScalableTag<double>());
 }
+bool RecordsF() {
+  return reads_records<hn::ScalableTag<float>>();
+}
+bool RecordsD() {
+  return reads_records<hn::ScalableTag<double>>();
+}
 
 }  // namespace sphns::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -752,6 +758,8 @@ HWY_EXPORT(PairLoop3f);
 HWY_EXPORT(PairLoop3d);
 HWY_EXPORT(LanesF);
 HWY_EXPORT(LanesD);
+HWY_EXPORT(RecordsF);
+HWY_EXPORT(RecordsD);
 
 template <>
 std::size_t pair_loop_lanes<float>() {
@@ -760,6 +768,14 @@ std::size_t pair_loop_lanes<float>() {
 template <>
 std::size_t pair_loop_lanes<double>() {
   return HWY_DYNAMIC_DISPATCH(LanesD)();
+}
+template <>
+bool pair_loop_reads_records<float>() {
+  return HWY_DYNAMIC_DISPATCH(RecordsF)();
+}
+template <>
+bool pair_loop_reads_records<double>() {
+  return HWY_DYNAMIC_DISPATCH(RecordsD)();
 }
 
 #define SPHNS_BLOCKS(D, R, NAME)                                                 \
@@ -937,11 +953,15 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   a.p2 = sph_.repulsion_p2;
   if (extended)
     set_pair_loop_options(a.options);
-  // 64-byte aligned, so that a record takes no more cache lines than its size needs.
+  // 64-byte aligned, so that a record takes no more cache lines than its size needs. Targets
+  // that gather the fields (HWY_SCALAR, scalable vectors) get none.
+  const bool records = detail::pair_loop_reads_records<Real>();
   constexpr std::size_t align = 64 / sizeof(Real);
-  records_.resize(particles_.size() * detail::record_stride<Dim, Real> + align);
+  if (records)
+    records_.resize(particles_.size() * detail::record_stride<Dim, Real> + align);
   const auto address = reinterpret_cast<std::uintptr_t>(records_.data());
-  Real* const record = records_.data() + (align - address / sizeof(Real) % align) % align;
+  Real* const record =
+      records ? records_.data() + (align - address / sizeof(Real) % align) % align : nullptr;
   a.record = record;
   // Chunks of blocks, statically scheduled: each particle's sums are its own lane's, so the
   // thread count changes nothing.
@@ -951,7 +971,8 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
 #pragma omp parallel num_threads(team)
   {
     // A work-shared loop: its barrier comes before any block reads a neighbour's record.
-    detail::fill_records(a, record, particles_.size());
+    if (records)
+      detail::fill_records(a, record, particles_.size());
 #pragma omp for schedule(static)
     for (std::ptrdiff_t c = 0; c < chunks; ++c) {
       const std::size_t first = static_cast<std::size_t>(c) * chunk;

@@ -87,7 +87,8 @@ struct PairLoopData {
   const Real* p_rho2 = nullptr;      ///< p_i / rho_i^2, fluid particles.
   /// Particle j's record (record_stride) at record + j record_stride, every particle. The
   /// lanes of a neighbour step load one record each and transpose them, where seven gathers
-  /// would touch seven arrays (src/sph/pair_loop_simd.cpp, load_fields).
+  /// would touch seven arrays (src/sph/pair_loop_simd.cpp, load_fields). Null where the
+  /// target gathers (pair_loop_reads_records).
   const Real* record = nullptr;
   std::size_t n_fluid = 0;    ///< Rows (owned fluid).
   std::size_t fluid_end = 0;  ///< Fluid neighbours: j < fluid_end (ghosts included).
@@ -108,6 +109,11 @@ struct PairLoopData {
 /// Lanes of the dispatched target's Real vectors.
 template <class Real>
 std::size_t pair_loop_lanes();
+
+/// Whether the dispatched target's loop reads PairLoopData::record (otherwise it gathers each
+/// field, and no records need be written).
+template <class Real>
+bool pair_loop_reads_records();
 
 /// The rates of fluid blocks [first, last) (of data.lanes' layout).
 template <int Dim, class Real>
