@@ -20,6 +20,15 @@
 
 #include "sph/pair_loop_simd.hpp"
 
+// Whether this target has the fixed-width shuffles that the records' transposes use
+// (reads_records): not HWY_SCALAR, nor the scalable vectors. Redefined for every target.
+#undef SPHNS_RECORD_SHUFFLES
+#if HWY_HAVE_SCALABLE || HWY_TARGET == HWY_SCALAR
+#define SPHNS_RECORD_SHUFFLES 0
+#else
+#define SPHNS_RECORD_SHUFFLES 1
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace sphns::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -221,7 +230,7 @@ struct NeighbourFields {
 /// (record_chunk's cases). HWY_SCALAR has no shuffles (its gathers are plain loads).
 template <class D>
 constexpr bool reads_records() {
-#if HWY_HAVE_SCALABLE || HWY_TARGET == HWY_SCALAR
+#if !SPHNS_RECORD_SHUFFLES
   return false;
 #else
   constexpr std::size_t n = hn::MaxLanes(D());
@@ -231,7 +240,7 @@ constexpr bool reads_records() {
 #endif
 }
 
-#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+#if SPHNS_RECORD_SHUFFLES
 
 /// Fields [c, c + 4) of four double records as four 256-bit vectors, field q's lane l being
 /// rec[l][c + q]: a 4 x 4 transpose (InterleaveLower/Upper act within each 128-bit half,
@@ -379,7 +388,7 @@ template <int Dim, class D, class VI>
 HWY_INLINE void load_fields(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
                             const FieldArrays<Dim, hn::TFromD<D>>& arrays, VI at,
                             NeighbourFields<Dim, D>& n) {
-#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+#if SPHNS_RECORD_SHUFFLES
   if constexpr (reads_records<D>()) {
     hn::Vec<D> f[record_stride<Dim, hn::TFromD<D>>];
     read_records(d, a, j, record_stride<Dim, hn::TFromD<D>>, f);
@@ -401,7 +410,7 @@ HWY_INLINE void load_fields(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j
 template <int Dim, class D, class VI>
 HWY_INLINE void load_positions(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, VI j,
                                hn::Vec<D>* xj) {
-#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+#if SPHNS_RECORD_SHUFFLES
   if constexpr (reads_records<D>()) {
     hn::Vec<D> f[chunk_fields<D>()];
     read_records(d, a, j, chunk_fields<D>(), f);
@@ -921,7 +930,6 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
     detail::build_pair_loop_lanes(list_, nf, fe, sph_.sort_neighbours, lanes, team, layout);
     layout.list_version = list_version_;
   }
-  // The constants of pair_loop, with its expressions.
   detail::PairLoopData<Dim, Real> a;
   for (int k = 0; k < Dim; ++k) {
     a.x[k] = pos[k].data();
@@ -937,22 +945,8 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   a.lanes = lanes_.get();
   a.drho = drho_.data();
   a.max_mu = max_mu_.data();
-  a.kernel = sph_.kernel;
-  a.h = static_cast<Real>(sph_.smoothing_length);
-  a.m = static_cast<Real>(sph_.particle_mass);
-  a.eta2 =
-      static_cast<Real>(sph_.viscosity_eta2_factor * sph_.smoothing_length * sph_.smoothing_length);
-  a.neg_alpha_half = -static_cast<Real>(sph_.viscosity_alpha) * Real(0.5);
-  a.eps = static_cast<Real>(sph_.xsph_epsilon);
-  a.g = static_cast<Real>(sph_.gravity);
-  a.d_rep = static_cast<Real>(sph_.repulsion_strength);
-  a.r0 = static_cast<Real>(sph_.repulsion_radius);
-  a.r0_2 = a.r0 * a.r0;
-  a.support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
-  a.p1 = sph_.repulsion_p1;
-  a.p2 = sph_.repulsion_p2;
-  if (extended)
-    set_pair_loop_options(a.options);
+  set_pair_constants(a);
+  a.options.extended = extended;
   // 64-byte aligned, so that a record takes no more cache lines than its size needs. Targets
   // that gather the fields (HWY_SCALAR, scalable vectors) get none.
   const bool records = detail::pair_loop_reads_records<Real>();
@@ -983,9 +977,28 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
 }
 
 template <int Dim, std::floating_point Real>
+void Solver<Dim, Real>::set_pair_constants(detail::PairLoopData<Dim, Real>& a) {
+  a.kernel = sph_.kernel;
+  a.h = static_cast<Real>(sph_.smoothing_length);
+  a.m = static_cast<Real>(sph_.particle_mass);
+  a.eta2 =
+      static_cast<Real>(sph_.viscosity_eta2_factor * sph_.smoothing_length * sph_.smoothing_length);
+  a.alpha = static_cast<Real>(sph_.viscosity_alpha);
+  a.neg_alpha_half = -a.alpha * Real(0.5);
+  a.eps = static_cast<Real>(sph_.xsph_epsilon);
+  a.g = static_cast<Real>(sph_.gravity);
+  a.d_rep = static_cast<Real>(sph_.repulsion_strength);
+  a.r0 = static_cast<Real>(sph_.repulsion_radius);
+  a.r0_2 = a.r0 * a.r0;
+  // Pairs at >= 2h are cut (the pair loops' support test).
+  a.support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
+  a.p1 = sph_.repulsion_p1;
+  a.p2 = sph_.repulsion_p2;
+  set_pair_loop_options(a.options);
+}
+
+template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::set_pair_loop_options(detail::PairLoopOptions<Dim, Real>& o) {
-  // The constants of pair_loop<true>, with its expressions.
-  o.extended = true;
   for (int k = 0; k < Dim; ++k) {
     o.periodic[k] = std::isfinite(image_.length[k]);
     o.period[k] = image_.length[k];
@@ -1015,6 +1028,7 @@ void Solver<Dim, Real>::set_pair_loop_options(detail::PairLoopOptions<Dim, Real>
   template bool Solver<D, R>::simd_pair_loop(                                          \
       const std::array<std::vector<R>, D>&, const std::array<std::vector<R>, D>&,      \
       const std::vector<R>&, const std::vector<R>&, const std::vector<R>&, bool, int); \
+  template void Solver<D, R>::set_pair_constants(detail::PairLoopData<D, R>&);         \
   template void Solver<D, R>::set_pair_loop_options(detail::PairLoopOptions<D, R>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

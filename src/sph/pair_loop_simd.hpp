@@ -96,6 +96,7 @@ struct PairLoopData {
 
   KernelKind kernel = KernelKind::cubic_spline;
   Real h = 0, m = 0, eta2 = 0, eps = 0, g = 0, d_rep = 0, r0 = 0, r0_2 = 0, support2 = 0;
+  Real alpha = 0;           ///< Artificial viscosity's alpha.
   Real neg_alpha_half = 0;  ///< -alpha * 0.5 (artificial viscosity's leading factor).
   int p1 = 0, p2 = 0;
 

@@ -638,30 +638,23 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
                                   const std::vector<Real>& p_over_rho2) {
   // Rows for the owned fluid [0, nf); neighbours j < fe are fluid (owned or ghosts).
   const std::size_t nf = particles_.n_fluid, fe = particles_.fluid_end();
-  const Real m = static_cast<Real>(sph_.particle_mass);
-  const Real h = static_cast<Real>(sph_.smoothing_length);
-  const Real eta2 =
-      static_cast<Real>(sph_.viscosity_eta2_factor * sph_.smoothing_length * sph_.smoothing_length);
-  const Real alpha = static_cast<Real>(sph_.viscosity_alpha);
-  const Real eps = static_cast<Real>(sph_.xsph_epsilon);
-  const Real g = static_cast<Real>(sph_.gravity);
-  const Real d_rep = static_cast<Real>(sph_.repulsion_strength);
-  const Real r0 = static_cast<Real>(sph_.repulsion_radius);
-  const Real r0_2 = r0 * r0;
+  detail::PairLoopData<Dim, Real> constants;  // the SIMD loop's, from the same place
+  set_pair_constants(constants);
+  const Real m = constants.m, h = constants.h, eta2 = constants.eta2;
+  const Real alpha = constants.alpha, eps = constants.eps, g = constants.g;
+  const Real d_rep = constants.d_rep, r0 = constants.r0, r0_2 = constants.r0_2;
   // Pairs at >= 2h are skipped here: none reach the loop with exact lists, and buffered
   // (Verlet) lists hold them in the skin. The test is the one of the search contract (the same
   // squared_distance operations), so both kinds of list give the same pairs. Validation
   // guarantees r0 <= 2h, so the repulsion range is within the support.
-  const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
-  const int p1 = sph_.repulsion_p1;
-  const int p2 = sph_.repulsion_p2;
+  const Real support2 = constants.support2;
+  const int p1 = constants.p1, p2 = constants.p2;
   // Extended = false is the paper's scheme (artificial viscosity, no diffusion): the options'
   // code is compiled out of it, so the default loop is as fast as before they existed.
   const bool laminar = Extended && sph_.viscosity_model == ViscosityModel::laminar;
-  const Real m_four_nu = static_cast<Real>(4.0 * sph_.particle_mass * sph_.kinematic_viscosity);
+  const Real m_four_nu = constants.options.m_four_nu;
   const DensityDiffusion diffusion = Extended ? sph_.density_diffusion : DensityDiffusion::none;
-  const Real diffusion_coef =
-      static_cast<Real>(sph_.diffusion_delta * sph_.smoothing_length * sph_.sound_speed);
+  const Real diffusion_coef = constants.options.diffusion_coef;
   // Fourtakas et al. (2019)'s rho^H_ji = rho^H_j - rho^H_i, z_ij = z_i - z_j (g along -z).
   const HydrostaticDifference<Real>& hydrostatic = hydrostatic_;
   const Index* indices = list_.indices.data();
@@ -675,7 +668,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const auto& image = image_;
   const bool dummy = Extended && sph_.boundary == BoundaryModel::dummy;
   const bool shifting = Extended && sph_.shifting > 0;
-  const Real surface_div_r = static_cast<Real>(Dim) - Real(0.5);
+  const Real surface_div_r = constants.options.surface_div_r;
   const bool no_slip = dummy && sph_.wall == WallCondition::no_slip;
   const Real* wall_rho = wall_rho_.data();
   const Real* wall_sound = wall_sound_.data();
@@ -683,7 +676,7 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   std::array<const Real*, Dim> wall_vel;
   for (int k = 0; k < Dim; ++k)
     wall_vel[k] = wall_vel_[k].data();
-  const std::array<Real, Dim> body = body_acceleration();
+  const std::array<Real, Dim> body = constants.options.body;
 
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {

@@ -31,6 +31,8 @@ namespace detail {
 struct PairLoopLanes;  // the SIMD pair loop's layout of the rows (src/sph/pair_loop_simd.hpp)
 template <int Dim, class Real>
 struct PairLoopOptions;  // its options beyond the paper's scheme (the same header)
+template <int Dim, class Real>
+struct PairLoopData;  // its arrays and constants (the same header)
 }  // namespace detail
 
 /// The run cannot go on: a field became NaN/infinite or too many particles left the domain.
@@ -300,7 +302,11 @@ class Solver {
                       const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
                       const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2,
                       bool extended, int team);
-  // pair_loop<true>'s options and constants for the SIMD loop.
+  // The constants of both pair loops (plain and SIMD), computed in this one place so that the
+  // two cannot drift apart: a's constants and its options' (set_pair_loop_options; the caller
+  // sets options.extended).
+  void set_pair_constants(detail::PairLoopData<Dim, Real>& a);
+  // pair_loop<true>'s options (constants and the walls' and shifting's arrays).
   void set_pair_loop_options(detail::PairLoopOptions<Dim, Real>& options);
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
