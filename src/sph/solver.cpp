@@ -651,12 +651,13 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const int p1 = constants.p1, p2 = constants.p2;
   // Extended = false is the paper's scheme (artificial viscosity, no diffusion): the options'
   // code is compiled out of it, so the default loop is as fast as before they existed.
-  const bool laminar = Extended && sph_.viscosity_model == ViscosityModel::laminar;
-  const Real m_four_nu = constants.options.m_four_nu;
-  const DensityDiffusion diffusion = Extended ? sph_.density_diffusion : DensityDiffusion::none;
-  const Real diffusion_coef = constants.options.diffusion_coef;
+  const detail::PairLoopOptions<Dim, Real>& options = constants.options;
+  const bool laminar = Extended && options.laminar;
+  const Real m_four_nu = options.m_four_nu;
+  const DensityDiffusion diffusion = Extended ? options.diffusion : DensityDiffusion::none;
+  const Real diffusion_coef = options.diffusion_coef;
   // Fourtakas et al. (2019)'s rho^H_ji = rho^H_j - rho^H_i, z_ij = z_i - z_j (g along -z).
-  const HydrostaticDifference<Real>& hydrostatic = hydrostatic_;
+  const HydrostaticDifference<Real>& hydrostatic = *options.hydrostatic;
   const Index* indices = list_.indices.data();
   const std::size_t* offsets = list_.offsets.data();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(nf);
@@ -666,17 +667,15 @@ void Solver<Dim, Real>::pair_loop(const Kernel& kernel,
   const int team = team_size(sph_.threads);
   // Options beyond the paper's walls and domain (Extended only).
   const auto& image = image_;
-  const bool dummy = Extended && sph_.boundary == BoundaryModel::dummy;
-  const bool shifting = Extended && sph_.shifting > 0;
-  const Real surface_div_r = constants.options.surface_div_r;
-  const bool no_slip = dummy && sph_.wall == WallCondition::no_slip;
-  const Real* wall_rho = wall_rho_.data();
-  const Real* wall_sound = wall_sound_.data();
-  const Real* wall_p_rho2 = wall_p_rho2_.data();
-  std::array<const Real*, Dim> wall_vel;
-  for (int k = 0; k < Dim; ++k)
-    wall_vel[k] = wall_vel_[k].data();
-  const std::array<Real, Dim> body = constants.options.body;
+  const bool dummy = Extended && options.dummy;
+  const bool shifting = Extended && options.shifting;
+  const Real surface_div_r = options.surface_div_r;
+  const bool no_slip = Extended && options.no_slip;
+  const Real* wall_rho = options.wall_rho;
+  const Real* wall_sound = options.wall_sound;
+  const Real* wall_p_rho2 = options.wall_p_rho2;
+  const std::array<const Real*, Dim> wall_vel = options.wall_v;
+  const std::array<Real, Dim> body = options.body;
 
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
