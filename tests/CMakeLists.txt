@@ -23,6 +23,8 @@ endif()
 # a process start costs ~0.25 s (relocations, and the leak check at exit) against ~0.02 s, and
 # there are ~600 cases: there the cases run in SHARDS processes (GoogleTest's sharding,
 # round-robin over the cases), without the cases matching SANITIZED_EXCLUDE (a gtest filter).
+# The shards get a CTest COST of 100, so that a fresh build (no cost data yet) starts them
+# before the short tests, instead of ending the pass with one long shard on one core.
 #   sphns_gtests(target [SHARDS n] [TIMEOUT s] [SANITIZED_EXCLUDE pattern] [ENVIRONMENT v...])
 function(sphns_gtests target)
   cmake_parse_arguments(arg "" "SHARDS;TIMEOUT;SANITIZED_EXCLUDE" "ENVIRONMENT" ${ARGN})
@@ -48,7 +50,7 @@ function(sphns_gtests target)
   foreach(i RANGE ${last})
     set(name ${target}.shard${i}of${arg_SHARDS})
     add_test(NAME ${name} COMMAND ${target} ${filter})
-    set_tests_properties(${name} PROPERTIES TIMEOUT ${arg_TIMEOUT} ENVIRONMENT
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${arg_TIMEOUT} COST 100 ENVIRONMENT
       "${arg_ENVIRONMENT};GTEST_TOTAL_SHARDS=${arg_SHARDS};GTEST_SHARD_INDEX=${i}")
   endforeach()
 endfunction()

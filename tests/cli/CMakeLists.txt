@@ -370,5 +370,7 @@ foreach(mode IN LISTS run_modes)
   add_test(NAME cli.run.${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:sphns_cli> ${mode}
                    ${CMAKE_CURRENT_BINARY_DIR}/work/run.${mode})
-  set_tests_properties(cli.run.${mode} PROPERTIES TIMEOUT 600 LABELS cli SKIP_RETURN_CODE 77)
+  # COST: started before the short tests (38 s each under the sanitizers).
+  set_tests_properties(cli.run.${mode} PROPERTIES TIMEOUT 600 LABELS cli SKIP_RETURN_CODE 77
+    COST 50)
 endforeach()

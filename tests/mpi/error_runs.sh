@@ -7,7 +7,9 @@ mpiexec=$1 sphns=$2 out=$3
 rm -rf "$out" && mkdir -p "$out"
 run() { timeout 300 "$mpiexec" -np 2 --oversubscribe "$sphns" run "$@"; }
 fail() { echo "error_runs: $*"; exit 1; }
-quiet=(--set output.vtk=false --set 'output.progress="off"' --set threads=1)
+# The paper's dam break at twice its spacing (11,000 particles): errors and signals do not need
+# its 44,000, and the signal's resume runs ~470 steps.
+quiet=(--set output.vtk=false --set 'output.progress="off"' --set threads=1 --set case.spacing=0.08)
 
 # 1. Bad input, seen by every rank: exit status 2, the message names the key and the rank (the
 #    first rank to abort ends the others, so which ranks print it varies).

@@ -2,13 +2,20 @@
 // fails when the physics is wrong: dummy walls hold a still tank at hydrostatic pressure down to
 // the wall, Poiseuille flow reaches its parabola between no-slip dummy walls, the Taylor-Green
 // vortex decays at the viscous rate, a periodic box has no seam, shifting leaves a uniform
-// flow alone. The full cases and their figures: docs/validation.md.
+// flow alone, the dam break's front and its surge at the wall sensors keep to the experiments.
+// The full cases and their figures: docs/validation.md.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sphns/cases/periodic_flows.hpp"
@@ -22,8 +29,9 @@ namespace {
 using sphns::RunConfig;
 using Solver2 = sphns::Solver<2, double>;
 
-RunConfig config(const std::vector<std::string>& sets) {
-  return sphns::load_run_config(std::nullopt, sets);
+RunConfig config(const std::vector<std::string>& sets,
+                 const std::optional<std::filesystem::path>& file = std::nullopt) {
+  return sphns::load_run_config(file, sets);
 }
 
 void run_to(Solver2& s, double end) {
@@ -185,6 +193,146 @@ TEST(Shifting, LeavesAUniformFlowOnItsLattice) {
     EXPECT_NEAR(std::remainder(q.position[0][i] - start[0][id] - 0.025, 1.0), 0.0, 1e-9);
     EXPECT_NEAR(std::remainder(q.position[1][i] - start[1][id] + 0.0125, 1.0), 0.0, 1e-9);
   }
+}
+
+// --- Dam break against experiment: the repo's two configurations (docs/validation/), coarse.
+
+std::string source_file(const std::string& relative) {
+  return std::string(SPHNS_SOURCE_DIR) + "/" + relative;
+}
+
+using Curve = std::vector<std::array<double, 2>>;  // (time, value), by time
+
+// The two columns of an experiment's file in docs/validation/experiments/ ('#' comments, a
+// header line), sorted by time (digitised rows are not always in order).
+Curve read_experiment(const std::string& name) {
+  std::ifstream in(source_file("docs/validation/experiments/" + name));
+  EXPECT_TRUE(in.good()) << name;
+  Curve c;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#')
+      continue;
+    if (std::exchange(header, false))
+      continue;
+    std::istringstream row(line);
+    std::array<double, 2> v{};
+    char comma = 0;
+    row >> v[0] >> comma >> v[1];
+    c.push_back(v);
+  }
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+// The value of the curve at time t, linear between samples (t inside the curve).
+double value_at(const Curve& c, double t) {
+  const auto hi = std::lower_bound(c.begin(), c.end(), std::array<double, 2>{t, -1e300});
+  if (hi == c.begin())
+    return (*hi)[1];
+  const auto lo = hi - 1;
+  if (hi == c.end())
+    return (*lo)[1];
+  return (*lo)[1] + ((*hi)[1] - (*lo)[1]) * (t - (*lo)[0]) / ((*hi)[0] - (*lo)[0]);
+}
+
+// The first time the curve reaches `threshold`, linear between the two samples around it.
+std::optional<double> arrival(const Curve& c, double threshold) {
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    if (c[i][1] >= threshold) {
+      const auto& a = c[i - 1];
+      const auto& b = c[i];
+      return a[0] + (b[0] - a[0]) * (threshold - a[1]) / (b[1] - a[1]);
+    }
+  }
+  return std::nullopt;
+}
+
+// The largest value (or |value|) of the curve over times [from, to].
+double max_value(const Curve& c, double from, double to, bool absolute = false) {
+  double m = -1e300;
+  for (const auto& v : c) {
+    if (v[0] >= from && v[0] <= to)
+      m = std::max(m, absolute ? std::abs(v[1]) : v[1]);
+  }
+  return m;
+}
+
+TEST(DamBreakExperiment, FrontRunsAheadOfMartinAndMoyceByTheGateDelay) {
+  // docs/validation/dam_break_front.toml at a / d0 = 25 (1,250 particles) to T = 2.6, Z ~ 4.
+  // T = t sqrt(2 g / a), Z = front / a. Measured (2026-12-20): the mean deviation from Martin &
+  // Moyce (Lethe's digitisation, 11 points with Z <= 4) is +8.9% raw and +0.5% with the
+  // simulation delayed by the gate's 0.175 (mean |deviation| 2.1%). A leaking wall, a wrong
+  // pressure or gravity term move the front out of these bands; the full case:
+  // docs/validation.md, "Dam break".
+  const RunConfig c = config({"case.spacing=0.04", "threads=1"},
+                             source_file("docs/validation/dam_break_front.toml"));
+  auto solver = sphns::make_case_solver<2>(c);
+  const double a = 1.0, scale = std::sqrt(2 * 9.81 / a), d0 = 0.04;
+  Curve front{{0.0, 1.0}};
+  for (int k = 1; k * 0.01 * scale <= 2.6; ++k) {
+    run_to(*solver, k * 0.01);
+    const auto f =
+        sphns::measure_flow(solver->particles(), solver->sph_params().particle_mass, 1000.0, d0);
+    front.push_back({solver->time() * scale, f.front / a});
+  }
+  double raw = 0, delayed = 0, delayed_abs = 0;
+  int points = 0;
+  for (const auto& [T, Z] : read_experiment("martin_moyce_1952_n2_2_front_lethe.csv")) {
+    if (Z > 4 || T > 2.6)
+      continue;
+    raw += value_at(front, T) / Z - 1;
+    const double late = value_at(front, std::max(T - 0.175, 0.0)) / Z - 1;
+    delayed += late;
+    delayed_abs += std::abs(late);
+    ++points;
+  }
+  ASSERT_GE(points, 8);
+  raw /= points, delayed /= points, delayed_abs /= points;
+  EXPECT_GT(raw, 0.03);
+  EXPECT_LT(raw, 0.16);
+  EXPECT_LT(std::abs(delayed), 0.05) << "mean deviation, delayed by 0.175";
+  EXPECT_LT(delayed_abs, 0.06) << "mean |deviation|, delayed by 0.175";
+  EXPECT_EQ(solver->lost_particles(), 0u);
+}
+
+TEST(DamBreakExperiment, SurgeReachesTheWallSensorsWhenTheExperimentsDo) {
+  // docs/validation/dam_break_pressure.toml at H / d0 = 30 (1,800 particles) to t* = 3.2,
+  // t* = t sqrt(g / H), p* = p / (rho g H): Lobovsky's P1 and P3 (6 and 60 mm in this tank).
+  // The arrival is the first crossing of 0.3 times the experiment's maximum, as in
+  // scripts/validate_dam_break_pressure.py. Measured (2026-12-20): arrivals 2.445 and 2.449
+  // against the experiments' 2.435 and 2.542 (a front 5% slower arrives ~0.12 later); the dry
+  // wall reads 0 before; the impact peaks (9.8 and 10.6, the acoustic noise of the impact) lie
+  // above the experiments' (2.8 and 1.5), as at every resolution (docs/validation.md).
+  const RunConfig c = config({"case.spacing=0.02", "threads=1"},
+                             source_file("docs/validation/dam_break_pressure.toml"));
+  auto solver = sphns::make_case_solver<2>(c);
+  const double H = 0.6, scale = std::sqrt(9.81 / H), rho_g_h = 1000 * 9.81 * H;
+  const sphns::WallPressureSensors<2, double> sensors(
+      solver->particles(), {{"lobovsky_P1", {3.22, 0.006}}, {"lobovsky_P3", {3.22, 0.06}}}, 0.02);
+  std::array<Curve, 2> sim;
+  for (int k = 1; k * 5e-4 * scale <= 3.2; ++k) {
+    run_to(*solver, k * 5e-4);
+    const auto p = sensors.read(solver->particles());
+    for (std::size_t s = 0; s < 2; ++s)
+      sim[s].push_back({solver->time() * scale, p[s] / rho_g_h});
+  }
+  const std::array<std::string, 2> files = {"lobovsky_2014_pressure_P1_pysph.csv",
+                                            "lobovsky_2014_pressure_P3_pysph.csv"};
+  for (std::size_t s = 0; s < 2; ++s) {
+    const Curve exp = read_experiment(files[s]);
+    const double threshold = 0.3 * max_value(exp, -1e300, 1e300);
+    const auto t_exp = arrival(exp, threshold);
+    const auto t_sim = arrival(sim[s], threshold);
+    ASSERT_TRUE(t_exp && t_sim) << files[s];
+    const double dry = max_value(sim[s], 0, *t_exp - 0.3, true);
+    const double peak = max_value(sim[s], *t_sim, *t_sim + 0.7);
+    EXPECT_NEAR(*t_sim, *t_exp, 0.15) << files[s] << ": arrival (t*)";
+    EXPECT_LT(dry, 0.02) << files[s] << ": |p*| on the dry wall";
+    EXPECT_GT(peak, max_value(exp, *t_exp, *t_exp + 0.7)) << files[s] << ": impact peak";
+  }
+  EXPECT_EQ(solver->lost_particles(), 0u);
 }
 
 TEST(ValidationConfig, RefusesInconsistentCases) {
