@@ -39,6 +39,14 @@ endif()
 find_package(OpenMP COMPONENTS CXX)
 # Portable SIMD kernels of the search (src/search) are written with Google Highway.
 find_package(hwy CONFIG REQUIRED)
+# Highway targets this build leaves out: HWY_DISABLED_TARGETS, a mask of the target bits of
+# hwy/detect_targets.h, for every file of this project (never for an installed package's users).
+# Empty (the default): every target. The asan preset sets 6272; CI adds AVX3 (256) where the
+# machine has no AVX-512 and that code could not run under the sanitizers (.ci/run).
+set(SPHNS_HWY_DISABLED_TARGETS "" CACHE STRING "Highway targets left out (HWY_DISABLED_TARGETS)")
+if(SPHNS_HWY_DISABLED_TARGETS)
+  add_compile_definitions(HWY_DISABLED_TARGETS=${SPHNS_HWY_DISABLED_TARGETS})
+endif()
 # Run configurations (src/sph/run_config.cpp) are TOML files.
 find_package(tomlplusplus REQUIRED)
 # Numbers as text (src/io/text.cpp) and JSON summaries: header-only use, linked as build-only
