@@ -21,8 +21,8 @@ if(_sanitized)
   set(_dam_spacing 0.08)
 else()
   set(_ranks 1 2 3 4)
-  # 19,400 fluid particles (the paper's 0.04 has 43,750 and took 58 of the plain pass's 236
-  # test-seconds in these runs).
+  # 19,539 fluid particles. The paper's 0.04 has 43,750: there the serial, np1-np4 and resume
+  # runs took 67 of the plain pass's 236 test-seconds in CI.
   set(_dam_spacing 0.06)
 endif()
 # The end times of 500 steps, and of about 100 under the sanitizers (dam break: dt = 1e-4 s;
