@@ -43,3 +43,9 @@ if(TARGET sphns_cli)
   add_test(NAME sph.cli.exit_status COMMAND ${CMAKE_COMMAND} -DSPHNS=$<TARGET_FILE:sphns_cli>
            -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_status.cmake)
 endif()
+
+# The bit-for-bit regression of the cases' states (regression_test.cpp).
+add_executable(regression_tests regression_test.cpp)
+target_link_libraries(regression_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+target_compile_definitions(regression_tests PRIVATE SPHNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sphns_gtests(regression_tests TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1" "OMP_WAIT_POLICY=PASSIVE")
