@@ -47,13 +47,14 @@ set(SPHNS_HWY_DISABLED_TARGETS "" CACHE STRING "Highway targets left out (HWY_DI
 if(SPHNS_HWY_DISABLED_TARGETS)
   add_compile_definitions(HWY_DISABLED_TARGETS=${SPHNS_HWY_DISABLED_TARGETS})
 endif()
-# Run configurations (src/sph/run_config.cpp) are TOML files.
+# Run configurations (src/run/run_config.cpp) are TOML files.
 find_package(tomlplusplus REQUIRED)
-# Numbers as text (src/io/text.cpp) and JSON summaries: header-only use, linked as build-only
+# Numbers as text (src/core/text.cpp) and JSON summaries: header-only use, linked as build-only
 # interfaces, so that neither is a dependency of the installed package.
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
-# The distributed domain (include/sphns/mpi, src/mpi; docs/mpi.md) is built when MPI is found.
+# The distributed domain (include/sphns/mpi, src/mpi) and the decomposed solver (src/run/mpi;
+# docs/mpi.md) are built when MPI is found.
 # SPHNS_WITH_MPI is also what the tests and examples check.
 find_package(MPI COMPONENTS CXX)
 option(SPHNS_WITH_MPI "Build the distributed domain sphns::mpi (needs MPI)" ${MPI_CXX_FOUND})
@@ -69,20 +70,30 @@ set(SPHNS_MPI_TEST_ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
     "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;ASAN_OPTIONS=detect_leaks=0")
 
-# The library comes in two components, each one library (see docs/design.md, "Packaging"):
-#   sphns::search  the neighbour search: include/sphns/{core,search}, src/search; OpenMP, Highway
-#   sphns::sph     solver, cases, files, study: the other folders; needs search and toml++
-# and sphns::sphns, both; and, with SPHNS_WITH_MPI, a third:
-#   sphns::mpi     the distributed domain: include/sphns/mpi, src/mpi; needs search and MPI
-# The folders of each component:
-set(SPHNS_SEARCH_PARTS core search)
-set(SPHNS_SPH_PARTS cases io sph study)
-set(SPHNS_MPI_PARTS mpi)
+# The library is a stack of layers, one folder and one static library each, every one linking
+# only the layers below it (cmake/layers.cmake, docs/architecture.md):
+#   core -> search -> mpi (with MPI) / cases -> sph -> io -> run -> study
+# The install components (docs/design.md, "Packaging"):
+#   search  sphns::core, sphns::search: the neighbour search; OpenMP, Highway (static: link only)
+#   mpi     sphns::mpi: the distributed search domain; needs search and MPI
+#   sph     sphns::cases, sphns::sph, sphns::io, sphns::run and sphns::sphns (all of them): the
+#           solver, its cases and files, the run driver; needs search, toml++ (and mpi when
+#           built with MPI: the decomposed solver)
+# The study (sphns::study) is internal to the program and its tests: not installed.
+include(cmake/layers.cmake)
 include(cmake/sphns_library.cmake)
-# The mpi folders belong to a component even when it is not built.
-sphns_check_parts(${SPHNS_SEARCH_PARTS} ${SPHNS_SPH_PARTS} ${SPHNS_MPI_PARTS})
+sphns_check_layer_folders()
 
-sphns_add_library(sphns_search search ${SPHNS_SEARCH_PARTS})
+# The version, defined once (project() above), as a generated header.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/sphns/core/version.hpp @ONLY)
+
+sphns_add_layer(core)
+target_include_directories(sphns_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+# Numbers as text (src/core/text.cpp): header-only fmt, a build-only interface, so that it is
+# no dependency of the installed package.
+target_link_libraries(sphns_core PRIVATE $<BUILD_INTERFACE:fmt::fmt-header-only>)
+
+sphns_add_layer(search LINKS core)
 # The neighbour contract compares squared distances computed exactly as squared_distance()
 # writes them; fused multiply-adds would let vectorized and scalar code round differently.
 # PUBLIC, because the inline squared_distance() is compiled in the users' code too.
@@ -90,8 +101,6 @@ target_compile_options(sphns_search PUBLIC -ffp-contract=off)
 # PRIVATE: no public header includes Highway. sphns_search is static by default, so CMake still
 # exports $<LINK_ONLY:hwy::hwy> and the package config finds hwy for the search component.
 target_link_libraries(sphns_search PRIVATE hwy::hwy)
-# Highway's foreach_target re-includes src/search/cell_scan.cpp by a path below src/.
-target_include_directories(sphns_search PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # AVX3_DL (AVX-512 with VBMI2/VNNI: Ice Lake, Zen 4 and later) as a dynamic target too. Without
 # it, Highway 1.0.3 refuses a -march=native build on such CPUs ("best baseline should be
 # included in dynamic targets"), because its static target would be AVX3_DL.
@@ -100,35 +109,46 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(sphns_search PUBLIC OpenMP::OpenMP_CXX)
 endif()
 
-sphns_add_library(sphns_sph sph ${SPHNS_SPH_PARTS})
-target_link_libraries(sphns_sph PUBLIC sphns_search PRIVATE tomlplusplus::tomlplusplus
-                      $<BUILD_INTERFACE:fmt::fmt-header-only>
-                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-# The SIMD pair loop (src/sph/pair_loop_simd.cpp) is a Highway foreach_target file, like the
-# search's cell_scan.cpp, and must round as the plain loop does: -ffp-contract=off (inherited
-# from sphns_search too; stated here for that file, whose tests compare bits).
-target_link_libraries(sphns_sph PRIVATE hwy::hwy)
-target_include_directories(sphns_sph PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(sphns_sph PRIVATE HWY_WANT_AVX3_DL)
-set_source_files_properties(src/sph/pair_loop_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# The version recorded in `sphns run`'s checkpoints (src/sph/run.cpp).
-target_compile_definitions(sphns_sph PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
-
 if(SPHNS_WITH_MPI)
-  sphns_add_library(sphns_mpi mpi ${SPHNS_MPI_PARTS})
-  # The domain needs the search; the decomposed solver (src/mpi/solver_distribution.cpp) the
-  # solver.
-  target_link_libraries(sphns_mpi PUBLIC sphns_search sphns_sph MPI::MPI_CXX)
+  sphns_add_layer(mpi LINKS search)
+  target_link_libraries(sphns_mpi PUBLIC MPI::MPI_CXX)
   # sphns uses MPI's C interface only. Without these, <mpi.h> pulls in the deprecated C++
   # bindings (Open MPI's mpicxx.h), which do not compile under -Wall -Werror in a user's code
   # that does not treat MPI's headers as system headers.
   target_compile_definitions(sphns_mpi PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 
-# Everything: what the program, the tests and the benchmarks link.
+sphns_add_layer(cases LINKS search)
+
+sphns_add_layer(sph LINKS cases)
+# The SIMD pair loop (src/sph/pair_loop_simd.cpp) is a Highway foreach_target file, like the
+# search's cell_scan.cpp, and must round as the plain loop does: -ffp-contract=off (inherited
+# from sphns_search too; stated here for that file, whose tests compare bits).
+target_link_libraries(sphns_sph PRIVATE hwy::hwy)
+target_compile_definitions(sphns_sph PRIVATE HWY_WANT_AVX3_DL)
+set_source_files_properties(src/sph/pair_loop_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+sphns_add_layer(io LINKS sph)
+
+# The run: configuration files (toml++, private), the driver, checkpoints and summaries
+# (nlohmann-json, build-only), and with MPI the decomposed solver (src/run/mpi).
+if(SPHNS_WITH_MPI)
+  sphns_add_layer(run LINKS io mpi)
+else()
+  sphns_add_layer(run LINKS io EXCLUDE "/src/run/mpi/")
+endif()
+target_link_libraries(sphns_run PRIVATE tomlplusplus::tomlplusplus
+                      $<BUILD_INTERFACE:fmt::fmt-header-only>
+                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+sphns_add_layer(study LINKS run)
+target_link_libraries(sphns_study PRIVATE tomlplusplus::tomlplusplus
+                      $<BUILD_INTERFACE:fmt::fmt-header-only>)
+
+# Everything installed: what a user of the solver links.
 add_library(sphns INTERFACE)
 add_library(sphns::sphns ALIAS sphns)
-target_link_libraries(sphns INTERFACE sphns_search sphns_sph)
+target_link_libraries(sphns INTERFACE sphns_run)
 set_target_properties(sphns PROPERTIES EXPORT_NAME sphns)
 
 if(SPHNS_BUILD_APPS)
@@ -158,15 +178,18 @@ if(SPHNS_INSTALL)
   # user never reads a file that names toml++ (cmake --install --component search installs
   # just the search headers, library and the package files).
   include(CMakePackageConfigHelpers)
-  sphns_install_component(sphns_search search sphnsSearchTargets ${SPHNS_SEARCH_PARTS})
-  sphns_install_component(sphns_sph sph sphnsSphTargets ${SPHNS_SPH_PARTS})
+  sphns_install_component(search sphnsSearchTargets core search)
+  install(FILES ${PROJECT_BINARY_DIR}/include/sphns/core/version.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sphns/core COMPONENT search)
+  if(SPHNS_WITH_MPI)
+    sphns_install_component(mpi sphnsMpiTargets mpi)
+  endif()
+  sphns_install_component(sph sphnsSphTargets cases sph io run)
   install(TARGETS sphns EXPORT sphnsTargets COMPONENT sph)
   install(EXPORT sphnsTargets NAMESPACE sphns:: DESTINATION ${SPHNS_INSTALL_CMAKEDIR} COMPONENT sph)
-  if(SPHNS_WITH_MPI)
-    sphns_install_component(sphns_mpi mpi sphnsMpiTargets ${SPHNS_MPI_PARTS})
-  endif()
 
   set(SPHNS_WITH_OPENMP ${OpenMP_CXX_FOUND})
+  set(SPHNS_WITH_MPI_PACKAGE ${SPHNS_WITH_MPI})
   configure_package_config_file(cmake/sphnsConfig.cmake.in
     ${PROJECT_BINARY_DIR}/sphnsConfig.cmake
     INSTALL_DESTINATION ${SPHNS_INSTALL_CMAKEDIR})

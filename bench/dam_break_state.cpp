@@ -18,8 +18,8 @@
 #include "sphns/core/error.hpp"
 #include "sphns/core/utc_time.hpp"
 #include "sphns/io/csv_points.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace sphns_bench {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# P = 2 ranks x 1 thread against P = 1 x 2 threads (issue 13, docs/performance.md "MPI"):
+# P = 2 ranks x 1 thread against P = 1 x 2 threads (docs/performance.md "MPI"):
 #   bash bench/mpi_bench.sh [rounds] [2d steps] [3d steps]
 # The paper's dam break (2D, 46,000 particles) and the 3D dam break at d0 = 0.04 m (1.09 million
 # fluid particles), each configuration run `rounds` times, interleaved, from t = 0; prints the

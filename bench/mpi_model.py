@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The cost model of a decomposed step (issue 13, docs/performance.md "MPI"), checked against the
+"""The cost model of a decomposed step (docs/performance.md "MPI"), checked against the
 runs of bench/mpi_bench.sh, then extrapolated to 10^8 particles on 64 and 1024 ranks.
 
     /usr/bin/python3 bench/mpi_model.py [bench output directory]

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""sphns from Python against scipy's cKDTree, one thread (issue 10's target: >= 20x cKDTree).
+"""sphns from Python against scipy's cKDTree, one thread (the target: >= 20x cKDTree).
 
 Not a test: it prints measured times. Workloads:
   W2  the paper's 2D dam break (d0 = 0.04 m, rc = 2.6 d0, queries = the fluid particles):

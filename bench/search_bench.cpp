@@ -1,6 +1,6 @@
 // Google Benchmark program for the neighbour-search methods (and nanoflann as a peer).
 //
-// Workloads (see docs/performance.md and PERFORMANCE.md), each in double and in float:
+// Workloads (see docs/performance.md), each in double and in float:
 //   W2    the paper's dam-break initial state in 2D, d0 = 0.04 m, rc = 2.6 d0;
 //   W2t1  the same dam break after 1 s of simulated time (10,000 steps of 1e-4 s of the
 //         library's own solver, cached in a file: see dam_break_state.hpp; the float workload
@@ -222,7 +222,7 @@ struct Workload {
 };
 
 /// What every benchmark reports, per full build or step. "Per particle" is per particle of the
-/// whole set (moving and fixed), as in PERFORMANCE.md.
+/// whole set (moving and fixed), as the published figures count them (docs/performance.md).
 template <int Dim, std::floating_point Real>
 void set_counters(benchmark::State& state, const sphns::Positions<Dim, Real>& p, std::size_t pairs,
                   std::size_t bytes, double distance_evaluations_per_call) {
@@ -512,11 +512,6 @@ struct Registrar {
       const std::string variant = "skin=0.3rc,t=" + std::to_string(t);
       add("sorted-verlet", variant, Phase::build, sorted_verlet, Cost::medium);
       add("sorted-verlet", variant, Phase::step, sorted_verlet, Cost::medium);
-      if (t == 1) {  // the exact filter's SIMD gather kernel beside the default plain loop
-        auto gather = sorted_verlet;
-        gather.simd_verlet_filter = true;
-        add("sorted-verlet", variant + ",gather", Phase::step, gather, Cost::medium);
-      }
       if (w.plan.auto_tune) {
         add("auto-tune", "default,t=" + std::to_string(t), Phase::step,
             params(Method::auto_tune, t), Cost::fast);

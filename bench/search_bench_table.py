@@ -195,7 +195,7 @@ def print_phases(table):
 def print_summary(table):
     """Per workload and precision: the fastest new-method full build with one thread, its
     ratios, and the two-thread speed-up of each new-method row; the cell methods' speed-up over
-    brute force (issue 2's 100x)."""
+    brute force (the 100x target)."""
     for workload, real in sorted({k[:2] for k in table.order}):
         builds = [k for k in table.order if k[:2] == (workload, real) and k[2] in NEW_METHODS
                   and k[4] == "build" and "t=1" in k[3].split(",")]

@@ -37,9 +37,9 @@
 #endif
 
 #include "sphns/core/statistics.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/search/simd.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace {

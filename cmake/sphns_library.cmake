@@ -1,52 +1,64 @@
-# Helpers that build and install the component libraries of sphns from their folders ("parts"):
-# part P is include/sphns/P (headers) and src/P (sources, any depth).
+# Helpers that build and install the layer libraries of sphns (cmake/layers.cmake): layer L is
+# include/sphns/L (headers) and src/L (sources, any depth), built as the library sphns_L.
 
 # Where the package files (sphnsConfig.cmake, the export sets) are installed.
 set(SPHNS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/sphns)
 
-# Fails configuration if a folder of include/sphns or src belongs to none of the given parts, so
-# that a new folder cannot silently drop out of every library.
-function(sphns_check_parts)
+# Fails configuration if a folder of include/sphns or src is not a layer of cmake/layers.cmake,
+# so that a new folder cannot silently drop out of every library.
+function(sphns_check_layer_folders)
   file(GLOB _dirs LIST_DIRECTORIES true RELATIVE ${PROJECT_SOURCE_DIR}
        ${PROJECT_SOURCE_DIR}/include/sphns/* ${PROJECT_SOURCE_DIR}/src/*)
   foreach(dir IN LISTS _dirs)
     if(NOT IS_DIRECTORY ${PROJECT_SOURCE_DIR}/${dir})
       continue()
     endif()
-    get_filename_component(part ${dir} NAME)
-    if(NOT part IN_LIST ARGN)
-      message(FATAL_ERROR "${dir} belongs to no component: add '${part}' to SPHNS_SEARCH_PARTS "
-                          "or SPHNS_SPH_PARTS in CMakeLists.txt")
+    get_filename_component(layer ${dir} NAME)
+    if(NOT layer IN_LIST SPHNS_LAYERS)
+      message(FATAL_ERROR "${dir} is no layer: add '${layer}' to SPHNS_LAYERS in cmake/layers.cmake")
     endif()
   endforeach()
 endfunction()
 
-# sphns_add_library(<target> <export name> <parts>...): a library of the parts' sources, alias
-# sphns::<export name>, with the include directory, C++20 and the private warnings.
-function(sphns_add_library target export_name)
-  set(_globs "")
-  foreach(part IN LISTS ARGN)
-    list(APPEND _globs ${PROJECT_SOURCE_DIR}/src/${part}/*.cpp)
+# sphns_add_layer(<layer> [LINKS <layer>...] [EXCLUDE <regex>]): the static library
+# sphns_<layer>, alias sphns::<layer>, of the sources under src/<layer> (any depth; those whose
+# path matches EXCLUDE left out), with the include directory, C++20 and the private warnings. It
+# links the LINKS layers PUBLIC; configuration fails when one of them is not a layer that
+# cmake/layers.cmake lets <layer> use. Private headers: src/ is on the private include path, so
+# a layer reaches its own and lower layers' private headers as "<layer>/name.hpp".
+function(sphns_add_layer layer)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "EXCLUDE" "LINKS")
+  foreach(dep IN LISTS arg_LINKS)
+    if(NOT dep IN_LIST SPHNS_LAYER_USES_${layer})
+      message(FATAL_ERROR "layer ${layer} links ${dep}, which it may not use (cmake/layers.cmake: "
+                          "${layer} uses ${SPHNS_LAYER_USES_${layer}})")
+    endif()
   endforeach()
-  file(GLOB_RECURSE _sources CONFIGURE_DEPENDS ${_globs})
+  file(GLOB_RECURSE _sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
+  if(arg_EXCLUDE)
+    list(FILTER _sources EXCLUDE REGEX "${arg_EXCLUDE}")
+  endif()
+  set(target sphns_${layer})
   add_library(${target} ${_sources})
-  add_library(sphns::${export_name} ALIAS ${target})
+  add_library(sphns::${layer} ALIAS ${target})
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_features(${target} PUBLIC cxx_std_20)
+  foreach(dep IN LISTS arg_LINKS)
+    target_link_libraries(${target} PUBLIC sphns_${dep})
+  endforeach()
   # BUILD_INTERFACE: the warnings target is never exported to users.
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:sphns_warnings>)
-  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON
-                                             EXPORT_NAME ${export_name})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${layer})
 endfunction()
 
-# sphns_install_component(<target> <component> <export set> <parts>...): installs the library,
-# the parts' headers and the export set <export set>.cmake, all in install component
-# <component>.
-function(sphns_install_component target component export_set)
-  install(TARGETS ${target} EXPORT ${export_set} COMPONENT ${component})
+# sphns_install_component(<component> <export set> <layer>...): installs the layers' libraries,
+# their headers and the export set <export set>.cmake, all in install component <component>.
+function(sphns_install_component component export_set)
   foreach(part IN LISTS ARGN)
+    install(TARGETS sphns_${part} EXPORT ${export_set} COMPONENT ${component})
     if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/include/sphns/${part})
       install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/sphns/${part}
               DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sphns COMPONENT ${component})

@@ -17,7 +17,6 @@ set_target_properties(sphns_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${SPHNS_PYTHON_PACKAGE_DIR})
 # The extension binds the search only (include/sphns/{core,search}): no solver, no toml++.
 target_link_libraries(sphns_python PRIVATE sphns::search sphns_warnings)
-target_compile_definitions(sphns_python PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
 
 set(_copied "")
 foreach(file IN LISTS SPHNS_PYTHON_FILES)

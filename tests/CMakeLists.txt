@@ -1,15 +1,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Every #include of src/, include/ and python/src runs down the layers (cmake/layers.cmake).
+add_test(NAME layers.includes
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+# The check itself refuses an upward include and a ../ include (tests/cmake/layers_fixture).
+add_test(NAME layers.check_refuses
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake/layers_fixture
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers.check_refuses PROPERTIES PASS_REGULAR_EXPRESSION
+  "upward.hpp: \"sphns/sph/solver.hpp\" is layer sph, which search may not use.*relative.cpp: \"../search/private.hpp\" reaches another folder")
+
 # One folder per part of the project; each adds its own test executables:
-#   search   neighbour-search conformance (issues 2, 5)
-#   cli      the sphns program (issues 2, 3)
-#   io       output files: atomic replacement, line appending, number formatting (issue 11)
+#   search   neighbour-search conformance
+#   cli      the sphns program
+#   io       output files: atomic replacement, line appending, number formatting
 #   consumer find_package(sphns) against an install
-#   sph      kernels, solver, validation (issue 3)
-#   study    the sensitivity study `sphns study` (issue 4)
-#   python   the Python package (pytest; issue 10), when it is built
-#   mpi      the distributed domain under mpirun (issue 13), when SPHNS_WITH_MPI is on
+#   sph      kernels, solver, validation
+#   study    the sensitivity study `sphns study`
+#   python   the Python package (pytest), when it is built
+#   mpi      the distributed domain under mpirun, when SPHNS_WITH_MPI is on
 # A developer working on one part may configure with -DSPHNS_TEST_FOLDERS=search.
 # Under the sanitizers (CI's second pass, the asan preset: ~10x slower) the end-to-end tests
 # run shorter or fewer cases; the folders test SPHNS_TESTS_SANITIZED.

@@ -3,14 +3,11 @@ find_package(nlohmann_json REQUIRED)
 add_executable(sphns_cli main.cpp neighbours_command.cpp run_command.cpp study_command.cpp
                          interrupt.cpp machine.cpp plots.cpp mpi_session.cpp)
 set_target_properties(sphns_cli PROPERTIES OUTPUT_NAME sphns)
-target_link_libraries(sphns_cli PRIVATE sphns::sphns sphns_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(sphns_cli PRIVATE sphns::sphns sphns::study sphns_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `mpirun -np P sphns run` (apps/sphns/mpi_session.cpp) when the build has MPI.
 if(SPHNS_WITH_MPI)
-  target_link_libraries(sphns_cli PRIVATE sphns::mpi)
   target_compile_definitions(sphns_cli PRIVATE SPHNS_WITH_MPI=1)
 endif()
-# `sphns --version` prints the project version (as the Python package's __version__ does).
-target_compile_definitions(sphns_cli PRIVATE SPHNS_VERSION="${PROJECT_VERSION}")
 # The plotting scripts the commands run (apps/sphns/plots.hpp): found in the source tree by a
 # build-tree program, in <prefix>/share/sphns/scripts by an installed one.
 target_compile_definitions(sphns_cli PRIVATE SPHNS_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

@@ -10,8 +10,8 @@ namespace sphns::cli {
 
 using Action = std::function<int()>;
 
-Action add_neighbours_command(CLI::App& app);  // neighbours_command.cpp (issue 2)
-Action add_run_command(CLI::App& app);         // run_command.cpp (issue 3)
-Action add_study_command(CLI::App& app);       // study_command.cpp (issue 4)
+Action add_neighbours_command(CLI::App& app);  // neighbours_command.cpp
+Action add_run_command(CLI::App& app);         // run_command.cpp
+Action add_study_command(CLI::App& app);       // study_command.cpp
 
 }  // namespace sphns::cli

@@ -2,7 +2,7 @@
 // SIGINT and SIGTERM for the long commands (run, study): the first signal asks the computation
 // to stop at its next safe point, where it writes a checkpoint and its outputs so far; a second
 // signal ends the process at once with status 128 + signal. Every file is replaced by rename
-// (sphns/io/atomic_file.hpp), so the last checkpoint on disk is whole either way.
+// (sphns/core/atomic_file.hpp), so the last checkpoint on disk is whole either way.
 
 #include "sphns/core/stop_request.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
 namespace sphns::cli {
 

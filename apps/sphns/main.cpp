@@ -9,12 +9,9 @@
 #include "commands.hpp"
 #include "mpi_session.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/version.hpp"
 #include "sphns/search/simd.hpp"
 #include "sphns/sph/solver.hpp"
-
-#ifndef SPHNS_VERSION
-#error "SPHNS_VERSION (the CMake project version) must be defined by the build"
-#endif
 
 namespace {
 
@@ -26,9 +23,10 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 /// `sphns 0.1.0 (SIMD: AVX3; available targets: AVX3, AVX2, SSE4, SSSE3, EMU128)`: the target
-/// the search kernels run on now (after --simd) and every one this build and CPU offer.
+/// the SIMD kernels (the search's and the solver's pair loop) run on now (after --simd) and every
+/// one this build and CPU offer.
 std::string version_line(const std::vector<std::string>& available) {
-  return std::string("sphns ") + SPHNS_VERSION + " (SIMD: " + sphns::simd_target() +
+  return std::string("sphns ") + sphns::version + " (SIMD: " + sphns::simd_target() +
          "; available targets: " + joined(available) + ")";
 }
 
@@ -66,8 +64,8 @@ int main(int argc, char** argv) {
   std::string simd;
   // Stored as soon as it is parsed, so that --version reports it wherever it stands.
   app.add_option("--simd", simd,
-                 "Run the search kernels on this SIMD target, one of " + joined(available) +
-                     " (default: the first, the best)")
+                 "Run the SIMD kernels (search and pair loop) on this target, one of " +
+                     joined(available) + " (default: the first, the best)")
       ->type_name("TARGET")
       ->trigger_on_parse();
   app.set_version_flag(

@@ -11,7 +11,7 @@
 #ifdef SPHNS_WITH_MPI
 #include <mpi.h>
 
-#include "sphns/mpi/solver_distribution.hpp"
+#include "sphns/run/solver_distribution.hpp"
 #endif
 
 namespace sphns::cli {

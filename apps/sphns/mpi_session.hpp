@@ -3,7 +3,7 @@
 // by an MPI launcher, so that a plain `sphns run` needs no MPI runtime at all.
 #include <string>
 
-#include "sphns/sph/run.hpp"
+#include "sphns/run/run.hpp"
 
 namespace sphns::cli {
 

@@ -24,10 +24,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "sphns/core/atomic_file.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/statistics.hpp"
 #include "sphns/core/stopwatch.hpp"
-#include "sphns/io/atomic_file.hpp"
 #include "sphns/io/csv_points.hpp"
 #include "sphns/search/neighbour_search.hpp"
 #include "sphns/search/simd.hpp"
@@ -442,10 +442,7 @@ int run(const Request& r, std::string_view text) {
     j["pairs"] = list.pair_count();
     j["radius"] = r.radius;
     add_domain(params.domain, j);
-    const bool sorted =
-        params.method == Method::sorted_cells || params.method == Method::sorted_verlet;
-    const double default_cell =
-        sorted ? double(params.verlet_radius()) : double(params.verlet_radius());
+    const auto default_cell = double(params.verlet_radius());  // every cell method's default
     j["cell_size"] = grid ? nlohmann::ordered_json(r.cell_size > 0 ? r.cell_size : default_cell)
                           : nlohmann::ordered_json(nullptr);
     j["threads"] = r.threads;

@@ -1,7 +1,7 @@
 // `sphns run [CONFIG.toml] [--set section.key=value ...] [--print-config]` and
 // `sphns run --resume DIR [--set time.end=T ...]`: the WCSPH solver on the paper's dam break
-// (issue 3), interruptible (SIGINT / SIGTERM: checkpoint, summary, exit 130 / 143) and
-// resumable (issue 11). The configuration keys are listed in sphns/sph/run_config.hpp.
+// (or another built-in case), interruptible (SIGINT / SIGTERM: checkpoint, summary, exit 130 /
+// 143) and resumable. The configuration keys are listed in sphns/run/run_config.hpp.
 #include <unistd.h>
 
 #include <cstdio>
@@ -18,9 +18,9 @@
 #include "mpi_session.hpp"
 #include "plots.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/io/text.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/core/text.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 
 namespace sphns::cli {
 

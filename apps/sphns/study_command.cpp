@@ -1,5 +1,5 @@
 // `sphns study [CONFIG.toml] [--quick] [--set section.key=value ...]` and `sphns study --resume
-// DIR`: the paper's sensitivity study (Section 4, Figs. 13 and 14; issue 4). The keys of
+// DIR`: the paper's sensitivity study (Section 4, Figs. 13 and 14). The keys of
 // `sphns run` and the [study] keys (study_config_keys(), docs/cli.md) in one file.
 // The program's share: the machine description (/proc), the signals, the figures.
 #include <filesystem>
@@ -15,7 +15,7 @@
 #include "machine.hpp"
 #include "plots.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 #include "sphns/study/journal.hpp"
 #include "sphns/study/study.hpp"
 

@@ -7,6 +7,7 @@
 #include "convert.hpp"
 #include "search_object.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/version.hpp"
 
 namespace py = pybind11;
 
@@ -172,7 +173,7 @@ void bind_search(py::module_& m) {
 
 PYBIND11_MODULE(_sphns, m) {
   m.doc() = "The compiled core of sphns (use the package sphns).";
-  m.attr("__version__") = SPHNS_VERSION;
+  m.attr("__version__") = sphns::version;
   py::tuple methods(std::size(sphns::all_methods));
   for (std::size_t i = 0; i < std::size(sphns::all_methods); ++i)
     methods[i] = std::string(sphns::to_string(sphns::all_methods[i]));

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "../search/instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 
 namespace sphns {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "sphns/core/error.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
 namespace sphns {
 

@@ -12,8 +12,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "../search/instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 
 namespace sphns {
 

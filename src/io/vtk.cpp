@@ -6,9 +6,9 @@
 #include <sstream>
 #include <string_view>
 
-#include "../search/instantiate.hpp"
-#include "sphns/io/atomic_file.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/atomic_file.hpp"
+#include "sphns/core/instantiate.hpp"
+#include "sphns/core/text.hpp"
 
 namespace sphns {
 

@@ -23,10 +23,10 @@
 #include <string_view>
 #include <utility>
 
-#include "../search/instantiate.hpp"
-#include "collectives.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
+#include "sphns/mpi/detail/collectives.hpp"
 
 namespace sphns::mpi {
 

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <sstream>
 
-#include "instantiate.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
 
 namespace sphns {
@@ -66,7 +66,7 @@ void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& pos
   if (!primed_) {
     // One unmeasured search per candidate at the start of a round: their buffers are
     // allocated and touched (first-touch page faults cost ~10 us per page here,
-    // PERFORMANCE.md) before anything is timed. switch_to() then invalidates, so a Verlet
+    // docs/performance.md) before anything is timed. switch_to() then invalidates, so a Verlet
     // candidate's build is still measured.
     for (auto& c : candidates_)
       c.search->find_neighbours(positions, out);

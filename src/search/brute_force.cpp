@@ -1,6 +1,6 @@
 #include "sphns/search/brute_force.hpp"
 
-#include "instantiate.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/search/detail/grid_geometry.hpp"
 
 namespace sphns {

@@ -1,6 +1,6 @@
 #include "sphns/search/cell_list.hpp"
 
-#include "instantiate.hpp"
+#include "sphns/core/instantiate.hpp"
 
 namespace sphns {
 

@@ -364,52 +364,14 @@ void ScanCells3d(const CellScan<3, double>& s, ScanBuffer& b) {
   scan_any(s, b);
 }
 
-/// Coordinates k of the particles in `idx` (gathered; an index vector of the same lane count).
-template <class D, class VU>
-HWY_INLINE hn::Vec<D> gather(D d, const hn::TFromD<D>* HWY_RESTRICT base, VU idx) {
-  const hn::RebindToSigned<D> di;
-  if constexpr (sizeof(hn::TFromD<D>) == 8) {
-    const hn::Rebind<std::uint64_t, D> du64;
-    return hn::GatherIndex(d, base, hn::BitCast(di, hn::PromoteTo(du64, idx)));
-  } else {
-    return hn::GatherIndex(d, base, hn::BitCast(di, idx));
-  }
-}
-
-/// SIMD filter of one potential-list row: the entries src[0, len) against particle qi.
-/// A partial last vector is read from a copy padded with qi, so no load leaves the row.
+/// The Verlet exact filter of one potential-list row: the entries src[0, len) against particle
+/// qi, branch-free. A plain loop, compiled for every target (a SIMD form with gathers measured
+/// slower on AVX-512 and AVX2: docs/performance.md).
 template <int Dim, class Real, bool Half, bool Periodic>
 HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
-                                  const QueryVectors<Dim, Real>& q, const Index* HWY_RESTRICT src,
-                                  std::size_t len, Index qi, Index* HWY_RESTRICT out) {
-  const hn::ScalableTag<Real> d;
-  const hn::Rebind<Index, decltype(d)> du;
-  const std::size_t lanes = hn::Lanes(d);
-  const auto vqi = hn::Set(du, qi);
-  HWY_ALIGN Index tail[max_lanes<Real>()];
-  std::size_t w = 0;
-  for (std::size_t j = 0; j < len; j += lanes) {
-    const Index* from = src + j;
-    if (len - j < lanes) {
-      std::fill(tail, tail + lanes, qi);
-      std::copy(src + j, src + len, tail);
-      from = tail;
-    }
-    const auto idx = hn::LoadU(du, from);
-    const auto d2 = squared_distances < Dim, Real,
-               Periodic ? Wrap::wrap
-                        : Wrap::none > (d, q, [&](int k) { return gather(d, x[k], idx); });
-    w += store_kept<Half>(d, du, d2, q.radius2, len - j, lanes, idx, vqi, out + w);
-  }
-  return w;
-}
-
-/// The plain reference of filter_row, branch-free.
-template <int Dim, class Real, bool Half, bool Periodic>
-HWY_INLINE std::size_t filter_row_plain(const std::array<const Real*, Dim>& x,
-                                        const std::array<Real, Dim>& xi,
-                                        const MinimumImage<Dim, Real>& image, Real radius2,
-                                        const Index* src, std::size_t len, Index qi, Index* out) {
+                                  const std::array<Real, Dim>& xi,
+                                  const MinimumImage<Dim, Real>& image, Real radius2,
+                                  const Index* src, std::size_t len, Index qi, Index* out) {
   std::size_t w = 0;
   for (std::size_t e = 0; e < len; ++e) {
     const Index j = src[e];
@@ -429,9 +391,8 @@ HWY_INLINE std::size_t filter_row_plain(const std::array<const Real*, Dim>& x,
   return w;
 }
 
-template <int Dim, class Real, bool Simd, bool Half, bool Periodic>
+template <int Dim, class Real, bool Half, bool Periodic>
 std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
-  const hn::ScalableTag<Real> d;
   const NeighbourList& potential = *f.potential;
   NeighbourList& out = *f.out;
   const std::size_t rows = potential.size();
@@ -448,13 +409,8 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
       xi[k] = f.x[k][i];
     const std::size_t b = src_offsets[i], len = src_offsets[i + 1] - b;
     const auto qi = static_cast<Index>(i);
-    if constexpr (Simd) {
-      const QueryVectors<Dim, Real> q(d, xi, f.image, f.radius2);
-      written += filter_row<Dim, Real, Half, Periodic>(f.x, q, src + b, len, qi, dst + written);
-    } else {
-      written += filter_row_plain<Dim, Real, Half, Periodic>(f.x, xi, f.image, f.radius2, src + b,
-                                                             len, qi, dst + written);
-    }
+    written += filter_row<Dim, Real, Half, Periodic>(f.x, xi, f.image, f.radius2, src + b, len, qi,
+                                                     dst + written);
     out.offsets[i + 1] = written;
   }
   out.indices.resize(written);  // shrinks the size only; the capacity stays
@@ -464,18 +420,11 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
 template <int Dim, class Real>
 std::uint64_t filter_any(const VerletFilter<Dim, Real>& f) {
   const bool periodic = f.image.any;
-  if (f.simd) {
-    if (f.half)
-      return periodic ? filter_lists<Dim, Real, true, true, true>(f)
-                      : filter_lists<Dim, Real, true, true, false>(f);
-    return periodic ? filter_lists<Dim, Real, true, false, true>(f)
-                    : filter_lists<Dim, Real, true, false, false>(f);
-  }
   if (f.half)
-    return periodic ? filter_lists<Dim, Real, false, true, true>(f)
-                    : filter_lists<Dim, Real, false, true, false>(f);
-  return periodic ? filter_lists<Dim, Real, false, false, true>(f)
-                  : filter_lists<Dim, Real, false, false, false>(f);
+    return periodic ? filter_lists<Dim, Real, true, true>(f)
+                    : filter_lists<Dim, Real, true, false>(f);
+  return periodic ? filter_lists<Dim, Real, false, true>(f)
+                  : filter_lists<Dim, Real, false, false>(f);
 }
 
 std::uint64_t FilterLists2f(const VerletFilter<2, float>& f) {
@@ -516,7 +465,7 @@ template <int Dim, class Real>
 VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
                                       const Positions<Dim, Real>& positions, Real radius2,
                                       ListKind kind, const MinimumImage<Dim, Real>& image,
-                                      bool simd, NeighbourList& out) {
+                                      NeighbourList& out) {
   VerletFilter<Dim, Real> f;
   for (int k = 0; k < Dim; ++k)
     f.x[k] = positions.coord[k].data();
@@ -525,8 +474,6 @@ VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
   f.image = image;
   f.radius2 = radius2;
   f.half = kind == ListKind::half;
-  // Gathers take signed 32-bit offsets for float: beyond 2^31 particles use the plain loop.
-  f.simd = simd && (sizeof(Real) == 8 || positions.size() < (std::size_t{1} << 31));
   out.kind = kind;
   return f;
 }
@@ -536,9 +483,9 @@ VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
   template <>                                                                                     \
   std::uint64_t filter_potential_lists<D, R>(                                                     \
       const NeighbourList& potential, const Positions<D, R>& positions, R radius2, ListKind kind, \
-      const MinimumImage<D, R>& image, bool simd, NeighbourList& out) {                           \
+      const MinimumImage<D, R>& image, NeighbourList& out) {                                      \
     return HWY_DYNAMIC_DISPATCH(NAME)(                                                            \
-        verlet_filter(potential, positions, radius2, kind, image, simd, out));                    \
+        verlet_filter(potential, positions, radius2, kind, image, out));                          \
   }
 SPHNS_FILTER(2, float, FilterLists2f)
 SPHNS_FILTER(2, double, FilterLists2d)

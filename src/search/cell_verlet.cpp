@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "instantiate.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/search/cell_list.hpp"
 
 namespace sphns {

@@ -4,8 +4,8 @@
 #include <sstream>
 #include <string>
 
-#include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/search/auto_tuned.hpp"
 #include "sphns/search/brute_force.hpp"
 #include "sphns/search/cell_list.hpp"

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <string>
 
-#include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 
 namespace sphns::detail {
 

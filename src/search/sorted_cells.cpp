@@ -8,8 +8,8 @@
 #include <limits>
 #include <string>
 
-#include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/search/detail/cell_scan.hpp"
 

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/search/detail/grid_geometry.hpp"
 
 namespace sphns {

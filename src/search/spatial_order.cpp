@@ -6,8 +6,8 @@
 #include <string>
 #include <utility>
 
-#include "instantiate.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 
 namespace sphns {
 

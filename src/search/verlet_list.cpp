@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "instantiate.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/search/brute_force.hpp"
 
 namespace sphns {

@@ -5,9 +5,9 @@
 #include <utility>
 
 #include "sphns/core/error.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
-#include "../search/instantiate.hpp"
+#include "sphns/core/instantiate.hpp"
 
 namespace sphns {
 

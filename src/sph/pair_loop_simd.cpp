@@ -755,7 +755,7 @@ bool RecordsD() {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "search/instantiate.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace sphns {

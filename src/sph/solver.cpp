@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <istream>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <ostream>
@@ -16,8 +17,9 @@
 #include <omp.h>
 #endif
 
-#include "../search/instantiate.hpp"
 #include "pair_loop_simd.hpp"
+#include "sphns/core/binary_codec.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/search/spatial_order.hpp"
 
@@ -1180,32 +1182,22 @@ void Solver<Dim, Real>::remove_lost_and_check() {
 }
 
 namespace {
-// Version 2 adds the particle ids (the working order differs from the input order once the
-// particles were reordered); version 1 files are read with ids 0 .. n - 1.
+// The solver's state (docs/design.md, "Checkpoints"): the magic, dimension and precision, the
+// counts, time and step size, then every particle field, on the codec of every binary file
+// sphns reads back (sphns/core/binary_codec.hpp).
 constexpr char checkpoint_magic[8] = {'S', 'P', 'H', 'N', 'S', 'C', 'K', '2'};
-constexpr char checkpoint_magic_v1[8] = {'S', 'P', 'H', 'N', 'S', 'C', 'K', '1'};
 
 template <class T>
-void put(std::ostream& out, const T& v) {
-  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+void put_field(detail::BinaryWriter& w, const std::vector<T>& v) {
+  if (!v.empty())
+    w.bytes().append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
 }
 template <class T>
-void get(std::istream& in, T& v, const char* what) {
-  in.read(reinterpret_cast<char*>(&v), sizeof(T));
-  if (!in)
-    throw InvalidInput(std::string("checkpoint: truncated while reading ") + what);
-}
-template <class Real>
-void put_vec(std::ostream& out, const std::vector<Real>& v) {
-  out.write(reinterpret_cast<const char*>(v.data()),
-            static_cast<std::streamsize>(v.size() * sizeof(Real)));
-}
-template <class Real>
-void get_vec(std::istream& in, std::vector<Real>& v, std::size_t n, const char* what) {
+void get_field(detail::BinaryReader& r, std::vector<T>& v, std::size_t n, const char* what) {
   v.resize(n);
-  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(Real)));
-  if (!in)
-    throw InvalidInput(std::string("checkpoint: truncated while reading ") + what);
+  const std::string_view bytes = r.take(std::uint64_t{n} * sizeof(T), what);
+  if (!bytes.empty())
+    std::memcpy(v.data(), bytes.data(), bytes.size());
 }
 }  // namespace
 
@@ -1219,72 +1211,65 @@ void Solver<Dim, Real>::save_state(std::ostream& out) const {
       return;
   }
   const ParticleSet<Dim, Real>& set = distribution_ ? gathered : particles_;
-  out.write(checkpoint_magic, sizeof checkpoint_magic);
-  put(out, std::uint32_t{Dim});
-  put(out, std::uint32_t{sizeof(Real)});
-  put(out, std::uint64_t{set.size()});
-  put(out, std::uint64_t{set.n_fluid});
-  put(out, std::uint64_t{steps_});
-  put(out, std::uint64_t{lost_});
-  put(out, std::uint64_t{initial_fluid_});
-  put(out, time_);
-  put(out, dt_next_);
+  detail::BinaryWriter w;
+  w.bytes().append(checkpoint_magic, sizeof checkpoint_magic);
+  w.put(std::uint32_t{Dim});
+  w.put(std::uint32_t{sizeof(Real)});
+  w.put(std::uint64_t{set.size()});
+  w.put(std::uint64_t{set.n_fluid});
+  w.put(std::uint64_t{steps_});
+  w.put(std::uint64_t{lost_});
+  w.put(std::uint64_t{initial_fluid_});
+  w.put(time_);
+  w.put(dt_next_);
   for (int k = 0; k < Dim; ++k)
-    put_vec(out, set.position[k]);
+    put_field(w, set.position[k]);
   for (int k = 0; k < Dim; ++k)
-    put_vec(out, set.velocity[k]);
-  put_vec(out, set.density);
-  put_vec(out, set.pressure);
-  put_vec(out, set.id);
+    put_field(w, set.velocity[k]);
+  put_field(w, set.density);
+  put_field(w, set.pressure);
+  put_field(w, set.id);
+  out.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
   if (!out)
     throw InvalidInput("checkpoint: write failed");
 }
 
 template <int Dim, std::floating_point Real>
 void Solver<Dim, Real>::restore_state(std::istream& in) {
-  char magic[sizeof checkpoint_magic];
-  in.read(magic, sizeof magic);
-  const bool v1 = in && std::memcmp(magic, checkpoint_magic_v1, sizeof magic) == 0;
-  if (!in || (!v1 && std::memcmp(magic, checkpoint_magic, sizeof magic) != 0)) {
-    throw InvalidInput("checkpoint: not an sphns checkpoint (bad magic)");
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  detail::BinaryReader r(bytes, "checkpoint", bytes.size());
+  if (r.take(sizeof checkpoint_magic, "magic") !=
+      std::string_view(checkpoint_magic, sizeof checkpoint_magic)) {
+    r.fail("not an sphns checkpoint (bad magic)");
   }
-  std::uint32_t dim = 0, real_size = 0;
-  get(in, dim, "dimension");
-  get(in, real_size, "precision");
+  const auto dim = r.get<std::uint32_t>("dimension");
+  const auto real_size = r.get<std::uint32_t>("precision");
   if (dim != Dim) {
-    throw InvalidInput("checkpoint: dimension " + std::to_string(dim) + " but the solver is " +
-                       std::to_string(Dim) + "D");
+    r.fail("dimension " + std::to_string(dim) + " but the solver is " + std::to_string(Dim) + "D");
   }
   if (real_size != sizeof(Real)) {
-    throw InvalidInput("checkpoint: " + std::to_string(real_size) +
-                       "-byte reals but the solver uses " + std::to_string(sizeof(Real)));
+    r.fail(std::to_string(real_size) + "-byte reals but the solver uses " +
+           std::to_string(sizeof(Real)));
   }
-  std::uint64_t n = 0, nf = 0, steps = 0, lost = 0, initial = 0;
-  double t = 0, dt = 0;
-  get(in, n, "particle count");
-  get(in, nf, "fluid count");
-  get(in, steps, "step count");
-  get(in, lost, "lost count");
-  get(in, initial, "initial fluid count");
-  get(in, t, "time");
-  get(in, dt, "step size");
+  const auto n = r.get<std::uint64_t>("particle count");
+  const auto nf = r.get<std::uint64_t>("fluid count");
+  const auto steps = r.get<std::uint64_t>("step count");
+  const auto lost = r.get<std::uint64_t>("lost count");
+  const auto initial = r.get<std::uint64_t>("initial fluid count");
+  const auto t = r.get<double>("time");
+  const auto dt = r.get<double>("step size");
   if (nf > n || n > (std::uint64_t{1} << 32))
-    throw InvalidInput("checkpoint: bad particle counts");
+    r.fail("bad particle counts");
   ParticleSet<Dim, Real> set;
   for (int k = 0; k < Dim; ++k)
-    get_vec(in, set.position[k], n, "positions");
+    get_field(r, set.position[k], n, "positions");
   for (int k = 0; k < Dim; ++k)
-    get_vec(in, set.velocity[k], n, "velocities");
-  get_vec(in, set.density, n, "densities");
-  get_vec(in, set.pressure, n, "pressures");
-  if (v1) {
-    set.id.resize(n);
-    std::iota(set.id.begin(), set.id.end(), std::uint32_t{0});
-  } else {
-    get_vec(in, set.id, n, "particle ids");
-    if (!distinct_below(set.id, n + lost))
-      throw InvalidInput("checkpoint: the particle ids repeat or exceed the particle count");
-  }
+    get_field(r, set.velocity[k], n, "velocities");
+  get_field(r, set.density, n, "densities");
+  get_field(r, set.pressure, n, "pressures");
+  get_field(r, set.id, n, "particle ids");
+  if (!distinct_below(set.id, n + lost))
+    r.fail("the particle ids repeat or exceed the particle count");
   set.n_fluid = nf;
   particles_ = distribution_ ? distribution_->distribute(set) : std::move(set);
   steps_ = steps;

@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "sphns/core/stopwatch.hpp"
-#include "sphns/io/text.hpp"
-#include "sphns/sph/run.hpp"
+#include "sphns/core/text.hpp"
+#include "sphns/run/run.hpp"
 #include "stages.hpp"
 
 namespace sphns::study::detail {

@@ -14,9 +14,9 @@
 #include <sstream>
 #include <tuple>
 
+#include "sphns/core/checksum.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/io/checksum.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
 namespace sphns::study {
 

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "sphns/core/error.hpp"
+#include "sphns/run/run.hpp"
 #include "sphns/search/neighbour_search.hpp"
-#include "sphns/sph/run.hpp"
 #include "stages.hpp"
 
 namespace sphns::study::detail {

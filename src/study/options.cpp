@@ -1,5 +1,5 @@
-// The study's options (defaults; the keys are in study_config.cpp), configuration grid, CSV
-// writer and small numerical helpers.
+// The study's --quick defaults, configuration grid, CSV writer and small numerical helpers (the
+// options and their keys: src/run/study_options.cpp).
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -10,75 +10,10 @@
 #include <vector>
 
 #include "sphns/core/error.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 #include "sphns/study/study.hpp"
 
 namespace sphns::study {
-
-// ---------------------------------------------------------------------------------------------
-std::optional<double> CellSizeSpec::resolve(double rc) const {
-  switch (kind) {
-    case Kind::none:
-      return std::nullopt;
-    case Kind::metres:
-      return metres;
-    case Kind::rc:
-      return rc;
-    case Kind::half_rc:
-      return rc / 2;
-  }
-  return std::nullopt;
-}
-
-std::string CellSizeSpec::label() const {
-  switch (kind) {
-    case Kind::none:
-      return "none";
-    case Kind::metres:
-      return significant(metres, 6);
-    case Kind::rc:
-      return "rc";
-    case Kind::half_rc:
-      return "rc/2";
-  }
-  return "?";
-}
-
-CellSizeSpec CellSizeSpec::parse(const std::string& t, const std::string& key) {
-  CellSizeSpec s;
-  if (t == "none")
-    return s;
-  if (t == "rc") {
-    s.kind = Kind::rc;
-    return s;
-  }
-  if (t == "rc/2") {
-    s.kind = Kind::half_rc;
-    return s;
-  }
-  double v = 0;
-  const char* b = t.data();
-  const char* e = b + t.size();
-  const auto [p, ec] = std::from_chars(b, e, v);
-  if (t.empty() || ec != std::errc() || p != e || !std::isfinite(v) || v <= 0) {
-    throw InvalidParameter(key +
-                           ": a cell size is a positive number of metres, 'rc', 'rc/2' or "
-                           "'none', got '" +
-                           t + "'");
-  }
-  s.kind = Kind::metres;
-  s.metres = v;
-  return s;
-}
-
-// ---------------------------------------------------------------------------------------------
-StudyOptions::StudyOptions() {
-  // At d0 = 0.04 m (rc = 0.104 m): the paper's range of Fig. 13/14 plus rc and rc/2.
-  using K = CellSizeSpec::Kind;
-  cell_sizes = {{K::none, 0},      {K::half_rc, 0},  {K::metres, 0.1},  {K::rc, 0},
-                {K::metres, 0.15}, {K::metres, 0.2}, {K::metres, 0.25}, {K::metres, 0.3},
-                {K::metres, 0.4},  {K::metres, 0.5}};
-}
 
 StudyOptions quick_options() {
   StudyOptions o;

@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include "sphns/core/text.hpp"
 #include "sphns/core/utc_time.hpp"
-#include "sphns/io/text.hpp"
 #include "sphns/search/simd.hpp"
 #include "stages.hpp"
 
@@ -158,7 +158,7 @@ const StudyRow* Report::lookup(const Cell& cell, double alpha, RefreshPolicy p) 
 }
 
 void Report::title() {
-  md_ << "# The sensitivity study (SPEC 1.6; the paper's Section 4, Figs. 13 and 14)\n\n"
+  md_ << "# The sensitivity study (the paper's Section 4, Figs. 13 and 14)\n\n"
       << "Written by `sphns study` from the measured numbers (" << utc_now()
       << "). Plots: `python3 scripts/plot_study.py " << setup_.run.output.directory
       << "` makes `fig13.png` and `fig14.png` from `study.csv`.\n\n";

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "sphns/core/atomic_file.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/stopwatch.hpp"
-#include "sphns/io/atomic_file.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 #include "stages.hpp"
 
 namespace sphns::study {

@@ -72,6 +72,9 @@ struct ReportFacts {
   FigureOutcome figures;
 };
 
+// Stage 4, the figures (fig13.png, fig14.png), is the program's: StudyContext::figures, called
+// by run_study between study.csv and study.md.
+
 /// Stage 5: study.md from the rows (window rows, then the "all" rows) and `facts`, one section
 /// per function of report.cpp; `kept` is the hand-written discussion of the previous study.md
 /// (the text after its marker), appended after the marker.

@@ -4,9 +4,9 @@
 #include <string>
 #include <utility>
 
-#include "../io/binary_codec.hpp"
+#include "sphns/core/binary_codec.hpp"
+#include "sphns/core/checksum.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/io/checksum.hpp"
 #include "sphns/study/journal.hpp"
 
 namespace sphns::study {

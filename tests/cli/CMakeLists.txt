@@ -328,7 +328,7 @@ sphns_cli_test(unknown_target MODE error GROUP simd
 sphns_cli_test(unknown_target_version MODE error GROUP simd NO_OUTPUT
                ERROR_REGEX [[SIMD target 'NOPE' is not available]] ARGS --simd NOPE --version)
 sphns_cli_test(help_names_simd MODE text NO_OUTPUT GROUP simd ARGS --help
-               STDOUT_REGEX "--simd TARGET +Run the search kernels on this SIMD target.*--version")
+               STDOUT_REGEX "--simd TARGET +Run the SIMD kernels \\(search and pair loop\\) on this target.*--version")
 
 # The same pairs, byte for byte, from the portable target and the default one (the summaries
 # naming each): the methods on the SIMD kernels (sorted-cells scans cells, the Verlet methods
@@ -357,7 +357,7 @@ foreach(method sorted-cells sorted-verlet verlet-list cell-verlet)
                   CLOUD 3 600 5 ARGS ${common} --box 0,5,0,5,0,5 --periodic x,y,z)
 endforeach()
 
-# --- `sphns run`: signals, resume, checkpoints, the surge-front plot, failing writes (issue 11) -----
+# --- `sphns run`: signals, resume, checkpoints, the surge-front plot, failing writes -----
 # Each mode of run_resume.sh (see its header) is one test; a few seconds each in a release
 # build, longer under the sanitizers. There signal-TERM stands for the signal modes: signal-INT
 # and double-INT take its code paths, and the resumes of kill's history-dependent search run in

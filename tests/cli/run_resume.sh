@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tests of `sphns run` as a user meets it (issue 11): real signals, a killed run, bad
+# Tests of `sphns run` as a user meets it: real signals, a killed run, bad
 # checkpoints, extending a finished run, the surge-front plot and output files that cannot be
 # written. Run by CTest (tests/cli/CMakeLists.txt):
 #

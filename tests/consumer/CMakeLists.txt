@@ -6,7 +6,8 @@
 #                          the sph files it has)
 #   consumer.search_only_install  the same from an install of the search component alone (its
 #                          headers must not need the others)
-#   consumer.mpi_only      mpi_only/: COMPONENTS mpi and sphns::mpi (with SPHNS_WITH_MPI)
+#   consumer.mpi_only      mpi_only/: COMPONENTS mpi and sphns::mpi (with SPHNS_WITH_MPI), the
+#                          solver's dependencies hidden: the distributed search needs none
 #   consumer.bad_requests  bad_requests/: missing dependencies, optional and unknown components;
 #                          its configuration must fail on the unknown required component
 #
@@ -64,7 +65,7 @@ sphns_consumer_test(search_only_install search_only
   INSTALL_COMPONENT search
   CONFIGURE_ARGS ${_hide_sph_dependencies} -DSPHNS_EXPECT_SEARCH_ONLY_PREFIX=ON)
 if(SPHNS_WITH_MPI)
-  sphns_consumer_test(mpi_only mpi_only)
+  sphns_consumer_test(mpi_only mpi_only CONFIGURE_ARGS ${_hide_sph_dependencies})
 endif()
 sphns_consumer_test(bad_requests bad_requests
   EXPECT_CONFIGURE_ERROR "bad_requests: the non-required requests behaved"

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "sphns/core/atomic_file.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/io/atomic_file.hpp"
 
 namespace {
 

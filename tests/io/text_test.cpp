@@ -7,7 +7,7 @@
 #include <limits>
 #include <string>
 
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
 namespace {
 

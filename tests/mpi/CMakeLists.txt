@@ -1,4 +1,4 @@
-# The distributed domain (issue 13): one GoogleTest program with its own MPI main, run under
+# The distributed domain: one GoogleTest program with its own MPI main, run under
 # mpirun on 1 to 4 ranks (oversubscribed: the CI machine may have fewer cores).
 if(NOT SPHNS_WITH_MPI)
   message(STATUS "tests/mpi skipped: SPHNS_WITH_MPI is OFF")
@@ -6,7 +6,7 @@ if(NOT SPHNS_WITH_MPI)
 endif()
 
 add_executable(mpi_tests mpi_main.cpp domain_test.cpp halo_test.cpp)
-target_link_libraries(mpi_tests PRIVATE sphns::mpi sphns_warnings GTest::gtest)
+target_link_libraries(mpi_tests PRIVATE sphns::run sphns_warnings GTest::gtest)
 
 foreach(ranks IN ITEMS 1 2 3 4)
   add_test(NAME mpi.domain.np${ranks}

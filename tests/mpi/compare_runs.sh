@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The distributed run against the serial one (issue 13, docs/mpi.md):
+# The distributed run against the serial one (docs/mpi.md):
 #   compare_runs.sh MPIEXEC RANKS SPHNS SERIAL_DIR OUT_DIR [run arguments...]
 # runs `MPIEXEC -np RANKS --oversubscribe SPHNS run ARGS` into OUT_DIR and compares it with the
 # serial run in SERIAL_DIR (made by the test fixture with the same arguments): checkpoint.bin

@@ -1,4 +1,4 @@
-// The decomposition and migration of the distributed domain (issue 13): balance, tiling, cell
+// The decomposition and migration of the distributed domain: balance, tiling, cell
 // borders, determinism, migration preserving every point bit for bit in the documented order,
 // rebalancing, and errors that reach every rank naming the failing one.
 #include <gtest/gtest.h>

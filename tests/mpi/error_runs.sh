@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Errors and signals under mpirun end every rank, with a message naming the rank, never a hang
-# (issue 13, docs/mpi.md):   error_runs.sh MPIEXEC SPHNS OUT_DIR
+# (docs/mpi.md):   error_runs.sh MPIEXEC SPHNS OUT_DIR
 # (each case runs under `timeout`: a hang fails the test instead of stalling it).
 set -uo pipefail
 mpiexec=$1 sphns=$2 out=$3

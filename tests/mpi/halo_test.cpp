@@ -1,4 +1,4 @@
-// The halo (issue 13): a local search over owned points plus ghosts finds, for every owned
+// The halo: a local search over owned points plus ghosts finds, for every owned
 // point, exactly the neighbours of a serial brute-force search over all points; exchange()
 // copies fields exactly and refuses spans that do not match the plan on every rank.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A distributed run resumed on another number of ranks (issue 13, docs/mpi.md):
+# A distributed run resumed on another number of ranks (docs/mpi.md):
 #   resume_runs.sh MPIEXEC SPHNS SERIAL_DIR OUT_DIR HALF_END END [run arguments...]
 # runs the case to HALF_END on 2 ranks, extends it to END on 3 ranks (--resume, --set
 # time.end=END), and compares the result with the serial run to END in SERIAL_DIR:

@@ -1,4 +1,4 @@
-# `mpirun -np P sphns run` against the serial run (issue 13): for P = 1 to 4, the paper's dam
+# `mpirun -np P sphns run` against the serial run: for P = 1 to 4, the paper's dam
 # break, the dam break with dummy walls (no-slip, Fourtakas diffusion, a wall pressure sensor),
 # the periodic Taylor-Green vortex and the Poiseuille flow (periodic, dummy walls), each over
 # 500 steps, give a checkpoint (every particle's position, velocity, density, pressure), series

@@ -9,6 +9,6 @@ add_executable(search_tests
   spatial_order_test.cpp
   point_sets_test.cpp
 )
-target_link_libraries(search_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+target_link_libraries(search_tests PRIVATE sphns::search sphns::cases sphns_warnings GTest::gtest_main)
 # Passive OpenMP waiting: the 2-thread cases must not spin against a loaded CI machine.
 sphns_gtests(search_tests SHARDS 6 TIMEOUT 1500 ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -75,12 +75,8 @@ std::vector<SearchParams<Dim, Real>> simd_configurations(Real rc, const Domain<D
     p.verlet.skin = rc / 4;
     for (Method m : {Method::sorted_verlet, Method::cell_verlet, Method::verlet_list}) {
       p.method = m;
-      for (bool gather : {false, true}) {  // the Verlet filter's plain loop and SIMD kernel
-        p.simd_verlet_filter = gather;
-        out.push_back(p);
-      }
+      out.push_back(p);
     }
-    p.simd_verlet_filter = false;
   }
   return out;
 }
@@ -102,7 +98,6 @@ void check_every_target(const PointCloud<Dim, Real>& cloud, Real rc,
   for (auto params : simd_configurations(rc, domain)) {
     const std::string what = name + " " + std::string(to_string(params.method)) + " " +
                              std::string(to_string(params.list_kind)) +
-                             (params.simd_verlet_filter ? " gather" : "") +
                              " cell=" + std::to_string(params.grid.cell_size);
     params.simd = false;
     NeighbourList plain;

@@ -1,5 +1,5 @@
-# Physics and solver tests (issue 3): kernels, still tank, search equivalence, checkpoints,
-# run configuration and the run driver's outputs, the physics options of issue 12.
+# Physics and solver tests: kernels, still tank, search equivalence, checkpoints,
+# run configuration and the run driver's outputs, the physics options beyond the paper.
 add_executable(sph_tests
   kernel_test.cpp
   solver_test.cpp
@@ -12,7 +12,7 @@ add_executable(sph_tests
   pair_loop_simd_test.cpp
   hydrostatic_test.cpp
 )
-target_link_libraries(sph_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+target_link_libraries(sph_tests PRIVATE sphns::sphns sphns::study sphns_warnings GTest::gtest_main)
 # The key-table test reads docs/cli.md.
 target_compile_definitions(sph_tests PRIVATE SPHNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One OpenMP thread that sleeps when idle: CTest runs tests side by side on 2 cores, and

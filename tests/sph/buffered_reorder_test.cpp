@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "solver_cases.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace {
@@ -210,7 +210,7 @@ TEST(Reordering, LostParticlesAreTakenOutByIdentity) {
   EXPECT_EQ(ids.size(), particles.size() - 1);
 }
 
-TEST(Checkpoint, ReadsVersion1AndRejectsRepeatedIds) {
+TEST(Checkpoint, RejectsOtherMagicsAndRepeatedIds) {
   const RunConfig c = small_dam_break();
   auto solver = sphns::make_case_solver<2>(c);
   run_steps(*solver, 10);
@@ -218,14 +218,17 @@ TEST(Checkpoint, ReadsVersion1AndRejectsRepeatedIds) {
   solver->save_state(full);
   const std::string v2 = full.str();
   const std::size_t n = solver->particles().size();
-  // Version 1: magic "SPHNSCK1", no ids (the working order is the input order: no reordering).
+  auto restored = sphns::make_case_solver<2>(c);
+  // The format without particle ids (magic "SPHNSCK1") is not read.
   std::string v1 = v2.substr(0, v2.size() - n * sizeof(std::uint32_t));
   v1[7] = '1';
-  auto restored = sphns::make_case_solver<2>(c);
   std::istringstream in1(v1);
-  restored->restore_state(in1);
-  EXPECT_EQ(restored->particles().position, solver->particles().position);
-  EXPECT_EQ(restored->particles().id, solver->particles().id);
+  try {
+    restored->restore_state(in1);
+    FAIL() << "a version 1 checkpoint was accepted";
+  } catch (const sphns::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("bad magic"), std::string::npos) << e.what();
+  }
   // Version 2 with particle 1 given the id of particle 0.
   std::string bad = v2;
   const std::size_t ids = v2.size() - n * sizeof(std::uint32_t);

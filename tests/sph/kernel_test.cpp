@@ -131,7 +131,7 @@ TYPED_TEST(KernelTest, GradientsSumToZeroOnALattice) {
 }
 
 TEST(Kernel, CubicSplineHasThePapersFirstBranch) {
-  // W(q)/A_n = 2/3 - q^2 + q^3/2 (SPEC 1.2), not the seed's misprinted 2/3 - q^2 + q^2/2.
+  // W(q)/A_n = 2/3 - q^2 + q^3/2 (Monaghan 1992), not the paper's misprinted 2/3 - q^2 + q^2/2.
   const double h = 1.0;
   const CubicSplineKernel<2, double> w(h);
   const double a = 15.0 / (7.0 * M_PI);

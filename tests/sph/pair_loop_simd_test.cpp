@@ -17,9 +17,9 @@
 
 #include "solver_cases.hpp"
 #include "sphns/cases/dam_break.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/search/simd.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Tests of the physics options beyond the paper (issue 12): the density diffusion of Molteni &
+// Tests of the physics options beyond the paper: the density diffusion of Molteni &
 // Colagrossi (2009) and Fourtakas et al. (2019), and the laminar viscosity of Morris et al.
 // (1997) / Lo & Shao (2002). The terms are read through Solver::rates() on states at rest (so
 // that the continuity term is exactly zero and drho/dt is the diffusion alone) or on interior
@@ -13,9 +13,9 @@
 
 #include "solver_cases.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/diagnostics.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace {

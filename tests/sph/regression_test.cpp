@@ -14,8 +14,8 @@
 
 #include <cstdio>
 #include <filesystem>
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Interrupt and resume of the run driver (issue 11): a run stopped by a StopRequest and resumed
+// Interrupt and resume of the run driver: a run stopped by a StopRequest and resumed
 // ends with the same files as an uninterrupted one; a finished run extended to a later end
 // equals a run made to that end directly; bad checkpoints are refused with the problem named.
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@
 
 #include "run_files.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/sph/run.hpp"
+#include "sphns/run/run.hpp"
 
 namespace {
 

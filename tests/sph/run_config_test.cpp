@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sphns/core/error.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run_config.hpp"
 
 namespace {
 
@@ -319,7 +319,7 @@ TEST(RunConfigKeys, DefaultsRoundTripWithTheOptionalKeysUnset) {
 }
 
 TEST(RunConfigKeys, AZOrderRunReplaysAsAZOrderRun) {
-  // The bug of issue 11: config.toml forgot sph.reorder_curve.
+  // A former bug: config.toml forgot sph.reorder_curve.
   const std::vector<std::string> sets = {"sph.reorder_every=10", "sph.reorder_curve=z-order"};
   const RunConfig c = load_run_config(std::nullopt, sets);
   const RunConfig d = load_run_config(write_file("zorder.toml", c.to_toml()), {});

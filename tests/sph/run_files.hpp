@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run_config.hpp"
 
 namespace sphns_test {
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "run_files.hpp"
+#include "sphns/run/run.hpp"
 #include "sphns/search/simd.hpp"
-#include "sphns/sph/run.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
 #pragma once
 // Small solver cases shared by the sph tests.
 
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace sphns::test {

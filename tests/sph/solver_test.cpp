@@ -12,9 +12,9 @@
 #endif
 
 #include "solver_cases.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/diagnostics.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace {
@@ -141,7 +141,6 @@ TEST(SearchEquivalence, SortedRowsGiveBitIdenticalTrajectories) {
     for (auto& o : others)
       o->step();
   }
-  EXPECT_GT(reference->particles().velocity[0][0] * 0 + 1, 0);
   for (std::size_t m = 0; m < others.size(); ++m) {
     EXPECT_EQ(max_position_difference(*reference, *others[m]), 0.0)
         << to_string(others[m]->search().method());

@@ -1,4 +1,4 @@
-// The validation cases of issue 12 in small, fast versions, each asserting a property that
+// The validation cases in small, fast versions, each asserting a property that
 // fails when the physics is wrong: dummy walls hold a still tank at hydrostatic pressure down to
 // the wall, Poiseuille flow reaches its parabola between no-slip dummy walls, the Taylor-Green
 // vortex decays at the viscous rate, a periodic box has no seam, shifting leaves a uniform
@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "sphns/cases/periodic_flows.hpp"
+#include "sphns/run/run.hpp"
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/diagnostics.hpp"
-#include "sphns/sph/run.hpp"
-#include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace {

@@ -1,6 +1,6 @@
-# The sensitivity study (issue 4): configuration grid, options, CSV writer, helpers, and a quick
+# The sensitivity study: configuration grid, options, CSV writer, helpers, and a quick
 # end-to-end study (outputs complete and consistent; no timing is asserted); its resume files
-# (issue 11): journal, window states, interruption and resume through the library.
+#: journal, window states, interruption and resume through the library.
 add_executable(study_tests
   grid_test.cpp
   journal_test.cpp
@@ -9,7 +9,7 @@ add_executable(study_tests
   study_config_test.cpp
   resume_test.cpp
 )
-target_link_libraries(study_tests PRIVATE sphns::sphns sphns_warnings GTest::gtest_main)
+target_link_libraries(study_tests PRIVATE sphns::study sphns_warnings GTest::gtest_main)
 # The key-table test reads docs/cli.md.
 target_compile_definitions(study_tests PRIVATE SPHNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sphns_gtests(study_tests SHARDS 2 TIMEOUT 1200)

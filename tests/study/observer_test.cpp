@@ -9,8 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "sphns/run/run.hpp"
 #include "sphns/search/neighbour_search.hpp"
-#include "sphns/sph/run.hpp"
 #include "sphns/study/study.hpp"
 
 namespace sphns::study {

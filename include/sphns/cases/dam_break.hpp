@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The paper's dam-break initial state (Section 4, Fig. 11; SPEC 1.5).
+/// The paper's dam-break initial state (Section 4, Fig. 11).
 
 #include <cstddef>
 

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "sphns/sph/solver.hpp"
+#include "sphns/sph/particle_set.hpp"
 
 namespace sphns {
 

@@ -30,7 +30,7 @@ enum class ListKind : std::uint8_t {
 /// `sort_rows()` makes rows ascending, as tests and output files want.
 ///
 /// The vectors keep their capacity between searches: a search that is run every step reuses the
-/// memory of the previous one (allocation is expensive, see PERFORMANCE.md).
+/// memory of the previous one (allocation is expensive: docs/performance.md).
 struct NeighbourList {
   std::vector<std::size_t> offsets{0};  ///< size() + 1 entries, offsets[0] == 0.
   std::vector<Index> indices;           ///< Neighbour indices, row after row.

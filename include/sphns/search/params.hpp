@@ -16,7 +16,7 @@
 
 namespace sphns {
 
-/// The search methods. The first four are the paper's (Section 2, SPEC 1.3).
+/// The search methods. The first four are the paper's (Section 2).
 enum class Method : std::uint8_t {
   brute_force,  ///< Every moving particle against all others, each pair once (Fig. 1).
   verlet_list,  ///< Lists within rv = rc + skin built by brute force, reused (Fig. 2, Eq. 3).
@@ -177,10 +177,14 @@ struct SearchParams {
   /// The cut-off (support) radius rc: j is a neighbour of i when |r_i - r_j|^2 < rc^2.
   Real radius = 0;
   ListKind list_kind = ListKind::full;
-  VerletOptions<Real> verlet;   ///< Used by verlet_list and cell_verlet.
-  GridOptions<Dim, Real> grid;  ///< Used by cell_list and cell_verlet.
-  TunerOptions tuner;           ///< Used by auto_tune.
-  Domain<Dim, Real> domain;     ///< Fixed box and periodic axes, for every method.
+  /// Used by the methods that keep Verlet lists (keeps_verlet_lists: verlet_list, cell_verlet,
+  /// sorted_verlet).
+  VerletOptions<Real> verlet;
+  /// Used by the methods that bin into cells (uses_cells: cell_list, cell_verlet, sorted_cells,
+  /// sorted_verlet).
+  GridOptions<Dim, Real> grid;
+  TunerOptions tuner;        ///< Used by auto_tune.
+  Domain<Dim, Real> domain;  ///< Fixed box and periodic axes, for every method.
 
   /// rv = rc + skin: the radius of the Verlet lists (rc when the method keeps none).
   [[nodiscard]] Real verlet_radius() const noexcept {
@@ -189,15 +193,11 @@ struct SearchParams {
   /// sorted_cells / sorted_verlet: threads to use (0 = OpenMP's default). Output is identical
   /// for any thread count.
   int threads = 0;
-  /// Distance filters of sorted_cells and of the Verlet methods: the SIMD kernels (the target
-  /// is chosen at run time, search/simd.hpp) or, false, the plain branch-free reference loops
-  /// kept beside them and tested against them. Both give identical lists.
+  /// The cell scan of sorted_cells (and of sorted_verlet's rebuilds): the SIMD kernels (the
+  /// target is chosen at run time, search/simd.hpp) or, false, the plain branch-free reference
+  /// loop kept beside them and tested against them. Both give identical lists. The Verlet
+  /// methods' exact filter is a branch-free loop either way.
   bool simd = true;
-  /// The Verlet methods' exact filter with the SIMD gather kernel (when `simd` is true too).
-  /// Off by default: on the development machine (AVX-512) the plain branch-free loop is faster,
-  /// W2 double sorted-verlet step 2.31 ms plain against 3.58 ms with gathers
-  /// (docs/performance.md). Both give identical lists.
-  bool simd_verlet_filter = false;
 
   [[nodiscard]] bool uses_verlet() const noexcept { return keeps_verlet_lists(method); }
   [[nodiscard]] bool uses_grid() const noexcept { return uses_cells(method); }

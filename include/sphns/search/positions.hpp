@@ -18,7 +18,7 @@ using Index = std::uint32_t;
 /// Positions of N particles in `Dim` dimensions, one contiguous array per coordinate
 /// (structure of arrays), owned by the caller and only borrowed by the search.
 ///
-/// The paper's two blocks (SPEC 1.1): particles [0, n_moving) are the moving (fluid) particles,
+/// The paper's two blocks (Section 2.1): particles [0, n_moving) are the moving (fluid) particles,
 /// the queries; particles [n_moving, size()) are fixed boundary particles that are only sources.
 /// Every particle, moving or fixed, is a potential neighbour of a moving one.
 template <int Dim, std::floating_point Real>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Beyond the paper: the fast exact search (issue 5), and Verlet lists on top of it.
+/// Beyond the paper: the fast exact search, and Verlet lists on top of it.
 
 #include <array>
 #include <cstdint>
@@ -91,8 +91,9 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   PhaseSeconds phases_;
 };
 
-/// Verlet lists within rv built by SortedCellsSearch, reused by the refresh policy (safe by
-/// default) and filtered to rc each search: for steps where reuse beats rebuilding.
+/// Verlet lists within rv built by SortedCellsSearch, reused under the safe refresh policy (the
+/// only one it accepts: it never misses a pair) and filtered to rc each search: for steps where
+/// reuse beats rebuilding.
 template <int Dim, std::floating_point Real>
 class SortedVerletSearch final : public detail::VerletMethod<Dim, Real> {
  public:

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Beyond the paper (issue 5): an ordering of particles along a space-filling curve, so that
+/// Beyond the paper: an ordering of particles along a space-filling curve, so that
 /// particles close in space are close in memory. A solver applies it to all its fields through
 /// one permutation; the neighbour rows and pair loops then read memory nearly in order.
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// What a distributed (domain-decomposed) run adds to the solver's step, as an interface with
-/// no MPI in it: sphns::mpi::SolverDistribution (include/sphns/mpi/solver_distribution.hpp)
+/// no MPI in it: sphns::mpi::SolverDistribution (include/sphns/run/solver_distribution.hpp)
 /// implements it over MPI, and the solver stays one class for serial and parallel runs.
 ///
 /// Contract (docs/design.md, "MPI: the decomposed solver"): every rank holds its own fluid

@@ -27,7 +27,7 @@ enum class KernelKind {
 }
 
 /// Cubic B-spline of Monaghan & Lattanzio (1985), the paper's Eq. 2 with the first branch as
-/// the B-spline has it (the seed prints "1/2 q^2", a typesetting error; see SPEC 1.2):
+/// the B-spline has it (the paper prints "1/2 q^2", a typesetting error):
 ///   W(q) = A_n { 2/3 - q^2 + q^3/2     0 <= q < 1
 ///              { (2 - q)^3 / 6          1 <= q < 2
 ///              { 0                      q >= 2

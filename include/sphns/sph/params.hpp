@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Physical and numerical parameters of the weakly compressible SPH solver (SPEC 1.5).
+/// Physical and numerical parameters of the weakly compressible SPH solver (docs/physics.md).
 ///
 /// Everything here is in SI units and in physical quantities (h in metres, c0 in m/s, D in
 /// m^2/s^2): the solver does not know about the dam-break case. The run configuration
@@ -126,7 +126,7 @@ struct SphParams {
   /// bit-identical trajectories and a restored run continues bit for bit.
   bool sort_neighbours = true;
   /// Reorder the particles along a curve of cells of side 2h every this many steps (0 = never;
-  /// beyond the paper, issue 5): one permutation over every field, so that neighbours sit
+  /// beyond the paper): one permutation over every field, so that neighbours sit
   /// close in memory. The fluid is reordered on the schedule, the fixed boundary once at the
   /// start. Outputs stay in the input numbering (Solver::particles_in_input_order()). The
   /// permutation depends only on the positions, so results are still the same for every exact

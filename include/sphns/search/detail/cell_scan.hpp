@@ -78,16 +78,17 @@ struct VerletFilter {
   NeighbourList* out = nullptr;
   MinimumImage<Dim, Real> image;
   Real radius2 = 0;
-  bool half = false, simd = true;
+  bool half = false;
 };
 
 /// The Verlet exact filter: row i of `out` keeps the entries j of row i of `potential` with
 /// (minimum-image) squared distance < radius2 (and j > i for a half list), in their order.
-/// `simd` false runs the plain reference loop. Returns the distance evaluations.
+/// A branch-free loop, compiled for every SIMD target and dispatched at run time. Returns the
+/// distance evaluations.
 template <int Dim, std::floating_point Real>
 std::uint64_t filter_potential_lists(const NeighbourList& potential,
                                      const Positions<Dim, Real>& positions, Real radius2,
-                                     ListKind kind, const MinimumImage<Dim, Real>& image, bool simd,
+                                     ListKind kind, const MinimumImage<Dim, Real>& image,
                                      NeighbourList& out);
 
 /// The name of the target HWY_DYNAMIC_DISPATCH picks now (see sphns/search/simd.hpp).

@@ -23,9 +23,8 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
     check_in_domain(positions, this->params_.domain);
     refresh_lists(positions);
     const auto& p = this->params_;
-    this->stats_.distance_evaluations +=
-        filter_potential_lists(state_.potential(), positions, p.radius * p.radius, p.list_kind,
-                               state_.image(), p.simd && p.simd_verlet_filter, out);
+    this->stats_.distance_evaluations += filter_potential_lists(
+        state_.potential(), positions, p.radius * p.radius, p.list_kind, state_.image(), out);
     ++this->stats_.searches;
   }
   bool update_potential_lists(const Positions<Dim, Real>& positions) final {

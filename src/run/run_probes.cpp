@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
 namespace sphns::detail {
 

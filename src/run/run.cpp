@@ -1,4 +1,4 @@
-#include "sphns/sph/run.hpp"
+#include "sphns/run/run.hpp"
 
 #include <fmt/format.h>
 
@@ -14,23 +14,20 @@
 #include <string>
 #include <vector>
 
-#include "../io/config_table.hpp"
-#include "../search/instantiate.hpp"
+#include "config_table.hpp"
 #include "run_checkpoint.hpp"
 #include "run_probes.hpp"
 #include "run_summary.hpp"
 #include "sphns/cases/dam_break.hpp"
+#include "sphns/core/atomic_file.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
-#include "sphns/io/atomic_file.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
+#include "sphns/core/version.hpp"
 #include "sphns/io/vtk.hpp"
 #include "sphns/sph/diagnostics.hpp"
 #include "sphns/sph/solver.hpp"
-
-#ifndef SPHNS_VERSION
-#error "SPHNS_VERSION (the CMake project version) must be defined by the build"
-#endif
 
 namespace sphns {
 
@@ -505,7 +502,7 @@ void RunDriver<Dim>::write_checkpoint_files(std::string solver_state) {
   if (probe_file_)
     probe_file_->sync();
   detail::RunCheckpoint ck;
-  ck.sphns_version = SPHNS_VERSION;
+  ck.sphns_version = sphns::version;
   ck.config_toml = results_config_toml(c_);
   ck.series_rows = series_rows_;
   ck.next_output = next_output_;

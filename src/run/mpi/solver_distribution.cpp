@@ -1,4 +1,4 @@
-#include "sphns/mpi/solver_distribution.hpp"
+#include "sphns/run/solver_distribution.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <numeric>
 #include <string>
 
-#include "../search/instantiate.hpp"
-#include "collectives.hpp"
 #include "sphns/core/error.hpp"
+#include "sphns/core/instantiate.hpp"
+#include "sphns/mpi/detail/collectives.hpp"
 
 namespace sphns::mpi {
 

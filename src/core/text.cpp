@@ -1,4 +1,4 @@
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
 #include <fmt/format.h>
 

@@ -1,9 +1,11 @@
 #pragma once
-// The binary files sphns reads back (checkpoint.bin of `sphns run`, windows.bin of the study):
-// fields in native byte order (little endian, checked where the formats are defined), strings
-// and blobs prefixed by their u64 length, and every field read back with its length checked
-// against the bytes there are, so that a damaged file is an InvalidInput naming it, never a
-// read past the end. Private to the library (src/).
+/// \file
+/// The codec of the binary files sphns reads back (the solver's state, checkpoint.bin of
+/// `sphns run`, windows.bin of the study): fields in native byte order (little endian, checked
+/// where the formats are defined), strings and blobs prefixed by their u64 length, and every
+/// field read back with its length checked against the bytes there are, so that a damaged file
+/// is an InvalidInput naming it, never a read past the end. A detail of the library
+/// (sphns::detail), not an interface for users.
 
 #include <cstdint>
 #include <cstring>

@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-#include "sphns/io/atomic_file.hpp"
+#include "sphns/core/atomic_file.hpp"
 #include "sphns/search/auto_tuned.hpp"
 #include "sphns/search/simd.hpp"
 
@@ -42,7 +42,7 @@ std::string signal_name(int signal) {
   return signal > 0 ? "signal " + std::to_string(signal) : "stop request";
 }
 
-/// With search.method = auto: what the tuner measured and chose, and why (issue 5).
+/// With search.method = auto: what the tuner measured and chose, and why.
 template <int Dim>
 Json auto_tuner_json(const NeighbourSearch<Dim, double>& search) {
   const auto* tuner = dynamic_cast<const AutoTunedSearch<Dim, double>*>(&search);
@@ -142,7 +142,7 @@ std::optional<RunTimers> read_run_timers(const std::filesystem::path& file, std:
       return skip("belongs to step " + std::to_string(t.steps) + ", not to the checkpoint's");
     t.tau_s = j.at("tau_s").get<double>();
     t.tau_tot = j.at("tau_tot").get<double>();
-    t.pair_loop = j.value("pair_loop_seconds", 0.0);  // absent in files before issue 12's end
+    t.pair_loop = j.value("pair_loop_seconds", 0.0);  // absent in older files
     t.output_seconds = j.at("output_seconds").get<double>();
     t.wall_seconds = j.at("wall_seconds").get<double>();
     t.sessions = j.at("sessions").get<std::uint64_t>();

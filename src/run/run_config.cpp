@@ -1,4 +1,4 @@
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run_config.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -6,9 +6,9 @@
 #include <string_view>
 #include <vector>
 
-#include "../io/config_keys.hpp"
+#include "config_keys.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/io/text.hpp"
+#include "sphns/core/text.hpp"
 
 namespace sphns {
 

@@ -7,8 +7,8 @@
 #include <optional>
 #include <ostream>
 
+#include "sphns/run/run.hpp"
 #include "sphns/search/stats.hpp"
-#include "sphns/sph/run.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace sphns::detail {

@@ -9,8 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "sphns/run/run_config.hpp"
 #include "sphns/sph/diagnostics.hpp"
-#include "sphns/sph/run_config.hpp"
 #include "sphns/sph/solver.hpp"
 
 namespace sphns::detail {

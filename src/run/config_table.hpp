@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "sphns/core/error.hpp"
-#include "sphns/io/text.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/core/text.hpp"
+#include "sphns/run/run_config.hpp"
 
 namespace sphns::detail {
 

@@ -4,13 +4,13 @@
 // ignores them.
 
 #include "config_table.hpp"
-#include "sphns/study/study.hpp"
+#include "sphns/run/study_options.hpp"
 
 namespace sphns::detail {
 
-/// Every key of RunConfig (src/sph/run_config.cpp).
+/// Every key of RunConfig (src/run/run_config.cpp).
 [[nodiscard]] const KeyTable<RunConfig>& run_key_table();
-/// Every [study] key of StudyOptions (src/study/options.cpp).
+/// Every [study] key of StudyOptions (src/run/study_options.cpp).
 [[nodiscard]] const KeyTable<study::StudyOptions>& study_key_table();
 /// Applies the entries in order: [study] keys to `study`, the others to `run` (origins
 /// recorded in their `origin` maps). Throws InvalidParameter naming the entry's origin and key.

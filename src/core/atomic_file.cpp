@@ -1,4 +1,4 @@
-#include "sphns/io/atomic_file.hpp"
+#include "sphns/core/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -15,7 +15,7 @@
 #include <string_view>
 
 #include "sphns/core/stop_request.hpp"
-#include "sphns/sph/run_config.hpp"
+#include "sphns/run/run_config.hpp"
 
 namespace sphns {
 

@@ -39,10 +39,9 @@ struct SphConfig {
   ViscosityModel viscosity_model = ViscosityModel::artificial;  ///< laminar: Morris et al. 1997.
   double kinematic_viscosity = 1e-6;  ///< nu [m^2/s] of the laminar viscosity (water).
   DensityDiffusion density_diffusion = DensityDiffusion::none;  ///< delta-SPH; none: the paper's.
-  double delta = 0.1;  ///< delta of the density diffusion (Molteni & Colagrossi 2009).
-  double sound_speed_factor = 10;
-  double background_pressure = 0;  ///< p_b [Pa] added to the Tait pressure (periodic flows).  ///<
-                                   ///< c0 = factor sqrt(g H): Mach <= 0.1 (Monaghan 1994).
+  double delta = 0.1;              ///< delta of the density diffusion (Molteni & Colagrossi 2009).
+  double sound_speed_factor = 10;  ///< c0 = factor sqrt(g H): Mach <= 0.1 (Monaghan 1994).
+  double background_pressure = 0;  ///< p_b [Pa] added to the Tait pressure (periodic flows).
   double xsph = 0.5;
   double shifting = 0;  ///< A of the particle shifting (0: off).
   int shepard_every = 0;

@@ -7,10 +7,10 @@
 #include <iterator>
 #include <map>
 
-#include "../io/binary_codec.hpp"
+#include "sphns/core/atomic_file.hpp"
+#include "sphns/core/binary_codec.hpp"
+#include "sphns/core/checksum.hpp"
 #include "sphns/core/error.hpp"
-#include "sphns/io/atomic_file.hpp"
-#include "sphns/io/checksum.hpp"
 
 namespace sphns::detail {
 
