@@ -73,7 +73,7 @@ set(SPHNS_MPI_TEST_ENVIRONMENT
 # The library is a stack of layers, one folder and one static library each, every one linking
 # only the layers below it (cmake/layers.cmake, docs/architecture.md):
 #   core -> search -> mpi (with MPI) / cases -> sph -> io -> run -> study
-# The install components (docs/design.md, "Packaging"):
+# The install components (docs/architecture.md, "Install components"):
 #   search  sphns::core, sphns::search: the neighbour search; OpenMP, Highway (static: link only)
 #   mpi     sphns::mpi: the distributed search domain; needs search and MPI
 #   sph     sphns::cases, sphns::sph, sphns::io, sphns::run and sphns::sphns (all of them): the

@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <system_error>
 
-#ifndef SPHNS_SOURCE_SCRIPTS_DIR
-#error "SPHNS_SOURCE_SCRIPTS_DIR (the source tree's scripts/) must be defined by the build"
+#ifndef SPHNS_SOURCE_TOOLS_DIR
+#error "SPHNS_SOURCE_TOOLS_DIR (the source tree's tools/sphns_tools) must be defined by the build"
 #endif
 
 extern char** environ;
@@ -46,17 +46,18 @@ std::string command_line(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-fs::path scripts_directory() {
-  if (const char* dir = std::getenv("SPHNS_SCRIPTS_DIR"); dir != nullptr && *dir != '\0')
+fs::path tools_directory() {
+  if (const char* dir = std::getenv("SPHNS_TOOLS_DIR"); dir != nullptr && *dir != '\0')
     return dir;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "sphns" / "scripts";
+    const fs::path installed =
+        exe.parent_path().parent_path() / "share" / "sphns" / "tools" / "sphns_tools";
     if (fs::is_directory(installed, ec))
       return installed;
   }
-  return SPHNS_SOURCE_SCRIPTS_DIR;
+  return SPHNS_SOURCE_TOOLS_DIR;
 }
 
 std::string python_interpreter() {
@@ -67,7 +68,7 @@ std::string python_interpreter() {
 
 PlotOutcome run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   const std::string python = python_interpreter();
-  std::vector<std::string> argv{python, (scripts_directory() / script).string()};
+  std::vector<std::string> argv{python, (tools_directory() / script).string()};
   argv.insert(argv.end(), args.begin(), args.end());
   const std::string later = "make it later with: " + command_line(argv);
   if (run_and_wait({python, "-c", "import matplotlib"}) != 0) {

@@ -1,6 +1,6 @@
 #pragma once
-// The project's plotting scripts (scripts/plot_*.py), run by the commands that write the
-// reports (`sphns study`: fig13.png, fig14.png; `sphns run`: the surge-front plot) through
+// The project's plotting and validation tools (tools/sphns_tools), run by the commands that write
+// the reports (`sphns study`: fig13.png, fig14.png; `sphns run`: the surge-front plot) through
 // Debian's python3 with matplotlib. The library writes the numbers; pictures are the app's.
 
 #include <filesystem>
@@ -9,9 +9,10 @@
 
 namespace sphns::cli {
 
-/// Where the plotting scripts are: $SPHNS_SCRIPTS_DIR if set; else <bindir>/../share/sphns/scripts
-/// next to the installed program; else the source tree's scripts/ (a build-tree program).
-[[nodiscard]] std::filesystem::path scripts_directory();
+/// Where the tools are (the folder sphns_tools): $SPHNS_TOOLS_DIR if set; else
+/// <bindir>/../share/sphns/tools/sphns_tools next to the installed program; else the source
+/// tree's tools/sphns_tools (a build-tree program).
+[[nodiscard]] std::filesystem::path tools_directory();
 
 /// The interpreter: $SPHNS_PYTHON if set, else /usr/bin/python3 (Debian's, which has
 /// python3-matplotlib; a python3 earlier on PATH may be another interpreter without it).
@@ -24,7 +25,7 @@ struct PlotOutcome {
   std::string message;
 };
 
-/// Runs `python_interpreter() scripts_directory()/script args...` (no shell) after checking
+/// Runs `python_interpreter() tools_directory()/script args...` (no shell) after checking
 /// that the interpreter can import matplotlib. Never throws for a missing interpreter, a
 /// missing matplotlib or a failing script: the outcome says which, in one line.
 [[nodiscard]] PlotOutcome run_plot_script(const std::string& script,

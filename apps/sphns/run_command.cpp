@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // The surge-front plot of a finished dam break: DIR/front.png and its dimensionless curve
-// DIR/front.csv from DIR/series.csv (scripts/plot_dam_break_front.py). One line either way.
+// DIR/front.csv from DIR/series.csv (tools/sphns_tools/plot_dam_break_front.py). One line either way.
 void plot_front(const RunConfig& config) {
   const fs::path dir = config.output.directory;
   const PlotOutcome outcome = run_plot_script(
@@ -44,7 +44,7 @@ void plot_front(const RunConfig& config) {
 }
 
 // The validation report of a finished case (docs/validation.md): DIR/NAME.png and
-// DIR/NAME.md by scripts/validate_*.py on the run's own directory. One line either way.
+// DIR/NAME.md by tools/sphns_tools/validate_*.py on the run's own directory. One line either way.
 void plot_validation(const RunConfig& config, const std::string& script, const std::string& name,
                      std::vector<std::string> extra) {
   const fs::path dir = config.output.directory;

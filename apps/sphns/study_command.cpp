@@ -30,7 +30,7 @@ study::MachineDescription this_machine() {
           load_average};
 }
 
-// fig13.png and fig14.png by scripts/plot_study.py; the outcome's line on stderr.
+// fig13.png and fig14.png by tools/sphns_tools/plot_study.py; the outcome's line on stderr.
 study::FigureOutcome make_figures(const fs::path& dir) {
   const PlotOutcome plot = run_plot_script("plot_study.py", {dir.string()});
   std::cerr << "sphns study: " << plot.message << "\n";

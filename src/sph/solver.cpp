@@ -1182,9 +1182,9 @@ void Solver<Dim, Real>::remove_lost_and_check() {
 }
 
 namespace {
-// The solver's state (docs/design.md, "Checkpoints"): the magic, dimension and precision, the
-// counts, time and step size, then every particle field, on the codec of every binary file
-// sphns reads back (sphns/core/binary_codec.hpp).
+// The solver's state (docs/design.md, "Interrupt, resume and checkpoints"): the magic, dimension
+// and precision, the counts, time and step size, then every particle field, on the codec of every
+// binary file sphns reads back (sphns/core/binary_codec.hpp).
 constexpr char checkpoint_magic[8] = {'S', 'P', 'H', 'N', 'S', 'C', 'K', '2'};
 
 template <class T>

@@ -160,7 +160,7 @@ const StudyRow* Report::lookup(const Cell& cell, double alpha, RefreshPolicy p) 
 void Report::title() {
   md_ << "# The sensitivity study (the paper's Section 4, Figs. 13 and 14)\n\n"
       << "Written by `sphns study` from the measured numbers (" << utc_now()
-      << "). Plots: `python3 scripts/plot_study.py " << setup_.run.output.directory
+      << "). Plots: `python3 tools/sphns_tools/plot_study.py " << setup_.run.output.directory
       << "` makes `fig13.png` and `fig14.png` from `study.csv`.\n\n";
 }
 
@@ -431,7 +431,7 @@ void Report::plots() {
     md_ << "![Fig. 13 analogue](fig13.png)\n\n![Fig. 14 analogue](fig14.png)\n\n";
     return;
   }
-  md_ << "Not made: " << facts_.figures.message << ". `python3 scripts/plot_study.py "
+  md_ << "Not made: " << facts_.figures.message << ". `python3 tools/sphns_tools/plot_study.py "
       << setup_.run.output.directory
       << "` makes `fig13.png` and `fig14.png` from `study.csv` (it needs matplotlib: Debian's "
          "python3-matplotlib).\n\n";

@@ -39,13 +39,13 @@ endforeach()
 # name -> arguments of `sphns run`
 set(_case_dam_break --set time.end=${_end_dam} --set output.interval=0.025
     --set case.spacing=${_dam_spacing} ${_quiet})
-set(_case_taylor_green ${PROJECT_SOURCE_DIR}/docs/validation/taylor_green.toml
+set(_case_taylor_green ${PROJECT_SOURCE_DIR}/validation/cases/taylor_green.toml
     --set case.spacing=0.04 --set time.end=${_end_tgv} ${_quiet})
 set(_case_dummy_walls --set time.end=${_end_dam} --set case.spacing=0.1
     --set "sph.boundary=\"dummy\"" --set "sph.wall=\"no-slip\""
     --set "sph.density_diffusion=\"fourtakas\"" --set "output.sensors=[\"S 0.0 0.3\"]"
     --set output.probe_interval=0.002 ${_quiet})
-set(_case_poiseuille ${PROJECT_SOURCE_DIR}/docs/validation/poiseuille.toml
+set(_case_poiseuille ${PROJECT_SOURCE_DIR}/validation/cases/poiseuille.toml
     --set case.spacing=5e-5 --set time.end=${_end_poiseuille} ${_quiet})
 foreach(case IN ITEMS dam_break taylor_green dummy_walls poiseuille)
   add_test(NAME mpi.run.${case}.serial

@@ -2,16 +2,16 @@
 # and an install of it into a scratch prefix. pytest exits with 5 when it collects no test: any
 # non-zero status fails the CTest test, so an empty collection is a failure too.
 
-# The validation scripts (scripts/validate_*.py, scripts/plot_dam_break_front.py) need no
-# package, so their test runs without it, with Debian's python3 (numpy, matplotlib, pytest), and
-# without conftest.py (which imports sphns); python.pytest leaves that file out.
-find_program(SPHNS_SCRIPTS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(SPHNS_SCRIPTS_PYTHON3)
-  add_test(NAME python.validation_scripts
+# The tools package (tools/sphns_tools: plotting and validation) has its own tests
+# (tools/tests); they need no sphns package and run with Debian's python3 (numpy, matplotlib,
+# pytest).
+find_program(SPHNS_TOOLS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SPHNS_TOOLS_PYTHON3)
+  add_test(NAME python.tools
     COMMAND ${CMAKE_COMMAND} -E env PYTHONDONTWRITEBYTECODE=1
-            ${SPHNS_SCRIPTS_PYTHON3} -m pytest -q -p no:cacheprovider --noconftest
-            ${CMAKE_CURRENT_SOURCE_DIR}/test_validation_scripts.py)
-  set_tests_properties(python.validation_scripts PROPERTIES LABELS "python" TIMEOUT 300)
+            ${SPHNS_TOOLS_PYTHON3} -m pytest -q -p no:cacheprovider
+            ${PROJECT_SOURCE_DIR}/tools/tests)
+  set_tests_properties(python.tools PROPERTIES LABELS "python" TIMEOUT 300)
 endif()
 
 if(NOT TARGET sphns_python)
@@ -23,8 +23,7 @@ get_target_property(_package_dir sphns_python LIBRARY_OUTPUT_DIRECTORY)
 get_filename_component(_python_path ${_package_dir} DIRECTORY)
 add_test(NAME python.pytest
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${_python_path} PYTHONDONTWRITEBYTECODE=1
-          ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-          --ignore=${CMAKE_CURRENT_SOURCE_DIR}/test_validation_scripts.py ${CMAKE_CURRENT_SOURCE_DIR})
+          ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(python.pytest PROPERTIES
   LABELS "python" TIMEOUT 900 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 

@@ -195,7 +195,7 @@ TEST(Shifting, LeavesAUniformFlowOnItsLattice) {
   }
 }
 
-// --- Dam break against experiment: the repo's two configurations (docs/validation/), coarse.
+// --- Dam break against experiment: the repo's two configurations (validation/cases/), coarse.
 
 std::string source_file(const std::string& relative) {
   return std::string(SPHNS_SOURCE_DIR) + "/" + relative;
@@ -203,10 +203,10 @@ std::string source_file(const std::string& relative) {
 
 using Curve = std::vector<std::array<double, 2>>;  // (time, value), by time
 
-// The two columns of an experiment's file in docs/validation/experiments/ ('#' comments, a
+// The two columns of an experiment's file in validation/experiments/ ('#' comments, a
 // header line), sorted by time (digitised rows are not always in order).
 Curve read_experiment(const std::string& name) {
-  std::ifstream in(source_file("docs/validation/experiments/" + name));
+  std::ifstream in(source_file("validation/experiments/" + name));
   EXPECT_TRUE(in.good()) << name;
   Curve c;
   std::string line;
@@ -260,14 +260,14 @@ double max_value(const Curve& c, double from, double to, bool absolute = false) 
 }
 
 TEST(DamBreakExperiment, FrontRunsAheadOfMartinAndMoyceByTheGateDelay) {
-  // docs/validation/dam_break_front.toml at a / d0 = 25 (1,250 particles) to T = 2.6, Z ~ 4.
+  // validation/cases/dam_break_front.toml at a / d0 = 25 (1,250 particles) to T = 2.6, Z ~ 4.
   // T = t sqrt(2 g / a), Z = front / a. Measured (2026-12-20): the mean deviation from Martin &
   // Moyce (Lethe's digitisation, 11 points with Z <= 4) is +8.9% raw and +0.5% with the
   // simulation delayed by the gate's 0.175 (mean |deviation| 2.1%). A leaking wall, a wrong
   // pressure or gravity term move the front out of these bands; the full case:
   // docs/validation.md, "Dam break".
   const RunConfig c = config({"case.spacing=0.04", "threads=1"},
-                             source_file("docs/validation/dam_break_front.toml"));
+                             source_file("validation/cases/dam_break_front.toml"));
   auto solver = sphns::make_case_solver<2>(c);
   const double a = 1.0, scale = std::sqrt(2 * 9.81 / a), d0 = 0.04;
   Curve front{{0.0, 1.0}};
@@ -298,15 +298,15 @@ TEST(DamBreakExperiment, FrontRunsAheadOfMartinAndMoyceByTheGateDelay) {
 }
 
 TEST(DamBreakExperiment, SurgeReachesTheWallSensorsWhenTheExperimentsDo) {
-  // docs/validation/dam_break_pressure.toml at H / d0 = 30 (1,800 particles) to t* = 3.2,
+  // validation/cases/dam_break_pressure.toml at H / d0 = 30 (1,800 particles) to t* = 3.2,
   // t* = t sqrt(g / H), p* = p / (rho g H): Lobovsky's P1 and P3 (6 and 60 mm in this tank).
   // The arrival is the first crossing of 0.3 times the experiment's maximum, as in
-  // scripts/validate_dam_break_pressure.py. Measured (2026-12-20): arrivals 2.445 and 2.449
+  // tools/sphns_tools/validate_dam_break_pressure.py. Measured (2026-12-20): arrivals 2.445 and 2.449
   // against the experiments' 2.435 and 2.542 (a front 5% slower arrives ~0.12 later); the dry
   // wall reads 0 before; the impact peaks (9.8 and 10.6, the acoustic noise of the impact) lie
   // above the experiments' (2.8 and 1.5), as at every resolution (docs/validation.md).
   const RunConfig c = config({"case.spacing=0.02", "threads=1"},
-                             source_file("docs/validation/dam_break_pressure.toml"));
+                             source_file("validation/cases/dam_break_pressure.toml"));
   auto solver = sphns::make_case_solver<2>(c);
   const double H = 0.6, scale = std::sqrt(9.81 / H), rho_g_h = 1000 * 9.81 * H;
   const sphns::WallPressureSensors<2, double> sensors(

@@ -23,7 +23,7 @@ if(TARGET sphns_cli)
   # The plots from that CSV (skipped where matplotlib is missing: exit 77).
   find_program(SPHNS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   if(SPHNS_PYTHON3)
-    add_test(NAME study.plots COMMAND ${SPHNS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
+    add_test(NAME study.plots COMMAND ${SPHNS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/sphns_tools/plot_study.py
              ${CMAKE_CURRENT_BINARY_DIR}/quick)
     set_tests_properties(study.plots PROPERTIES FIXTURES_REQUIRED study_quick SKIP_RETURN_CODE 77)
   endif()

@@ -117,7 +117,7 @@ TEST(StudyFigures, LinkedOnlyWhenMadeAfterTheCsvBeforeTheReport) {
   const std::string without = read(dir / "study.md");
   EXPECT_EQ(without.find(".png)"), std::string::npos);
   EXPECT_NE(without.find("Not made: no plot: matplotlib is missing here. `python3 "
-                         "scripts/plot_study.py"),
+                         "tools/sphns_tools/plot_study.py"),
             std::string::npos);
 
   context.figures = [](const fs::path&) { return FigureOutcome{true, "plotted"}; };

@@ -150,7 +150,7 @@ struct FigureOutcome {
   std::string message;
 };
 /// Makes fig13.png and fig14.png in `dir` from its study.csv (the program runs
-/// scripts/plot_study.py); never throws for a missing interpreter or plotting library.
+/// tools/sphns_tools/plot_study.py); never throws for a missing interpreter or plotting library.
 using FigureMaker = std::function<FigureOutcome(const std::filesystem::path& dir)>;
 
 /// What run_study needs from the program that runs it.

@@ -1,4 +1,4 @@
-"""Shared parts of the validation scripts (scripts/validate_*.py, scripts/plot_dam_break_front.py).
+"""Shared parts of the validation scripts (sphns_tools.validate_*, sphns_tools.plot_dam_break_front).
 
 Reading inputs: read_table() (CSV with '#' comment lines and one header line), read_columns(),
 parse_runs() (LABEL=DIR arguments), read_config() (a run's config.toml), read_vtp() (the

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Still tank of `sphns run` (docs/validation/still_tank.toml) against hydrostatics.
+"""Still tank of `sphns run` (results/validation/still_tank.toml) against hydrostatics.
 
   validate_still_tank.py LABEL=DIR [LABEL=DIR ...] [--markdown FILE] [--png FILE]
 
-  python3 scripts/validate_still_tank.py 20=out/tank20 40=out/tank40 \
-      --markdown docs/validation/still_tank.md
+  python3 tools/sphns_tools/validate_still_tank.py 20=out/tank20 40=out/tank40 \
+      --markdown results/validation/still_tank.md
 
 Reads the last particles_*.vtp snapshot of each run and its config.toml ([case] column_height H,
 spacing d0, [sph] density rho0, gravity g). The fluid is binned in rows of height d0 from the
@@ -17,10 +17,13 @@ Missing or malformed inputs: one line on stderr, exit status 2.
 """
 import glob
 import os
+import sys
 
 import numpy as np
 
-from validation_common import (UserError, config_value, emit, markdown_table, parse_runs,
+if __package__ in (None, ""):  # run as a file (python3 tools/sphns_tools/NAME.py): find the package
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from sphns_tools.common import (UserError, config_value, emit, markdown_table, parse_runs,
                                percent, pyplot, read_config, read_vtp, run_file, run_main,
                                runs_parser, save_figure, verdict)
 

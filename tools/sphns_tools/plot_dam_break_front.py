@@ -16,9 +16,9 @@ experimental points with Z <= --zmax (4), raw and with the simulation delayed by
 A RUN is a series.csv, a run's output directory, or LABEL=PATH (a resolution study: several
 runs, one figure, one table). --csv (the dimensionless curve T, Z) takes one run.
 
-  python3 scripts/plot_dam_break_front.py out/validation_2x1/series.csv --width 5 \
-      --csv docs/validation/front_2x1.csv --png docs/validation/front_2x1.png
-  python3 scripts/plot_dam_break_front.py a/d0=31=out/f31 a/d0=62=out/f62 --width 5 \
+  python3 tools/sphns_tools/plot_dam_break_front.py out/validation_2x1/series.csv --width 5 \
+      --csv results/validation/front_2x1.csv --png results/validation/front_2x1.png
+  python3 tools/sphns_tools/plot_dam_break_front.py a/d0=31=out/f31 a/d0=62=out/f62 --width 5 \
       --png front_study.png --markdown front_study.md
 
 With --from-csv the committed dimensionless CSV is re-plotted without a run. Missing or
@@ -28,13 +28,16 @@ malformed inputs: one line on stderr, exit status 2. --png needs matplotlib
 import argparse
 import math
 import os
+import sys
 
-from validation_common import (UserError, emit, markdown_table, parse_runs, percent, pyplot,
+if __package__ in (None, ""):  # run as a file (python3 tools/sphns_tools/NAME.py): find the package
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from sphns_tools.common import (UserError, emit, markdown_table, parse_runs, percent, pyplot,
                                read_columns, read_table, run_main, save_figure, verdict,
                                write_text)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-EXPERIMENTS = os.path.join(HERE, "..", "docs", "validation", "experiments")
+EXPERIMENTS = os.path.join(HERE, "..", "..", "validation", "experiments")
 TARGET = 0.05  # mean |deviation| for Z <= zmax, no time shift
 
 

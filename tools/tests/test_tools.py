@@ -1,10 +1,10 @@
-"""The validation scripts (scripts/validate_*.py, scripts/plot_dam_break_front.py) on synthetic
+"""The tools (sphns_tools.validate_*, sphns_tools.plot_dam_break_front) on synthetic
 runs written here, whose answers are known: an exact Taylor-Green decay has no decay-rate error,
 one 10% too fast has 10%; a pressure trace equal to the experiment delayed by dt has the shift
 -dt and no corrected error; bad input exits 2 naming the file. Needs numpy, no sphns package
-(CTest runs this file with --noconftest). The scripts run in this process (runpy), which saves
-the interpreter and matplotlib start-up of a subprocess each; one test runs a script as a
-subprocess, for the exit status a shell sees."""
+(CTest runs this file as python.tools). The tools run in this process (runpy), which saves the
+interpreter and matplotlib start-up of a subprocess each; one test runs a tool as a subprocess,
+as a file, for the exit status a shell sees."""
 
 import io
 import math
@@ -20,15 +20,15 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-SCRIPTS = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                        "scripts"))
-sys.path.insert(0, SCRIPTS)  # the scripts import validation_common from their folder
+TOOLS = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+SCRIPTS = os.path.join(TOOLS, "sphns_tools")
+sys.path.insert(0, TOOLS)
 
-from validation_common import read_vtp  # noqa: E402
+from sphns_tools.common import read_vtp  # noqa: E402
 
 
 def run_script(name, *args):
-    """(returncode, stdout, stderr) of scripts/name run as __main__ with args."""
+    """(returncode, stdout, stderr) of the tool sphns_tools/name run as __main__ with args."""
     out, err, code = io.StringIO(), io.StringIO(), 0
     saved = sys.argv
     sys.argv = [os.path.join(SCRIPTS, name), *map(str, args)]
@@ -179,7 +179,7 @@ def test_pressure_sensor_without_impact_misses_the_target(tmp_path):
 def front_run(directory, a, delay, factor=1.0):
     """series.csv of a front that follows Martin & Moyce's 2nd digitisation, delayed by `delay`
     in T = t sqrt(2 g / a) and scaled by `factor`."""
-    exp = os.path.join(SCRIPTS, "..", "docs", "validation", "experiments",
+    exp = os.path.join(TOOLS, "..", "validation", "experiments",
                        "martin_moyce_1952_n2_2_front_lethe.csv")
     data = np.array([[float(x) for x in l.split(",")] for l in open(exp)
                      if l[0].isdigit() or l[0] == "-"])

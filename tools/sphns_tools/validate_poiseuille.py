@@ -3,8 +3,8 @@
 
   validate_poiseuille.py LABEL=DIR [LABEL=DIR ...] [--png FILE] [--markdown FILE]
 
-  python3 scripts/validate_poiseuille.py 20=out/pois20 40=out/pois40 \
-      --png docs/validation/poiseuille.png --markdown docs/validation/poiseuille.md
+  python3 tools/sphns_tools/validate_poiseuille.py 20=out/pois20 40=out/pois40 \
+      --png results/validation/poiseuille.png --markdown results/validation/poiseuille.md
 
 Each DIR's probes.csv has the columns time, max_velocity, exact_max_velocity, l2_error (the
 last: the relative L2 error of the velocity over the fluid against the start-up solution of
@@ -25,10 +25,13 @@ stderr, exit status 2. --png needs matplotlib (Debian: python3-matplotlib).
 import glob
 import math
 import os
+import sys
 
 import numpy as np
 
-from validation_common import (UserError, config_value, emit, markdown_table, parse_runs,
+if __package__ in (None, ""):  # run as a file (python3 tools/sphns_tools/NAME.py): find the package
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from sphns_tools.common import (UserError, config_value, emit, markdown_table, parse_runs,
                                percent, pyplot, read_columns, read_config, read_vtp, run_file,
                                run_main, runs_parser, save_figure, verdict)
 

@@ -4,8 +4,8 @@
   validate_taylor_green.py LABEL=DIR [LABEL=DIR ...] [--reynolds RE] [--velocity U]
       [--length L] [--until T] [--png FILE] [--markdown FILE]
 
-  python3 scripts/validate_taylor_green.py 50x50=out/tg50 100x100=out/tg100 \
-      --png docs/validation/taylor_green.png --markdown docs/validation/taylor_green.md
+  python3 tools/sphns_tools/validate_taylor_green.py 50x50=out/tg50 100x100=out/tg100 \
+      --png results/validation/taylor_green.png --markdown results/validation/taylor_green.md
 
 Each DIR's probes.csv has the columns time, max_speed, exact_max_speed, l1_velocity_error (the
 last: sum |v_i - v(x_i, t)| / sum |v(x_i, t)| over the fluid). The exact maximum speed decays as
@@ -21,10 +21,14 @@ missed; the resolution of a run is its label's business). Missing or malformed i
 on stderr, exit status 2. --png needs matplotlib (Debian: python3-matplotlib).
 """
 import math
+import os
+import sys
 
 import numpy as np
 
-from validation_common import (UserError, emit, markdown_table, parse_runs, percent, pyplot,
+if __package__ in (None, ""):  # run as a file (python3 tools/sphns_tools/NAME.py): find the package
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from sphns_tools.common import (UserError, emit, markdown_table, parse_runs, percent, pyplot,
                                read_columns, run_file, run_main, runs_parser, save_figure, verdict)
 
 COLUMNS = ["time", "max_speed", "exact_max_speed", "l1_velocity_error"]

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plots of `sphns study` (the paper's Figs. 13 and 14) from study.csv.
 
-Usage: python3 scripts/plot_study.py DIR [--measured]
+Usage: python3 tools/sphns_tools/plot_study.py DIR [--measured]
 
 Writes into DIR:
   fig13.png  tau_tot / tau_tot,b against alpha = rv / rc, one panel per cell size plus

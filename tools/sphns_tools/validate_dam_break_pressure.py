@@ -5,14 +5,14 @@
       [--experiments DIR] [--arrival-fraction F] [--peak-window W] [--quasi-static A B]
       [--smooth W] [--png FILE] [--csv FILE] [--markdown FILE]
 
-  python3 scripts/validate_dam_break_pressure.py d0=H/30=out/p30 d0=H/60=out/p60 \
-      --png docs/validation/pressure.png --markdown docs/validation/pressure.md
+  python3 tools/sphns_tools/validate_dam_break_pressure.py d0=H/30=out/p30 d0=H/60=out/p60 \
+      --png results/validation/pressure.png --markdown results/validation/pressure.md
 
 Each DIR is the output directory of a dam break with wall pressure sensors: its probes.csv has
 the columns time, buchner_P1, buchner_P2, lobovsky_P1, lobovsky_P3, lobovsky_P4 (pressures in
 Pa; a run may have only some of them). Pressure and time are made dimensionless as in the
 experiments' files, p* = p / (rho g H), t* = t sqrt(g / H), H the column height, and each sensor
-is compared with its experimental curves (docs/validation/experiments/):
+is compared with its experimental curves (validation/experiments/):
   buchner_P1  <- buchner_2002_pressure_P1_trixiparticles.csv, and _P1_pysph.csv (2nd digitisation)
   buchner_P2  <- buchner_2002_pressure_P2_trixiparticles.csv
   lobovsky_Pk <- lobovsky_2014_pressure_Pk_pysph.csv, k = 1, 3, 4
@@ -50,15 +50,18 @@ Needs numpy; --png needs matplotlib (Debian: python3-numpy, python3-matplotlib).
 """
 import math
 import os
+import sys
 
 import numpy as np
 
-from validation_common import (UserError, emit, markdown_table, parse_runs, percent, pyplot,
+if __package__ in (None, ""):  # run as a file (python3 tools/sphns_tools/NAME.py): find the package
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from sphns_tools.common import (UserError, emit, markdown_table, parse_runs, percent, pyplot,
                                read_columns, run_file, run_main, runs_parser, save_figure, verdict,
                                write_text)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-EXPERIMENTS = os.path.join(HERE, "..", "docs", "validation", "experiments")
+EXPERIMENTS = os.path.join(HERE, "..", "..", "validation", "experiments")
 
 # Sensor column of probes.csv -> its experimental data sets (label, file); the first is the
 # reference of the resolution study.
@@ -277,7 +280,7 @@ def parse_args():
     ap.add_argument("--rho", type=float, default=1000.0, help="density [kg/m^3] (1000)")
     ap.add_argument("--g", type=float, default=9.81, help="gravity [m/s^2] (9.81)")
     ap.add_argument("--experiments", default=EXPERIMENTS,
-                    help="folder of the experimental CSV files (docs/validation/experiments)")
+                    help="folder of the experimental CSV files (validation/experiments)")
     ap.add_argument("--arrival-fraction", type=float, default=0.3,
                     help="arrival threshold over the experimental maximum (0.3)")
     ap.add_argument("--peak-window", type=float, default=1.0,
