@@ -9,7 +9,7 @@ set(SPHNS_PYTHON_FILES __init__.py _sphns.pyi py.typed)
 
 # NO_EXTRAS: no link-time optimization or stripping (the library is not LTO-compiled, and the
 # 2-core builds stay short).
-pybind11_add_module(sphns_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp
+pybind11_add_module(sphns_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/keywords.cpp
                     src/options.cpp src/search_object.cpp src/point_sets.cpp
                     src/point_sets_object.cpp)
 set_target_properties(sphns_python PROPERTIES

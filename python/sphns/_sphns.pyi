@@ -8,6 +8,9 @@ import numpy.typing as npt
 
 __version__: str
 METHODS: tuple[str, ...]
+# The constructors' arguments (name, default as a Python literal or None if required, annotation,
+# description), from which both __init__ are made; tests/python/test_stubs.py checks the stubs.
+OPTIONS: tuple[tuple[str, str | None, str, str], ...]
 
 class NeighbourSearch:
     def __init__(

@@ -2,6 +2,7 @@
 #include "convert.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 
 namespace sphns::python {
@@ -70,74 +71,6 @@ py::dict stats_dict(const SearchStats& s) {
 
 py::object precision_object(const std::optional<Precision>& p) {
   return p ? py::object(py::str(to_string(*p))) : py::object(py::none());
-}
-
-namespace {
-
-/// `box`: None, or (lower, upper) / a (2, d) array.
-void parse_box(const py::object& box, SearchOptions& o) {
-  if (box.is_none())
-    return;
-  constexpr const char* expected = "box must be (lower, upper): two sequences of 2 or 3 numbers";
-  py::array_t<double, py::array::c_style | py::array::forcecast> b;
-  try {
-    b = py::array_t<double, py::array::c_style | py::array::forcecast>(box);
-  } catch (const py::error_already_set&) {
-    throw py::value_error(expected);
-  }
-  if (b.ndim() != 2 || b.shape(0) != 2)
-    throw py::value_error(expected);
-  o.lower.emplace(b.data(0, 0), b.data(0, 0) + b.shape(1));
-  o.upper.emplace(b.data(1, 0), b.data(1, 0) + b.shape(1));
-}
-
-/// `periodic`: None, one flag for every axis, or one flag per axis.
-void parse_periodic(const py::object& periodic, SearchOptions& o) {
-  if (periodic.is_none())
-    return;
-  if (py::isinstance<py::str>(periodic))
-    throw py::type_error("periodic must be a bool or a sequence of bools, not a string");
-  if (!py::isinstance<py::iterable>(periodic)) {
-    o.all_periodic = py::bool_(periodic);
-    return;
-  }
-  for (const py::handle flag : periodic)
-    o.periodic.push_back(py::bool_(py::reinterpret_borrow<py::object>(flag)));
-}
-
-std::optional<Precision> parse_precision(const py::object& precision) {
-  if (precision.is_none())
-    return std::nullopt;
-  const py::dtype dt = py::dtype::from_args(precision);
-  if (dt.kind() == 'f' && dt.itemsize() == 4)
-    return Precision::single;
-  if (dt.kind() == 'f' && dt.itemsize() == 8)
-    return Precision::double_;
-  throw py::value_error("precision must be None, 'float32' or 'float64'; got " +
-                        py::str(precision).cast<std::string>());
-}
-
-}  // namespace
-
-SearchOptions make_options(double radius, const std::string& method, double cell_size,
-                           std::optional<double> skin, std::optional<double> alpha,
-                           const std::string& refresh, const py::object& box,
-                           const py::object& periodic, int threads, bool half,
-                           const py::object& precision, std::optional<std::size_t> memory_limit) {
-  SearchOptions o;
-  o.radius = radius;
-  o.method = parse_method(method);
-  o.cell_size = cell_size;
-  o.skin = skin;
-  o.alpha = alpha;
-  o.refresh = parse_refresh_policy(refresh);
-  parse_box(box, o);
-  parse_periodic(periodic, o);
-  o.threads = threads;
-  o.half = half;
-  o.precision = parse_precision(precision);
-  o.memory_limit = memory_limit;
-  return o;
 }
 
 std::string repr_start(const char* name, const SearchOptions& o) {

@@ -8,10 +8,8 @@
 #include <pybind11/stl.h>
 
 #include <cstddef>
-#include <memory>
 #include <optional>
 #include <string>
-#include <utility>
 
 #include "options.hpp"
 #include "sphns/search/neighbour_list.hpp"
@@ -44,37 +42,6 @@ py::dict stats_dict(const SearchStats& s);
 
 /// "float32" / "float64", or None when not fixed yet.
 py::object precision_object(const std::optional<Precision>& p);
-
-/// The constructor's keyword arguments as SearchOptions (ValueError / TypeError for the ones
-/// that cannot be read; the rest is checked by the objects' constructors).
-SearchOptions make_options(double radius, const std::string& method, double cell_size,
-                           std::optional<double> skin, std::optional<double> alpha,
-                           const std::string& refresh, const py::object& box,
-                           const py::object& periodic, int threads, bool half,
-                           const py::object& precision, std::optional<std::size_t> memory_limit);
-
-/// Object(make_options(...)): the constructor of both classes.
-template <class Object>
-std::unique_ptr<Object> construct(double radius, const std::string& method, double cell_size,
-                                  std::optional<double> skin, std::optional<double> alpha,
-                                  const std::string& refresh, const py::object& box,
-                                  const py::object& periodic, int threads, bool half,
-                                  const py::object& precision,
-                                  std::optional<std::size_t> memory_limit) {
-  return std::make_unique<Object>(make_options(radius, method, cell_size, skin, alpha, refresh, box,
-                                               periodic, threads, half, precision, memory_limit));
-}
-
-/// Defines __init__(radius, *, method=..., ...) with the options of NeighbourSearch.
-template <class Object>
-void def_init(py::class_<Object>& c) {
-  c.def(py::init(&construct<Object>), py::arg("radius"), py::kw_only(),
-        py::arg("method") = "sorted-cells", py::arg("cell_size") = 0.0,
-        py::arg("skin") = py::none(), py::arg("alpha") = py::none(), py::arg("refresh") = "safe",
-        py::arg("box") = py::none(), py::arg("periodic") = py::none(), py::arg("threads") = 1,
-        py::arg("half") = false, py::arg("precision") = py::none(),
-        py::arg("memory_limit") = py::none());
-}
 
 /// The read-only properties radius, method, half and threads (the options) of either class.
 template <class Object>

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "convert.hpp"
+#include "keywords.hpp"
 #include "search_object.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/version.hpp"
@@ -57,48 +58,14 @@ void register_errors() {
   });
 }
 
-constexpr const char* kClassDoc =
-    R"doc(Exact fixed-radius neighbour search, one object per particle system.
+constexpr const char* kClassIntro =
+    "Exact fixed-radius neighbour search, one object per particle system.";
 
-NeighbourSearch(radius, *, method="sorted-cells", cell_size=0, skin=None, alpha=None,
-                refresh="safe", box=None, periodic=None, threads=1, half=False,
-                precision=None, memory_limit=None)
-
-j != i is a neighbour of query i exactly when the squared distance, summed over the axes in
-the working precision, is strictly below radius**2 (minimum image on periodic axes). Every
-method returns exactly that set (refresh="paper" excepted, which is the paper's criterion and
-may miss pairs).
-
-Parameters
-----------
-radius : float
-    The cut-off rc (> 0).
-method : str
-    "brute-force", "verlet-list", "cell-list", "cell-verlet", "sorted-cells" (the fastest),
-    "sorted-verlet" or "auto" (the online auto-tuner).
-cell_size : float
-    Cell side of the cell methods; 0 means the reach radius (rc, or rv for Verlet lists).
-skin, alpha : float, optional
-    Verlet skin rv - rc, or alpha = rv / rc (skin = (alpha - 1) * rc); give at most one. The
-    Verlet methods (verlet-list, cell-verlet, sorted-verlet) need one of them.
-refresh : str
-    "safe" (all lists rebuilt when twice the largest displacement reaches the skin: never
-    misses a pair) or "paper" (the paper's per-particle criterion, Eq. 3).
-box : (lower, upper), optional
-    A fixed domain, each corner 2 or 3 values; particles must lie inside it.
-periodic : bool or sequence of bool, optional
-    Periodic axes (True: every axis); needs a box and radius < L/2 on each periodic axis.
-    Particles must lie in [lower, upper) on a periodic axis: wrap them first.
-threads : int
-    OpenMP threads of sorted-cells / sorted-verlet (0: OpenMP's default). The list is the same
-    for any thread count.
-half : bool
-    False: row i holds every neighbour of i. True: only j > i, so each pair appears once.
-precision : None, "float32" or "float64"
-    Working precision. None: the dtype of the first points array; later arrays of the other
-    dtype are converted.
-memory_limit : int, optional
-    Cap in bytes on the grid structures (default 4 GiB); exceeding it raises MemoryError.
+constexpr const char* kClassBody =
+    R"doc(j != i is a neighbour of query i exactly when the squared distance, summed over the
+axes in the working precision, is strictly below radius**2 (minimum image on periodic axes).
+Every method returns exactly that set (refresh="paper" excepted, which is the paper's
+criterion and may miss pairs).
 
 The object keeps its Verlet lists, grids and input buffers between calls: call find() once per
 time step with the current positions. The first call fixes the dimension (unless box did).
@@ -157,7 +124,8 @@ void bind_properties(py::class_<SearchObject>& c) {
 }
 
 void bind_search(py::module_& m) {
-  py::class_<SearchObject> c(m, "NeighbourSearch", kClassDoc);
+  const std::string doc = class_doc("NeighbourSearch", kClassIntro, kClassBody);
+  py::class_<SearchObject> c(m, "NeighbourSearch", doc.c_str());
   def_init(c);
   c.def("find", &find, py::arg("points"), py::kw_only(), py::arg("moving") = py::none(), kFindDoc);
   c.def(
@@ -178,6 +146,7 @@ PYBIND11_MODULE(_sphns, m) {
   for (std::size_t i = 0; i < std::size(sphns::all_methods); ++i)
     methods[i] = std::string(sphns::to_string(sphns::all_methods[i]));
   m.attr("METHODS") = methods;
+  m.attr("OPTIONS") = sphns::python::option_table();
   sphns::python::register_errors();
   sphns::python::bind_search(m);
   sphns::python::bind_point_sets(m);

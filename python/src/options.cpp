@@ -49,8 +49,8 @@ void SearchOptions::validate() const {
   const std::optional<int> dim = dimension();
   if (all_periodic && !lower)
     throw InvalidParameter("domain: periodic = True needs a box");
-  dispatch(dim.value_or(2), precision.value_or(Precision::double_),
-           [&]<int Dim, class Real>() { make_params<Dim, Real>(*this).validate(); });
+  visit_dim_real(dim.value_or(2), precision.value_or(Precision::double_),
+                 [&]<int Dim, class Real>() { make_params<Dim, Real>(*this).validate(); });
 }
 
 void check_dimension(std::optional<int> fixed, const PointsView& points, const char* fixed_by) {

@@ -5,17 +5,14 @@
 /// touches Python objects, so that all of it can run without the GIL.
 
 #include <cstddef>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "sphns/core/dispatch.hpp"
 #include "sphns/search/params.hpp"
 
 namespace sphns::python {
-
-/// The working precision of a search.
-enum class Precision : std::uint8_t { single, double_ };
 
 [[nodiscard]] std::string to_string(Precision p);
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "convert.hpp"
+#include "keywords.hpp"
 #include "point_sets_object.hpp"
 
 namespace sphns::python {
@@ -41,15 +42,12 @@ std::string repr(const PointSetsObject& self) {
          ", sets=" + std::to_string(sets) + ")";
 }
 
-constexpr const char* kClassDoc =
+constexpr const char* kClassIntro =
     R"doc(Point sets that search each other selectively (fluid against fluid and boundary,
-boundary against nothing), with one activation table and one search for all of them.
+boundary against nothing), with one activation table and one search for all of them.)doc";
 
-PointSets(radius, *, method="sorted-cells", cell_size=0, skin=None, alpha=None,
-          refresh="safe", box=None, periodic=None, threads=1, half=False,
-          precision=None, memory_limit=None)
-
-The options are those of NeighbourSearch. Usage:
+constexpr const char* kClassBody =
+    R"doc(The options are those of NeighbourSearch. Usage:
 
     ps = sphns.PointSets(0.05)
     fluid = ps.add(fluid_points)           # (n, 2) or (n, 3); returns 0, 1, ...
@@ -176,7 +174,8 @@ void bind_properties(py::class_<PointSetsObject>& c) {
 }  // namespace
 
 void bind_point_sets(py::module_& m) {
-  py::class_<PointSetsObject> c(m, "PointSets", kClassDoc);
+  const std::string doc = class_doc("PointSets", kClassIntro, kClassBody);
+  py::class_<PointSetsObject> c(m, "PointSets", doc.c_str());
   def_init(c);
   bind_sets(c);
   bind_properties(c);

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// The dimension- and precision-specific helpers of the Python classes: the library's
-/// parameters for the options, the dispatch to <Dim, Real>, and the structure-of-arrays view of
-/// a NumPy array (borrowed or copied). No Python in here.
+/// parameters for the options, the engine made for the run-time <Dim, Real> (visit_dim_real), and
+/// the structure-of-arrays view of a NumPy array (borrowed or copied). No Python in here.
 
 #include <array>
 #include <concepts>
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "options.hpp"
+#include "sphns/core/dispatch.hpp"
 #include "sphns/search/params.hpp"
 
 namespace sphns::python {
@@ -49,15 +50,6 @@ SearchParams<Dim, Real> make_params(const SearchOptions& o) {
   return p;
 }
 
-/// Calls f.template operator()<Dim, Real>() for the given dimension and precision.
-template <class F>
-decltype(auto) dispatch(int dim, Precision precision, F&& f) {
-  const bool single = precision == Precision::single;
-  if (dim == 2)
-    return single ? f.template operator()<2, float>() : f.template operator()<2, double>();
-  return single ? f.template operator()<3, float>() : f.template operator()<3, double>();
-}
-
 /// Makes `engine` on first use, by make.template operator()<Dim, Real>(), for the dimension and
 /// precision of `shape` or, where it has none, of `points`; `shape` is then fixed. Throws
 /// InvalidInput when `points` are not of the fixed dimension (`fixed_by` says what fixed it).
@@ -68,7 +60,7 @@ void ensure_engine(std::unique_ptr<Engine>& engine, Shape& shape, const PointsVi
   if (engine)
     return;
   const Precision precision = shape.precision.value_or(points.precision);
-  engine = dispatch(points.dim, precision, make);
+  engine = visit_dim_real(points.dim, precision, make);
   shape = {points.dim, precision};
 }
 

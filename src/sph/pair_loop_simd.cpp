@@ -3,9 +3,10 @@
 //
 // Google Highway's foreach_target re-includes this file for every compiled target, as
 // src/search/cell_scan.cpp does; HWY_DYNAMIC_DISPATCH picks the best one the CPU runs, and
-// force_simd_target (sphns/search/simd.hpp) picks one for the tests. Every operation below is
-// the reference's, in its order: a change to the reference's arithmetic must be made here too
-// (the tests compare the two bit for bit on every target).
+// force_simd_target (sphns/search/simd.hpp) picks one for the tests. The pair terms are those of
+// src/sph/pair_terms-inl.hpp, which the reference calls too, here on LaneMath (a lane per particle
+// i); this file holds the loop structure: the lanes' layout, loads, masks and sums (the tests
+// compare the two loops bit for bit on every target).
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "sph/pair_loop_simd.cpp"
@@ -19,6 +20,7 @@
 #include <cstring>
 
 #include "sph/pair_loop_simd.hpp"
+#include "sph/pair_terms-inl.hpp"
 
 // Whether this target has the fixed-width shuffles that the records' transposes use
 // (reads_records): not HWY_SCALAR, nor the scalable vectors. Redefined for every target.
@@ -67,6 +69,26 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> load_indices(D d, const std::int32_t* 
     return hn::LoadU(di, p);
   }
 }
+
+/// The pair terms' math (pair_terms-inl.hpp) on the lanes of D.
+template <class D>
+struct LaneMath {
+  using V = hn::Vec<D>;
+  using Mask = hn::Mask<D>;
+  D d;
+  [[nodiscard]] HWY_INLINE V set(hn::TFromD<D> x) const { return hn::Set(d, x); }
+  [[nodiscard]] HWY_INLINE V zero() const { return hn::Zero(d); }
+  [[nodiscard]] static HWY_INLINE V add(V a, V b) { return hn::Add(a, b); }
+  [[nodiscard]] static HWY_INLINE V sub(V a, V b) { return hn::Sub(a, b); }
+  [[nodiscard]] static HWY_INLINE V mul(V a, V b) { return hn::Mul(a, b); }
+  [[nodiscard]] static HWY_INLINE V div(V a, V b) { return hn::Div(a, b); }
+  [[nodiscard]] static HWY_INLINE V sqrt(V a) { return hn::Sqrt(a); }
+  [[nodiscard]] static HWY_INLINE V abs(V a) { return hn::Abs(a); }
+  [[nodiscard]] static HWY_INLINE Mask lt(V a, V b) { return hn::Lt(a, b); }
+  [[nodiscard]] static HWY_INLINE V select(Mask c, V a, V b) { return hn::IfThenElse(c, a, b); }
+  [[nodiscard]] static HWY_INLINE V select_zero(Mask c, V a) { return hn::IfThenElseZero(c, a); }
+  [[nodiscard]] static HWY_INLINE V zero_where(Mask c, V a) { return hn::IfThenZeroElse(c, a); }
+};
 
 /// CubicSplineKernel::evaluate, lane by lane: both branches computed, the reference's selected.
 template <int Dim, class D>
@@ -157,40 +179,27 @@ struct KernelLanes {
   }
 };
 
-/// The pair loop's constants as vectors.
+/// The pair loop's constants as vectors: the terms' (pair_terms-inl.hpp) and the loop's own.
 template <class D>
 struct Constants {
   using V = hn::Vec<D>;
-  V h, m, neg_m, eta2, two, neg_alpha_half, r0, r0_2, support2, d_rep, one;
+  LaneMath<D> math;
+  TermConstants<LaneMath<D>> t;
+  V r0, r0_2, support2, d_rep;
   template <int Dim>
   Constants(D d, const PairLoopData<Dim, hn::TFromD<D>>& a)
-      : h(hn::Set(d, a.h)),
-        m(hn::Set(d, a.m)),
-        neg_m(hn::Set(d, -a.m)),
-        eta2(hn::Set(d, a.eta2)),
-        two(hn::Set(d, hn::TFromD<D>(2))),
-        neg_alpha_half(hn::Set(d, a.neg_alpha_half)),
+      : math{d},
+        t(math, a.h, a.m, a.eta2, a.neg_alpha_half, a.options.m_four_nu),
         r0(hn::Set(d, a.r0)),
         r0_2(hn::Set(d, a.r0_2)),
         support2(hn::Set(d, a.support2)),
-        d_rep(hn::Set(d, a.d_rep)),
-        one(hn::Set(d, hn::TFromD<D>(1))) {}
+        d_rep(hn::Set(d, a.d_rep)) {}
 };
 
-/// The reference's artificial_viscosity (Monaghan 1992): approaching pairs only.
-template <class D>
-HWY_INLINE hn::Vec<D> artificial_viscosity(D d, const Constants<D>& c, hn::Vec<D> vdotr,
-                                           hn::Vec<D> mu, hn::Vec<D> c_sum,
-                                           hn::Vec<D> inv_rho_mean) {
-  return hn::IfThenElseZero(hn::Lt(vdotr, hn::Zero(d)),
-                            hn::Mul(hn::Mul(hn::Mul(c.neg_alpha_half, c_sum), mu), inv_rho_mean));
-}
-
-/// std::max(max_mu, |mu|), i.e. max_mu < |mu| ? |mu| : max_mu, in the lanes of `active`.
+/// acc + x in the lanes of `active`, acc in the others (a select, never an added zero).
 template <class V, class M>
-HWY_INLINE V largest_mu(V max_mu, V mu, M active) {
-  const V abs_mu = hn::Abs(mu);
-  return hn::IfThenElse(hn::And(active, hn::Lt(max_mu, abs_mu)), abs_mu, max_mu);
+HWY_INLINE V add_where(M active, V acc, V x) {
+  return hn::IfThenElse(active, hn::Add(acc, x), acc);
 }
 
 /// One block's particles i (a lane each) and their running sums (the last three: options).
@@ -207,9 +216,7 @@ template <int Dim, class D>
 struct OptionConstants {
   using V = hn::Vec<D>;
   V period[Dim], half_period[Dim], neg_half_period[Dim];
-  V m_four_nu, minus_two;
-  OptionConstants(D d, const PairLoopOptions<Dim, hn::TFromD<D>>& o)
-      : m_four_nu(hn::Set(d, o.m_four_nu)), minus_two(hn::Set(d, hn::TFromD<D>(-2))) {
+  OptionConstants(D d, const PairLoopOptions<Dim, hn::TFromD<D>>& o) {
     for (int k = 0; k < Dim; ++k) {
       period[k] = hn::Set(d, o.period[k]);
       half_period[k] = hn::Set(d, o.half_period[k]);
@@ -447,58 +454,47 @@ HWY_INLINE hn::Vec<D> displacement(D d, const LaneState<Dim, D>& s,
   return r2;
 }
 
-/// Fourtakas et al.'s rho^H_ji: HydrostaticDifference::operator()'s Horner scheme, the same
-/// operations in the same order in every lane.
-template <class D>
-HWY_INLINE hn::Vec<D> hydrostatic_difference(D d, const HydrostaticDifference<hn::TFromD<D>>& h,
-                                             hn::Vec<D> z_ij) {
-  const auto x = hn::Mul(hn::Set(d, h.rho0_g_over_b), z_ij);
-  auto p = hn::Set(d, h.c.back());
-  for (std::size_t k = h.c.size() - 2; k >= 1; --k)
-    p = hn::Add(hn::Mul(p, x), hn::Set(d, h.c[k]));
-  return hn::Mul(p, x);
-}
-
 /// The options' sums of a pair that has passed the support test, lanes of `active`: Fickian
-/// shifting (V_j = m / rho_j) and density diffusion (difference = rho_j - rho_i).
+/// shifting and density diffusion (difference = rho_j - rho_i), both over V_j = m / rho_j.
 template <int Dim, class D, class M>
-HWY_INLINE void option_sums(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
-                            const OptionConstants<Dim, D>& oc, LaneState<Dim, D>& s, M active,
-                            hn::Vec<D> rho_j, hn::Vec<D> f, hn::Vec<D> r2, const hn::Vec<D>* dx) {
+HWY_INLINE void option_sums(const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
+                            LaneState<Dim, D>& s, M active, hn::Vec<D> rho_j, hn::Vec<D> f,
+                            hn::Vec<D> r2, const hn::Vec<D>* dx) {
   using V = hn::Vec<D>;
   const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
+  const LaneMath<D>& m = c.math;
   if (o.diffusion != DensityDiffusion::none) {
     V difference = hn::Sub(rho_j, s.rho);
     if (o.diffusion == DensityDiffusion::fourtakas)
-      difference = hn::Sub(difference, hydrostatic_difference(d, *o.hydrostatic, dx[Dim - 1]));
-    const V term = hn::Mul(hn::Mul(hn::Mul(oc.minus_two, difference), f), hn::Div(c.m, rho_j));
-    s.diffusion_sum = hn::IfThenElse(active, hn::Add(s.diffusion_sum, term), s.diffusion_sum);
+      difference = hn::Sub(difference, hydrostatic_difference(m, *o.hydrostatic, dx[Dim - 1]));
+    const V term = density_diffusion(m, c.t, difference, f, volume(m, c.t, rho_j));
+    s.diffusion_sum = add_where(active, s.diffusion_sum, term);
   }
   if (o.shifting) {
-    const V vf = hn::Mul(hn::Div(c.m, rho_j), f);
+    const V vf = shifting_weight(m, volume(m, c.t, rho_j), f);
     for (int k = 0; k < Dim; ++k)
-      s.grad_c[k] = hn::IfThenElse(active, hn::Add(s.grad_c[k], hn::Mul(vf, dx[k])), s.grad_c[k]);
+      s.grad_c[k] = add_where(active, s.grad_c[k], hn::Mul(vf, dx[k]));
     s.div_r = hn::IfThenElse(active, hn::Sub(s.div_r, hn::Mul(vf, r2)), s.div_r);
   }
 }
 
-/// The reference's laminar_viscosity: m 4 nu F r^2 / (rho_sum (r^2 + eta^2)), added times dv.
+/// The laminar viscosity's factor times v_ij, added to the accelerations.
 template <int Dim, class D, class M>
-HWY_INLINE void laminar_term(const Constants<D>& c, const OptionConstants<Dim, D>& oc,
-                             LaneState<Dim, D>& s, M active, hn::Vec<D> f, hn::Vec<D> r2,
-                             hn::Vec<D> rho_sum, const hn::Vec<D>* dv) {
-  const auto lam =
-      hn::Div(hn::Mul(hn::Mul(oc.m_four_nu, f), r2), hn::Mul(rho_sum, hn::Add(r2, c.eta2)));
+HWY_INLINE void laminar_term(const Constants<D>& c, LaneState<Dim, D>& s, M active, hn::Vec<D> f,
+                             hn::Vec<D> r2, hn::Vec<D> rho_sum, const hn::Vec<D>* dv) {
+  const auto lam = laminar_viscosity(c.math, c.t, f, r2, rho_sum);
   for (int k = 0; k < Dim; ++k)
-    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(lam, dv[k])), s.acc[k]);
+    s.acc[k] = add_where(active, s.acc[k], hn::Mul(lam, dv[k]));
 }
 
-/// The reference's fluid_pair for the lanes of `pair` (j the fluid neighbours; other lanes 0).
+/// A fluid neighbour's pair (the reference's fluid_pair) for the lanes of `pair` (j the fluid
+/// neighbours; other lanes 0).
 template <bool Extended, int Dim, class D, class Kernel, class VI, class M>
 HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
                             const OptionConstants<Dim, D>* oc, const Kernel& kernel,
                             LaneState<Dim, D>& s, VI j, M pair) {
   using V = hn::Vec<D>;
+  const LaneMath<D>& m = c.math;
   NeighbourFields<Dim, D> n;
   load_fields(d, a, j, {a.v, a.rho, a.sound, a.p_rho2}, j, n);
   V dx[Dim], dv[Dim];
@@ -512,37 +508,35 @@ HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   V w, f;
   kernel.evaluate(hn::Sqrt(r2), w, f);
   const V rho_j = n.rho;
-  const V inv_rho_mean = hn::Div(c.two, hn::Add(s.rho, rho_j));
-  const V mu = hn::Div(hn::Mul(c.h, vdotr), hn::Add(r2, c.eta2));
-  s.max_mu = largest_mu(s.max_mu, mu, active);
+  const V inv_rho_mean = inverse_mean_density(m, c.t, s.rho, rho_j);
+  const V mu = viscous_mu(m, c.t, vdotr, r2);
+  s.max_mu = hn::IfThenElse(active, largest_mu(m, s.max_mu, mu), s.max_mu);
   const bool laminar = Extended && a.options.laminar;
   V visc = hn::Zero(d);
-  if (!laminar) {
-    const V c_sum = hn::Add(s.sound, n.sound);
-    visc = artificial_viscosity(d, c, vdotr, mu, c_sum, inv_rho_mean);
-  }
-  const V pressure = hn::Add(hn::Add(s.p_rho2, n.p_rho2), visc);
-  const V coef = hn::Mul(hn::Mul(c.neg_m, pressure), f);
-  const V xsph = hn::Mul(hn::Mul(c.m, inv_rho_mean), w);
+  if (!laminar)
+    visc = artificial_viscosity(m, c.t, vdotr, mu, hn::Add(s.sound, n.sound), inv_rho_mean);
+  const V coef = momentum_factor(m, c.t, hn::Add(hn::Add(s.p_rho2, n.p_rho2), visc), f);
+  const V xsph = xsph_weight(m, c.t, inv_rho_mean, w);
   for (int k = 0; k < Dim; ++k) {
-    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(coef, dx[k])), s.acc[k]);
+    s.acc[k] = add_where(active, s.acc[k], hn::Mul(coef, dx[k]));
     s.xs[k] = hn::IfThenElse(active, hn::Sub(s.xs[k], hn::Mul(xsph, dv[k])), s.xs[k]);
   }
-  s.drho = hn::IfThenElse(active, hn::Add(s.drho, hn::Mul(hn::Mul(c.m, vdotr), f)), s.drho);
+  s.drho = add_where(active, s.drho, continuity(m, c.t, vdotr, f));
   if constexpr (Extended) {
     if (laminar)
-      laminar_term(c, *oc, s, active, f, r2, hn::Add(s.rho, rho_j), dv);
-    option_sums(d, a, c, *oc, s, active, rho_j, f, r2, dx);
+      laminar_term(c, s, active, f, r2, hn::Add(s.rho, rho_j), dv);
+    option_sums(a, c, s, active, rho_j, f, r2, dx);
   }
 }
 
-/// The reference's dummy_pair (Adami et al. 2012) for the lanes of `pair`; `b` = j - fluid_end
-/// (0 in the other lanes).
+/// A dummy wall neighbour's pair (Adami et al. 2012; the reference's dummy_pair) for the lanes
+/// of `pair`; `b` = j - fluid_end (0 in the other lanes).
 template <int Dim, class D, class Kernel, class VI, class M>
 HWY_INLINE void dummy_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, const Constants<D>& c,
                             const OptionConstants<Dim, D>& oc, const Kernel& kernel,
                             LaneState<Dim, D>& s, VI j, VI b, M pair) {
   using V = hn::Vec<D>;
+  const LaneMath<D>& m = c.math;
   const PairLoopOptions<Dim, hn::TFromD<D>>& o = a.options;
   NeighbourFields<Dim, D> n;
   load_fields(d, a, j, {o.wall_v, o.wall_rho, o.wall_sound, o.wall_p_rho2}, b, n);
@@ -558,35 +552,25 @@ HWY_INLINE void dummy_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   V w, f;
   kernel.evaluate(hn::Sqrt(r2), w, f);
   const V rho_w = n.rho;
-  const V mu = hn::Div(hn::Mul(c.h, o.no_slip ? vdotr : vdotr_wall), hn::Add(r2, c.eta2));
-  s.max_mu = largest_mu(s.max_mu, mu, active);
+  const V mu = viscous_mu(m, c.t, o.no_slip ? vdotr : vdotr_wall, r2);
+  s.max_mu = hn::IfThenElse(active, largest_mu(m, s.max_mu, mu), s.max_mu);
   V visc = hn::Zero(d);
   if (o.no_slip && !o.laminar) {
-    const V c_sum = hn::Add(s.sound, n.sound);
-    visc = artificial_viscosity(d, c, vdotr, mu, c_sum, hn::Div(c.two, hn::Add(s.rho, rho_w)));
+    visc = artificial_viscosity(m, c.t, vdotr, mu, hn::Add(s.sound, n.sound),
+                                inverse_mean_density(m, c.t, s.rho, rho_w));
   }
-  // std::max(p, 0) is p < 0 ? 0 : p: the wall pushes and never pulls.
-  const V p_sum = hn::Add(s.p_rho2, n.p_rho2);
-  const V pressure = hn::IfThenZeroElse(hn::Lt(p_sum, hn::Zero(d)), p_sum);
-  const V coef = hn::Mul(hn::Mul(c.neg_m, hn::Add(pressure, visc)), f);
+  const V pressure = wall_pressure(m, hn::Add(s.p_rho2, n.p_rho2));
+  const V coef = momentum_factor(m, c.t, hn::Add(pressure, visc), f);
   for (int k = 0; k < Dim; ++k)
-    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(coef, dx[k])), s.acc[k]);
+    s.acc[k] = add_where(active, s.acc[k], hn::Mul(coef, dx[k]));
   if (o.no_slip && o.laminar)
-    laminar_term(c, oc, s, active, f, r2, hn::Add(s.rho, rho_w), dv);
-  s.drho = hn::IfThenElse(active, hn::Add(s.drho, hn::Mul(hn::Mul(c.m, vdotr_wall), f)), s.drho);
-  option_sums(d, a, c, oc, s, active, rho_w, f, r2, dx);
+    laminar_term(c, s, active, f, r2, hn::Add(s.rho, rho_w), dv);
+  s.drho = add_where(active, s.drho, continuity(m, c.t, vdotr_wall, f));
+  option_sums(a, c, s, active, rho_w, f, r2, dx);
 }
 
-/// x^n as the reference's int_power: 1 times x, n times.
-template <class V>
-HWY_INLINE V power(V one, V x, int n) {
-  V r = one;
-  for (int i = 0; i < n; ++i)
-    r = hn::Mul(r, x);
-  return r;
-}
-
-/// The reference's boundary_pair (Monaghan's repulsion) for the lanes of `pair`.
+/// A repulsive boundary neighbour's pair (Monaghan 1994; the reference's boundary_pair) for the
+/// lanes of `pair`.
 template <bool Extended, int Dim, class D, class VI, class M>
 HWY_INLINE void boundary_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a,
                                const Constants<D>& c, const OptionConstants<Dim, D>* oc,
@@ -596,11 +580,9 @@ HWY_INLINE void boundary_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a,
   load_positions(d, a, j, xj);
   const V r2 = displacement<Extended>(d, s, a, oc, xj, dx);
   const auto active = hn::AndNot(hn::Or(hn::Ge(r2, c.r0_2), hn::Ge(r2, c.support2)), pair);
-  const V ratio = hn::Div(c.r0, hn::Sqrt(r2));
-  const V fr =
-      hn::Div(hn::Mul(c.d_rep, hn::Sub(power(c.one, ratio, a.p1), power(c.one, ratio, a.p2))), r2);
+  const V fr = repulsion_factor(c.math, c.d_rep, c.r0, r2, a.p1, a.p2);
   for (int k = 0; k < Dim; ++k)
-    s.acc[k] = hn::IfThenElse(active, hn::Add(s.acc[k], hn::Mul(fr, dx[k])), s.acc[k]);
+    s.acc[k] = add_where(active, s.acc[k], hn::Mul(fr, dx[k]));
 }
 
 /// One phase of a block: `steps` vectors of entries, lane l valid while t < its length.
@@ -911,12 +893,7 @@ void build_pair_loop_lanes(const NeighbourList& list, std::size_t n_fluid, std::
 }  // namespace detail
 
 template <int Dim, std::floating_point Real>
-bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>& pos,
-                                       const std::array<std::vector<Real>, Dim>& vel,
-                                       const std::vector<Real>& rho,
-                                       const std::vector<Real>& sound_speed,
-                                       const std::vector<Real>& p_over_rho2, bool extended,
-                                       int team) {
+bool Solver<Dim, Real>::simd_pair_loop(const StageFields& y, bool extended, int team) {
   // The layout holds indices as int32 (the gathers' offsets).
   if (particles_.size() >= (std::size_t{1} << 31))
     return false;
@@ -932,14 +909,14 @@ bool Solver<Dim, Real>::simd_pair_loop(const std::array<std::vector<Real>, Dim>&
   }
   detail::PairLoopData<Dim, Real> a;
   for (int k = 0; k < Dim; ++k) {
-    a.x[k] = pos[k].data();
-    a.v[k] = vel[k].data();
+    a.x[k] = y.position[k].data();
+    a.v[k] = y.velocity[k].data();
     a.accel[k] = accel_[k].data();
     a.drift[k] = drift_[k].data();
   }
-  a.rho = rho.data();
-  a.sound = sound_speed.data();
-  a.p_rho2 = p_over_rho2.data();
+  a.rho = y.density.data();
+  a.sound = y.sound.data();
+  a.p_rho2 = y.p_rho2.data();
   a.n_fluid = nf;
   a.fluid_end = fe;
   a.lanes = lanes_.get();
@@ -1024,11 +1001,9 @@ void Solver<Dim, Real>::set_pair_loop_options(detail::PairLoopOptions<Dim, Real>
   }
 }
 
-#define SPHNS_INST(D, R)                                                               \
-  template bool Solver<D, R>::simd_pair_loop(                                          \
-      const std::array<std::vector<R>, D>&, const std::array<std::vector<R>, D>&,      \
-      const std::vector<R>&, const std::vector<R>&, const std::vector<R>&, bool, int); \
-  template void Solver<D, R>::set_pair_constants(detail::PairLoopData<D, R>&);         \
+#define SPHNS_INST(D, R)                                                       \
+  template bool Solver<D, R>::simd_pair_loop(const StageFields&, bool, int);   \
+  template void Solver<D, R>::set_pair_constants(detail::PairLoopData<D, R>&); \
   template void Solver<D, R>::set_pair_loop_options(detail::PairLoopOptions<D, R>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

@@ -230,20 +230,47 @@ class Solver {
   }
 
  private:
-  void evaluate_rates(bool at_predictor);
+  // The fields the rates of one stage read, borrowed: y^n (current(): the particles with sound_
+  // and p_rho2_) or the predictor's y* (predicted_.fields()). The pressures enter the momentum
+  // equation through p / rho^2 (p_rho2), per particle.
+  struct StageFields {
+    const std::array<std::vector<Real>, Dim>& position;
+    const std::array<std::vector<Real>, Dim>& velocity;
+    const std::vector<Real>& density;
+    const std::vector<Real>& pressure;
+    const std::vector<Real>& sound;
+    const std::vector<Real>& p_rho2;
+  };
+  // The predictor's state y* (the first fluid_end() particles): the same fields, owned.
+  struct Stage {
+    std::array<std::vector<Real>, Dim> position{}, velocity{};
+    std::vector<Real> density, pressure, sound, p_rho2;
+    [[nodiscard]] StageFields fields() const noexcept {
+      return {position, velocity, density, pressure, sound, p_rho2};
+    }
+  };
+  [[nodiscard]] StageFields current() const noexcept {
+    return {particles_.position,
+            particles_.velocity,
+            particles_.density,
+            particles_.pressure,
+            sound_,
+            p_rho2_};
+  }
+  // The rates (accel_, drift_, drho_, max_mu_, shift_) of stage y.
+  void evaluate_rates(const StageFields& y);
+  // The step's parts: time.variable's step size from the rates of y^n, the predictor (y* from
+  // y^n, half = dt / 2) and the corrector (y^{n+1}, full = dt).
+  [[nodiscard]] double variable_step() const;
+  void predict(Real half);
+  void correct(Real full);
   // Extended: with the options beyond the paper's scheme (laminar viscosity, density
   // diffusion); false compiles them out of the default loop.
   template <bool Extended, class Kernel>
-  void pair_loop(const Kernel& kernel, const std::array<std::vector<Real>, Dim>& pos,
-                 const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
-                 const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2);
-  // The pressures enter the momentum equation through p / rho^2 (p_over_rho2), per particle.
+  void pair_loop(const Kernel& kernel, const StageFields& y);
   // The SIMD form of pair_loop<extended> (src/sph/pair_loop_simd.cpp), bit-identical to it, on
   // `team` threads; false (nothing done) where it does not apply (2^31 particles or more).
-  bool simd_pair_loop(const std::array<std::vector<Real>, Dim>& pos,
-                      const std::array<std::vector<Real>, Dim>& vel, const std::vector<Real>& rho,
-                      const std::vector<Real>& sound_speed, const std::vector<Real>& p_over_rho2,
-                      bool extended, int team);
+  bool simd_pair_loop(const StageFields& y, bool extended, int team);
   // The constants of both pair loops (plain and SIMD), computed in this one place so that the
   // two cannot drift apart: a's constants and its options' (set_pair_loop_options; the caller
   // sets options.extended).
@@ -253,11 +280,9 @@ class Solver {
   template <class Kernel>
   void shepard_filter(const Kernel& kernel);
   // Adami et al. (2012): the wall particles' pressure, density, sound speed and (no-slip)
-  // velocity from the fluid state of this stage (pressures prs).
+  // velocity from the fluid state of stage y.
   template <class Kernel>
-  void extrapolate_walls(const Kernel& kernel, const std::array<std::vector<Real>, Dim>& pos,
-                         const std::array<std::vector<Real>, Dim>& vel,
-                         const std::vector<Real>& rho, const std::vector<Real>& prs);
+  void extrapolate_walls(const Kernel& kernel, const StageFields& y);
   // Periodic axes: brings positions [0, count) back into [lower, upper).
   void wrap_positions(std::array<std::vector<Real>, Dim>& pos, std::size_t count) const;
   void find_neighbours(const std::array<std::vector<Real>, Dim>& pos);
@@ -290,13 +315,8 @@ class Solver {
   std::vector<Real> drho_;
   std::vector<Real> sound_;   // c_i
   std::vector<Real> max_mu_;  // max_j |mu_ij| for the variable step
-  std::array<std::vector<Real>, Dim> pos_half_{};
-  std::array<std::vector<Real>, Dim> vel_half_{};
-  std::vector<Real> rho_half_;
-  std::vector<Real> prs_half_;
-  std::vector<Real> sound_half_;
-  std::vector<Real> p_rho2_;       // p / rho^2 of y^n
-  std::vector<Real> p_rho2_half_;  // p / rho^2 of y*
+  std::vector<Real> p_rho2_;  // p / rho^2 of y^n
+  Stage predicted_;           // y*, the predictor's state
   // Dummy walls (size n_boundary, wall b is particle fluid_end() + b): the extrapolated state of
   // the current evaluation.
   std::vector<Real> wall_rho_;
