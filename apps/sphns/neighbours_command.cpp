@@ -1,21 +1,13 @@
 // `sphns neighbours`: exact neighbour search of the points of a CSV file, timed the way a
 // simulation step would use the search (a kept search object, full builds and steady-state
 // queries). Usage, output formats and errors: docs/cli.md.
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
-#include <chrono>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
+#include <functional>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -25,6 +17,7 @@
 
 #include "commands.hpp"
 #include "sphns/core/atomic_file.hpp"
+#include "sphns/core/dispatch.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/statistics.hpp"
 #include "sphns/core/stopwatch.hpp"
@@ -36,30 +29,9 @@ namespace sphns::cli {
 
 namespace {
 
-// Every option is taken as text and converted here, strictly and with messages naming the
-// option, rather than by CLI11 (which would, for instance, read "--moving -1" as 2^64 - 1).
-struct RawOptions {
-  std::string input;
-  std::string radius;
-  std::string method = "sorted-cells";
-  std::string cell_size;
-  std::string skin;
-  std::string alpha;
-  std::string moving;
-  std::string dim;
-  std::string precision = "double";
-  std::string repeat = "1";
-  std::string output;
-  std::string refresh = "safe";
-  std::string max_memory = "4096";
-  std::string threads = "1";
-  std::string box;       // LO,HI per axis
-  std::string periodic;  // axis letters, e.g. x,z
-  bool summary = false;
-  bool half = false;
-};
-
-// The validated request.
+// What the command line asks for. CLI11 parses every option straight into its field
+// (add_search_options, add_run_options); check_method_options settles what depends on several
+// options, and domain_of what depends on the input's dimension.
 struct Request {
   std::string input;
   std::string output;  // empty: no pairs file
@@ -68,13 +40,14 @@ struct Request {
   ListKind list_kind = ListKind::full;
   RefreshPolicy refresh = RefreshPolicy::safe;
   double radius = 0;
-  double cell_size = 0;  // 0: the method's default (the reach radius)
-  double skin = 0;       // 0 for the methods without Verlet lists
+  std::optional<double> cell_size;  // none or 0: the method's default (the reach radius)
+  std::optional<double> skin;       // --skin, or (A - 1) R from --alpha; none without Verlet lists
+  std::optional<double> alpha;
   std::optional<std::uint64_t> moving;
   int dim = 0;  // 0: the file's column count
-  bool single_precision = false;
+  Precision precision = Precision::double_;
   std::size_t repeat = 1;
-  std::size_t memory_limit_bytes = 0;
+  std::size_t memory_limit_bytes = std::size_t{4096} << 20;  // --max-memory 4096 (MiB)
   int threads = 1;
   std::vector<double> box;         // lo, hi per axis; empty: no fixed box
   std::array<bool, 3> periodic{};  // per axis x, y, z
@@ -93,21 +66,65 @@ std::string num(double v) {
   return std::string(buffer, end);
 }
 
-// A finite decimal number; the whole value must parse.
-double real_option(std::string_view option, const std::string& text) {
+// --- The options' values ---------------------------------------------------------------------
+// Each conversion reads the whole text strictly or throws InvalidParameter with a message that
+// CLI11 prints after the option's name ("--radius: 'abc' is not a number", add_value). Where an
+// empty text means "not given", the conversion says so.
+
+// A finite decimal number, with an optional leading '+' (CLI11's own reading would take "0x10",
+// "nan" or " 1" and round through long double).
+double real_value(const std::string& text) {
   double v = 0;
   const char* const last = text.data() + text.size();
   const char* first = text.data();
   if (first != last && *first == '+')
     ++first;
   const auto [ptr, ec] = std::from_chars(first, last, v, std::chars_format::general);
-  if (text.empty() || ec == std::errc::invalid_argument || ptr != last) {
-    throw InvalidParameter(std::string(option) + ": " + quote(text) + " is not a number");
-  }
-  if (ec == std::errc::result_out_of_range || !std::isfinite(v)) {
-    throw InvalidParameter(std::string(option) + ": " + quote(text) + " is not a finite number");
-  }
+  if (text.empty() || ec == std::errc::invalid_argument || ptr != last)
+    throw InvalidParameter(quote(text) + " is not a number");
+  if (ec == std::errc::result_out_of_range || !std::isfinite(v))
+    throw InvalidParameter(quote(text) + " is not a finite number");
   return v;
+}
+
+// A non-negative decimal integer (CLI11's own reading takes "-1" as 2^64 - 1 and "010" as 8).
+std::uint64_t count_value(const std::string& text) {
+  std::uint64_t v = 0;
+  const char* const last = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), last, v, 10);
+  if (text.empty() || ec == std::errc::invalid_argument || ptr != last)
+    throw InvalidParameter(quote(text) + " is not a non-negative integer");
+  if (ec == std::errc::result_out_of_range)
+    throw InvalidParameter(quote(text) + " is too large");
+  return v;
+}
+
+// `convert`, with an empty text for "not given".
+template <class Convert>
+auto optional_value(Convert convert) {
+  return [convert](const std::string& text) -> std::optional<decltype(convert(text))> {
+    if (text.empty())
+      return std::nullopt;
+    return convert(text);
+  };
+}
+
+// --max-memory MIB in whole bytes, still as a double: the range check precedes the cast.
+double mib_bytes(const std::string& text) {
+  return std::floor(real_value(text) * 1048576.0);
+}
+
+// --dim: 2 or 3; empty: the file's column count (0).
+int dimension_value(const std::string& text) {
+  if (!text.empty() && text != "2" && text != "3")
+    throw InvalidParameter(quote(text) + " is not 2 or 3");
+  return text.empty() ? 0 : text == "2" ? 2 : 3;
+}
+
+Precision precision_value(const std::string& text) {
+  if (text != "float" && text != "double")
+    throw InvalidParameter(quote(text) + " is not float or double");
+  return text == "float" ? Precision::single : Precision::double_;
 }
 
 // The comma-separated fields of an option's value ("a,b,c"); an empty field is kept.
@@ -123,148 +140,184 @@ std::vector<std::string> split_commas(const std::string& text) {
   }
 }
 
-// --box LO,HI[,LO,HI[,LO,HI]] and --periodic x[,y[,z]]; the counts against the dimension are
-// checked once the input's dimension is known (domain_of).
-void validate_domain(const RawOptions& raw, Request& r) {
-  if (!raw.box.empty()) {
-    const auto fields = split_commas(raw.box);
-    for (const auto& f : fields)
-      r.box.push_back(real_option("--box", f));
-    if (r.box.size() % 2 != 0 || r.box.size() < 4 || r.box.size() > 6) {
-      throw InvalidParameter("--box: " + quote(raw.box) + " has " + std::to_string(fields.size()) +
-                             " values; give LO,HI for each axis (4 values in 2D, 6 in 3D)");
-    }
+// --box LO,HI[,LO,HI[,LO,HI]]; empty: no box. The pairs against the dimension: domain_of.
+std::vector<double> box_value(const std::string& text) {
+  std::vector<double> box;
+  if (text.empty())
+    return box;
+  for (const auto& field : split_commas(text))
+    box.push_back(real_value(field));
+  if (box.size() % 2 != 0 || box.size() < 4 || box.size() > 6) {
+    throw InvalidParameter(quote(text) + " has " + std::to_string(box.size()) +
+                           " values; give LO,HI for each axis (4 values in 2D, 6 in 3D)");
   }
-  if (raw.periodic.empty())
-    return;
-  if (raw.box.empty())
-    throw InvalidParameter("--periodic needs --box: a periodic axis wraps around the box");
-  for (const auto& axis : split_commas(raw.periodic)) {
+  return box;
+}
+
+// --periodic x[,y[,z]]; empty: none. The axes against the dimension: domain_of.
+std::array<bool, 3> periodic_value(const std::string& text) {
+  std::array<bool, 3> periodic{};
+  if (text.empty())
+    return periodic;
+  for (const auto& axis : split_commas(text)) {
     const auto k = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
-    if (k < 0) {
-      throw InvalidParameter("--periodic: " + quote(axis) +
+    if (k < 0)
+      throw InvalidParameter(quote(axis) +
                              " is not an axis; give letters x, y, z separated by commas");
-    }
-    if (r.periodic[k])
-      throw InvalidParameter("--periodic: axis " + axis + " is given twice");
-    r.periodic[k] = true;
+    if (periodic[k])
+      throw InvalidParameter("axis " + axis + " is given twice");
+    periodic[k] = true;
   }
+  return periodic;
 }
 
-// A non-negative decimal integer.
-std::uint64_t count_option(std::string_view option, const std::string& text) {
-  std::uint64_t v = 0;
-  const char* const last = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), last, v, 10);
-  if (text.empty() || ec == std::errc::invalid_argument || ptr != last) {
-    throw InvalidParameter(std::string(option) + ": " + quote(text) +
-                           " is not a non-negative integer");
-  }
-  if (ec == std::errc::result_out_of_range) {
-    throw InvalidParameter(std::string(option) + ": " + quote(text) + " is too large");
-  }
-  return v;
+// --- The options -------------------------------------------------------------------------------
+
+// The CLI11 check that `convert` takes the text; CLI11 puts "NAME: " before its message.
+template <class Convert>
+std::function<std::string(const std::string&)> converts(Convert convert) {
+  return [convert](const std::string& text) {
+    try {
+      static_cast<void>(convert(text));
+    } catch (const InvalidParameter& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
 }
 
-Request validate(const RawOptions& raw) {
-  Request r;
-  r.input = raw.input;
-  r.output = raw.output;
-  r.summary = raw.summary;
-  r.list_kind = raw.half ? ListKind::half : ListKind::full;
-  try {
-    r.method = parse_method(raw.method);
-  } catch (const InvalidParameter& e) {
-    throw InvalidParameter(std::string("--method: ") + e.what());
-  }
-  try {
-    r.refresh = parse_refresh_policy(raw.refresh);
-  } catch (const InvalidParameter& e) {
-    throw InvalidParameter(std::string("--refresh: ") + e.what());
-  }
-  if (raw.precision == "float") {
-    r.single_precision = true;
-  } else if (raw.precision != "double") {
-    throw InvalidParameter("--precision: " + quote(raw.precision) + " is not float or double");
-  }
-  if (!raw.dim.empty()) {
-    if (raw.dim != "2" && raw.dim != "3") {
-      throw InvalidParameter("--dim: " + quote(raw.dim) + " is not 2 or 3");
-    }
-    r.dim = raw.dim == "2" ? 2 : 3;
-  }
+// Adds the option `name`: CLI11 checks its text with `convert`, runs the checks added to the
+// option next (which keep the value within T), then stores the converted value in `field`.
+template <class T, class Convert>
+CLI::Option* add_value(CLI::App& cmd, const std::string& name, T& field, Convert convert,
+                       const std::string& help, const std::string& type) {
+  const auto store = [&field, convert](const std::string& text) {
+    field = static_cast<T>(convert(text));
+  };
+  return cmd.add_option_function<std::string>(name, store, help)
+      ->type_name(type)
+      ->check(converts(convert));
+}
 
-  r.radius = real_option("--radius", raw.radius);
-  if (!(r.radius > 0))
-    throw InvalidParameter("--radius must be > 0 (got " + raw.radius + ")");
+// A range check on the value `convert` reads (an empty text, an option not given, passes). Its
+// message "NAME must be ..." ({} stands for the text) names the option without CLI11's colon,
+// so it is thrown rather than returned to CLI11; the exit status is 2 either way.
+template <class Convert, class Ok>
+CLI::Option* check_range(CLI::Option* option, Convert convert, Ok ok, const std::string& message) {
+  return option->check([name = option->get_name(), convert, ok, message](const std::string& text) {
+    if (!text.empty() && !ok(convert(text))) {
+      std::string m = message;
+      m.replace(m.find("{}"), 2, text);
+      throw InvalidParameter(name + " " + m);
+    }
+    return std::string();
+  });
+}
 
-  SearchParams<2, double> kind_of;
-  kind_of.method = r.method;
-  const bool verlet = kind_of.uses_verlet();
-  const bool grid = kind_of.uses_grid();
-  if (!raw.cell_size.empty()) {
-    r.cell_size = real_option("--cell-size", raw.cell_size);
-    if (r.cell_size < 0) {
-      throw InvalidParameter("--cell-size must be >= 0 (got " + raw.cell_size +
-                             "; 0 means the method's default)");
-    }
-    if (!grid) {
-      std::cerr << "sphns: note: --cell-size is ignored by method " << to_string(r.method)
-                << " (no cell list)\n";
-    }
+// The options of the search: the input, the radius, the method, its cells and Verlet lists.
+void add_search_options(CLI::App& cmd, Request& r) {
+  cmd.add_option("--input", r.input, "CSV file of points: x,y[,z] per line")
+      ->required()
+      ->type_name("FILE");
+  auto* radius = add_value(cmd, "--radius", r.radius, real_value,
+                           "Cut-off radius R (neighbours: distance < R)", "R");
+  check_range(
+      radius->required(), real_value, [](double v) { return v > 0; }, "must be > 0 (got {})");
+  add_value(cmd, "--method", r.method, parse_method,
+            "brute-force, verlet-list, cell-list, cell-verlet (the paper's four), "
+            "sorted-cells (default) or sorted-verlet",
+            "METHOD");
+  const auto optional_real = optional_value(real_value);
+  check_range(
+      add_value(cmd, "--cell-size", r.cell_size, optional_real,
+                "Cell side L (default 0: R for cell-list, R + skin for cell-verlet, "
+                "R for sorted-cells)",
+                "L"),
+      real_value, [](double v) { return v >= 0; },
+      "must be >= 0 (got {}; 0 means the method's default)");
+  auto* skin = add_value(cmd, "--skin", r.skin, optional_real, "Verlet skin S = rv - R", "S");
+  check_range(
+      skin, real_value, [](double v) { return v >= 0; }, "must be >= 0 (got {})");
+  auto* alpha = add_value(cmd, "--alpha", r.alpha, optional_real,
+                          "Verlet ratio A = rv / R (skin (A-1) R)", "A");
+  check_range(
+      alpha, real_value, [](double v) { return v >= 1; }, "must be >= 1 (alpha = rv/rc; got {})");
+  skin->excludes(alpha);
+  alpha->excludes(skin);
+  add_value(cmd, "--refresh", r.refresh, parse_refresh_policy,
+            "Verlet refresh policy: paper or safe (default)", "POLICY");
+}
+
+// The options of the queries, the precision, the timing, the threads, the domain and the output.
+void add_run_options(CLI::App& cmd, Request& r) {
+  add_value(cmd, "--moving", r.moving, optional_value(count_value),
+            "The first N points are the queries (default all)", "N");
+  add_value(cmd, "--dim", r.dim, dimension_value, "2 or 3 (default: the file's column count)", "D");
+  add_value(cmd, "--precision", r.precision, precision_value, "float or double (default)", "P");
+  check_range(
+      add_value(cmd, "--repeat", r.repeat, count_value,
+                "Timed builds and queries, K each (default 1)", "K"),
+      count_value, [](std::uint64_t k) { return k >= 1 && k <= max_repeat; },
+      "must be between 1 and " + std::to_string(max_repeat) + " (got {})");
+  check_range(
+      add_value(cmd, "--threads", r.threads, count_value,
+                "Threads for sorted-cells / sorted-verlet (default 1; 0: OpenMP's default)", "N"),
+      count_value, [](std::uint64_t n) { return n <= 256; }, "must be between 0 and 256 (got {})");
+  check_range(
+      add_value(cmd, "--max-memory", r.memory_limit_bytes, mib_bytes,
+                "Memory cap of the cell grid in MiB (4096)", "MIB"),
+      mib_bytes, [](double bytes) { return bytes >= 1 && bytes < 0x1p63; },
+      "must be a positive number of MiB below 2^43 (got {})");
+  add_value(cmd, "--box", r.box, box_value,
+            "Fixed box, LO,HI per axis (points outside it are an error)", "LO,HI,...");
+  // Added after --box, so that CLI11 has stored r.box when it checks --periodic.
+  cmd.add_option_function<std::string>(
+         "--periodic", [&r](const std::string& text) { r.periodic = periodic_value(text); },
+         "Periodic axes (minimum image), letters x,y,z separated by commas; needs --box")
+      ->type_name("AXES")
+      ->check([&r](const std::string& text) {
+        if (!text.empty() && r.box.empty())
+          throw InvalidParameter("--periodic needs --box: a periodic axis wraps around the box");
+        return std::string();
+      })
+      ->check(converts(periodic_value));
+  cmd.add_option("--output", r.output, "Write the pairs i,j (sorted) to this CSV file")
+      ->type_name("PAIRS.csv");
+  cmd.add_flag_callback(
+      "--half", [&r] { r.list_kind = ListKind::half; }, "Half lists: each pair once, j > i");
+  cmd.add_flag("--summary", r.summary, "Print one JSON object with counts and timings");
+}
+
+// What depends on several options, once CLI11 has parsed them all: the skin of a Verlet method
+// (--skin, or --alpha with --radius), and a note for each option that the method ignores.
+void check_method_options(Request& r) {
+  if (r.cell_size && !uses_cells(r.method)) {
+    std::cerr << "sphns: note: --cell-size is ignored by method " << to_string(r.method)
+              << " (no cell list)\n";
   }
-  double skin = 0;
-  if (!raw.skin.empty()) {
-    skin = real_option("--skin", raw.skin);
-    if (skin < 0)
-      throw InvalidParameter("--skin must be >= 0 (got " + raw.skin + ")");
-  } else if (!raw.alpha.empty()) {
-    const double alpha = real_option("--alpha", raw.alpha);
-    if (alpha < 1) {
-      throw InvalidParameter("--alpha must be >= 1 (alpha = rv/rc; got " + raw.alpha + ")");
-    }
-    skin = (alpha - 1) * r.radius;
-    if (!std::isfinite(skin))
+  const bool skin_given = r.skin || r.alpha;
+  if (r.alpha) {
+    r.skin = (*r.alpha - 1) * r.radius;
+    if (!std::isfinite(*r.skin))
       throw InvalidParameter("--alpha: skin (alpha - 1) * R overflows");
   }
-  if (verlet) {
-    if (!(skin > 0)) {
+  if (keeps_verlet_lists(r.method)) {
+    if (!(r.skin.value_or(0) > 0)) {
       throw InvalidParameter("--method " + std::string(to_string(r.method)) +
                              " keeps Verlet lists and needs a skin > 0: give --skin S > 0 or "
                              "--alpha A > 1" +
-                             (raw.skin.empty() && raw.alpha.empty() ? "" : " (got skin 0)"));
+                             (skin_given ? " (got skin 0)" : ""));
     }
-    r.skin = skin;
-  } else if (!raw.skin.empty() || !raw.alpha.empty() || raw.refresh != "safe") {
+    return;
+  }
+  if (skin_given || r.refresh != RefreshPolicy::safe) {
     std::cerr << "sphns: note: --skin, --alpha and --refresh are ignored by method "
               << to_string(r.method) << " (no Verlet lists)\n";
   }
-
-  if (!raw.moving.empty())
-    r.moving = count_option("--moving", raw.moving);
-
-  const std::uint64_t repeat = count_option("--repeat", raw.repeat);
-  if (repeat < 1 || repeat > max_repeat) {
-    throw InvalidParameter("--repeat must be between 1 and " + std::to_string(max_repeat) +
-                           " (got " + raw.repeat + ")");
-  }
-  r.repeat = static_cast<std::size_t>(repeat);
-
-  const double mib = real_option("--max-memory", raw.max_memory);
-  const double bytes = std::floor(mib * 1048576.0);
-  if (!(bytes >= 1) || bytes >= 0x1p63) {
-    throw InvalidParameter("--max-memory must be a positive number of MiB below 2^43 (got " +
-                           raw.max_memory + ")");
-  }
-  r.memory_limit_bytes = static_cast<std::size_t>(bytes);
-  const std::uint64_t threads = count_option("--threads", raw.threads);
-  if (threads > 256) {
-    throw InvalidParameter("--threads must be between 0 and 256 (got " + raw.threads + ")");
-  }
-  r.threads = static_cast<int>(threads);
-  validate_domain(raw, r);
-  return r;
+  r.skin.reset();
 }
+
+// --- The search --------------------------------------------------------------------------------
 
 // A length option in the working precision: it must stay finite, and nonzero if it was.
 template <std::floating_point Real>
@@ -307,6 +360,80 @@ Domain<Dim, Real> domain_of(const Request& r) {
   }
   return domain;
 }
+
+// The points of the input; the first --moving of them are the queries.
+template <int Dim, std::floating_point Real>
+PointCloud<Dim, Real> read_points(const Request& r, std::string_view text) {
+  PointCloud<Dim, Real> cloud = parse_points_csv<Dim, Real>(text, r.input);
+  const std::size_t points = cloud.size();
+  if (r.moving) {
+    if (*r.moving < 1 || *r.moving > points) {
+      throw InvalidParameter("--moving " + std::to_string(*r.moving) +
+                             " is out of range: " + r.input + " has " + std::to_string(points) +
+                             " points, so N must be between 1 and " + std::to_string(points));
+    }
+    cloud.n_moving = static_cast<std::size_t>(*r.moving);
+  }
+  return cloud;
+}
+
+template <int Dim, std::floating_point Real>
+SearchParams<Dim, Real> search_params(const Request& r) {
+  SearchParams<Dim, Real> params;
+  params.method = r.method;
+  params.radius = working<Real>(r.radius, "--radius");
+  params.list_kind = r.list_kind;
+  params.verlet.skin = working<Real>(r.skin.value_or(0), "--skin");
+  params.verlet.refresh = r.refresh;
+  params.grid.cell_size = working<Real>(r.cell_size.value_or(0), "--cell-size");
+  params.grid.memory_limit_bytes = r.memory_limit_bytes;
+  params.threads = r.threads;
+  params.domain = domain_of<Dim, Real>(r);
+  return params;
+}
+
+// The medians of the timed searches, and the counters of the first of each kind.
+struct Timing {
+  double build_seconds = 0;
+  double query_seconds = 0;
+  SearchStats build;
+  SearchStats query;
+};
+
+// `repeat` full builds (every structure laid again, the buffers of the previous build kept),
+// then as many steady-state queries (the positions have not moved, as in a step with no refresh
+// due); `list` holds the last result.
+template <int Dim, std::floating_point Real>
+Timing time_search(NeighbourSearch<Dim, Real>& search, const Positions<Dim, Real>& positions,
+                   std::size_t repeat, NeighbourList& list) {
+  Timing timing;
+  std::vector<double> build_times(repeat), query_times(repeat);
+  try {
+    for (std::size_t k = 0; k < repeat; ++k) {
+      search.invalidate();
+      const Stopwatch build_time;
+      search.find_neighbours(positions, list);
+      build_times[k] = build_time.seconds();
+      if (k == 0)
+        timing.build = search.stats();
+    }
+    search.reset_counters();
+    for (std::size_t k = 0; k < repeat; ++k) {
+      const Stopwatch query_time;
+      search.find_neighbours(positions, list);
+      query_times[k] = query_time.seconds();
+      if (k == 0)
+        timing.query = search.stats();
+    }
+  } catch (const ResourceLimit& e) {
+    throw ResourceLimit(std::string(e.what()) + " (see --cell-size and --max-memory)");
+  }
+  timing.build_seconds = median(build_times);
+  timing.query_seconds = median(query_times);
+  return timing;
+}
+
+// --- The outputs -------------------------------------------------------------------------------
 
 // The summary's "box" ([lo, hi] per axis, or null) and "periodic" (the periodic axes' letters).
 template <int Dim, std::floating_point Real>
@@ -357,67 +484,86 @@ void write_pairs(const NeighbourList& list, AtomicFile& out) {
   out.write(buffer);
 }
 
+// What one run measured, for the summary and the text lines.
 template <int Dim, std::floating_point Real>
-double effective_cell_side(const NeighbourSearch<Dim, Real>& search) {
-  return search.cell_side();
+struct Measured {
+  const SearchParams<Dim, Real>& params;
+  const NeighbourSearch<Dim, Real>& search;
+  const NeighbourList& list;
+  std::size_t points = 0;
+  std::size_t queries = 0;
+  Timing timing;
+};
+
+template <std::floating_point Real>
+constexpr const char* precision_name = sizeof(Real) == sizeof(float) ? "float" : "double";
+
+// The --summary object (docs/cli.md, "Summary"); keys that the method has no use for are null.
+template <int Dim, std::floating_point Real>
+nlohmann::ordered_json summary(const Request& r, const Measured<Dim, Real>& m) {
+  using json = nlohmann::ordered_json;
+  const bool grid = m.params.uses_grid();
+  const bool verlet = m.params.uses_verlet();
+  const SearchStats& final_stats = m.search.stats();
+  json j;
+  j["method"] = std::string(to_string(r.method));
+  j["dimension"] = Dim;
+  j["precision"] = precision_name<Real>;
+  j["points"] = m.points;
+  j["queries"] = m.queries;
+  j["list"] = std::string(to_string(r.list_kind));
+  j["pairs"] = m.list.pair_count();
+  j["radius"] = r.radius;
+  add_domain(m.params.domain, j);
+  const auto default_cell = double(m.params.verlet_radius());  // every cell method's default
+  const double cell_size = r.cell_size.value_or(0);
+  j["cell_size"] = grid ? json(cell_size > 0 ? cell_size : default_cell) : json(nullptr);
+  j["threads"] = r.threads;
+  j["simd"] = simd_target();  // which kernels measured build_seconds (--simd, docs/cli.md)
+  j["cell_side"] = grid ? json(m.search.cell_side()) : json(nullptr);
+  j["skin"] = verlet ? json(r.skin.value_or(0)) : json(nullptr);
+  j["refresh"] = verlet ? json(std::string(to_string(r.refresh))) : json(nullptr);
+  j["repeat"] = r.repeat;
+  j["build_seconds"] = m.timing.build_seconds;
+  j["query_seconds"] = m.timing.query_seconds;
+  j["distance_evaluations"] = m.timing.build.distance_evaluations;
+  j["query_distance_evaluations"] = m.timing.query.distance_evaluations;
+  j["axis_tests"] = m.timing.build.axis_tests;
+  j["filled_cells"] = grid ? json(final_stats.filled_cells) : json(nullptr);
+  j["grid_cells"] = grid ? json(final_stats.grid_cells) : json(nullptr);
+  j["bytes"] = final_stats.bytes;
+  j["list_bytes"] = m.list.bytes();
+  j["input"] = r.input;
+  j["output"] = r.output.empty() ? json(nullptr) : json(r.output);
+  return j;
+}
+
+// The two human-readable lines, and a third when the pairs were written.
+template <int Dim, std::floating_point Real>
+void print_lines(const Request& r, const Measured<Dim, Real>& m, bool wrote) {
+  std::cout << to_string(r.method) << ", " << Dim << "D " << precision_name<Real> << ": "
+            << m.points << " points, " << m.queries << " queries, " << m.list.pair_count()
+            << " pairs (" << to_string(r.list_kind) << " list) within radius " << num(r.radius)
+            << "\n"
+            << "build " << m.timing.build_seconds * 1e3 << " ms, query "
+            << m.timing.query_seconds * 1e3 << " ms (median of " << r.repeat << "), "
+            << m.timing.build.distance_evaluations << " distance evaluations per build, "
+            << m.search.stats().bytes << " bytes\n";
+  if (wrote)
+    std::cout << "wrote " << m.list.pair_count() << " pairs to " << r.output << "\n";
 }
 
 template <int Dim, std::floating_point Real>
 int run(const Request& r, std::string_view text) {
-  PointCloud<Dim, Real> cloud = parse_points_csv<Dim, Real>(text, r.input);
-  const std::size_t points = cloud.size();
-  if (r.moving) {
-    if (*r.moving < 1 || *r.moving > points) {
-      throw InvalidParameter("--moving " + std::to_string(*r.moving) +
-                             " is out of range: " + r.input + " has " + std::to_string(points) +
-                             " points, so N must be between 1 and " + std::to_string(points));
-    }
-    cloud.n_moving = static_cast<std::size_t>(*r.moving);
-  }
-
-  SearchParams<Dim, Real> params;
-  params.method = r.method;
-  params.radius = working<Real>(r.radius, "--radius");
-  params.list_kind = r.list_kind;
-  params.verlet.skin = working<Real>(r.skin, "--skin");
-  params.verlet.refresh = r.refresh;
-  params.grid.cell_size = working<Real>(r.cell_size, "--cell-size");
-  params.grid.memory_limit_bytes = r.memory_limit_bytes;
-  params.threads = r.threads;
-  params.domain = domain_of<Dim, Real>(r);
-
+  const PointCloud<Dim, Real> cloud = read_points<Dim, Real>(r, text);
+  const SearchParams<Dim, Real> params = search_params<Dim, Real>(r);
   // Created before the search so that an unwritable output fails at once; removed on any error.
   std::optional<AtomicFile> output;
   if (!r.output.empty())
     on_output_file([&] { output.emplace(r.output); });
-
   const auto search = make_search(params);
-  const Positions<Dim, Real> positions = cloud.positions();
   NeighbourList list;
-  std::vector<double> build_times(r.repeat), query_times(r.repeat);
-  SearchStats build_stats, query_stats;
-  try {
-    // Full builds: every structure laid again, the buffers of the previous build kept.
-    for (std::size_t k = 0; k < r.repeat; ++k) {
-      search->invalidate();
-      const Stopwatch build_time;
-      search->find_neighbours(positions, list);
-      build_times[k] = build_time.seconds();
-      if (k == 0)
-        build_stats = search->stats();
-    }
-    // Steady state: the positions have not moved, as in a step with no refresh due.
-    search->reset_counters();
-    for (std::size_t k = 0; k < r.repeat; ++k) {
-      const Stopwatch query_time;
-      search->find_neighbours(positions, list);
-      query_times[k] = query_time.seconds();
-      if (k == 0)
-        query_stats = search->stats();
-    }
-  } catch (const ResourceLimit& e) {
-    throw ResourceLimit(std::string(e.what()) + " (see --cell-size and --max-memory)");
-  }
+  const Timing timing = time_search(*search, cloud.positions(), r.repeat, list);
   list.sort_rows();
   if (output) {
     on_output_file([&] {
@@ -425,60 +571,11 @@ int run(const Request& r, std::string_view text) {
       output->commit();
     });
   }
-
-  const SearchStats& final_stats = search->stats();
-  const double build_seconds = median(build_times);
-  const double query_seconds = median(query_times);
-  const bool grid = params.uses_grid();
-  const bool verlet = params.uses_verlet();
-  if (r.summary) {
-    nlohmann::ordered_json j;
-    j["method"] = std::string(to_string(r.method));
-    j["dimension"] = Dim;
-    j["precision"] = sizeof(Real) == sizeof(float) ? "float" : "double";
-    j["points"] = points;
-    j["queries"] = cloud.n_moving;
-    j["list"] = std::string(to_string(r.list_kind));
-    j["pairs"] = list.pair_count();
-    j["radius"] = r.radius;
-    add_domain(params.domain, j);
-    const auto default_cell = double(params.verlet_radius());  // every cell method's default
-    j["cell_size"] = grid ? nlohmann::ordered_json(r.cell_size > 0 ? r.cell_size : default_cell)
-                          : nlohmann::ordered_json(nullptr);
-    j["threads"] = r.threads;
-    j["simd"] = simd_target();  // which kernels measured build_seconds (--simd, docs/cli.md)
-    j["cell_side"] = grid ? nlohmann::ordered_json(effective_cell_side(*search))
-                          : nlohmann::ordered_json(nullptr);
-    j["skin"] = verlet ? nlohmann::ordered_json(r.skin) : nlohmann::ordered_json(nullptr);
-    j["refresh"] = verlet ? nlohmann::ordered_json(std::string(to_string(r.refresh)))
-                          : nlohmann::ordered_json(nullptr);
-    j["repeat"] = r.repeat;
-    j["build_seconds"] = build_seconds;
-    j["query_seconds"] = query_seconds;
-    j["distance_evaluations"] = build_stats.distance_evaluations;
-    j["query_distance_evaluations"] = query_stats.distance_evaluations;
-    j["axis_tests"] = build_stats.axis_tests;
-    j["filled_cells"] =
-        grid ? nlohmann::ordered_json(final_stats.filled_cells) : nlohmann::ordered_json(nullptr);
-    j["grid_cells"] =
-        grid ? nlohmann::ordered_json(final_stats.grid_cells) : nlohmann::ordered_json(nullptr);
-    j["bytes"] = final_stats.bytes;
-    j["list_bytes"] = list.bytes();
-    j["input"] = r.input;
-    j["output"] =
-        r.output.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.output);
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << to_string(r.method) << ", " << Dim << "D "
-              << (sizeof(Real) == sizeof(float) ? "float" : "double") << ": " << points
-              << " points, " << cloud.n_moving << " queries, " << list.pair_count() << " pairs ("
-              << to_string(r.list_kind) << " list) within radius " << num(r.radius) << "\n"
-              << "build " << build_seconds * 1e3 << " ms, query " << query_seconds * 1e3
-              << " ms (median of " << r.repeat << "), " << build_stats.distance_evaluations
-              << " distance evaluations per build, " << final_stats.bytes << " bytes\n";
-    if (output)
-      std::cout << "wrote " << list.pair_count() << " pairs to " << r.output << "\n";
-  }
+  const Measured<Dim, Real> measured{params, *search, list, cloud.size(), cloud.n_moving, timing};
+  if (r.summary)
+    std::cout << summary(r, measured).dump() << "\n";
+  else
+    print_lines(r, measured, output.has_value());
   std::cout.flush();
   return std::cout ? 0 : 2;
 }
@@ -488,62 +585,21 @@ int run(const Request& r, std::string_view text) {
 Action add_neighbours_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("neighbours",
                                  "Find the neighbours of points in a CSV file and time the search");
-  auto raw = std::make_shared<RawOptions>();
-  cmd->add_option("--input", raw->input, "CSV file of points: x,y[,z] per line")
-      ->required()
-      ->type_name("FILE");
-  cmd->add_option("--radius", raw->radius, "Cut-off radius R (neighbours: distance < R)")
-      ->required()
-      ->type_name("R");
-  cmd->add_option("--method", raw->method,
-                  "brute-force, verlet-list, cell-list, cell-verlet (the paper's four), "
-                  "sorted-cells (default) or sorted-verlet")
-      ->type_name("METHOD");
-  cmd->add_option("--cell-size", raw->cell_size,
-                  "Cell side L (default 0: R for cell-list, R + skin for cell-verlet, "
-                  "R for sorted-cells)")
-      ->type_name("L");
-  auto* skin = cmd->add_option("--skin", raw->skin, "Verlet skin S = rv - R")->type_name("S");
-  auto* alpha = cmd->add_option("--alpha", raw->alpha, "Verlet ratio A = rv / R (skin (A-1) R)")
-                    ->type_name("A");
-  skin->excludes(alpha);
-  alpha->excludes(skin);
-  cmd->add_option("--refresh", raw->refresh, "Verlet refresh policy: paper or safe (default)")
-      ->type_name("POLICY");
-  cmd->add_option("--moving", raw->moving, "The first N points are the queries (default all)")
-      ->type_name("N");
-  cmd->add_option("--dim", raw->dim, "2 or 3 (default: the file's column count)")->type_name("D");
-  cmd->add_option("--precision", raw->precision, "float or double (default)")->type_name("P");
-  cmd->add_option("--repeat", raw->repeat, "Timed builds and queries, K each (default 1)")
-      ->type_name("K");
-  cmd->add_option("--threads", raw->threads,
-                  "Threads for sorted-cells / sorted-verlet (default 1; 0: OpenMP's default)")
-      ->type_name("N");
-  cmd->add_option("--max-memory", raw->max_memory, "Memory cap of the cell grid in MiB (4096)")
-      ->type_name("MIB");
-  cmd->add_option("--box", raw->box, "Fixed box, LO,HI per axis (points outside it are an error)")
-      ->type_name("LO,HI,...");
-  cmd->add_option("--periodic", raw->periodic,
-                  "Periodic axes (minimum image), letters x,y,z separated by commas; needs --box")
-      ->type_name("AXES");
-  cmd->add_option("--output", raw->output, "Write the pairs i,j (sorted) to this CSV file")
-      ->type_name("PAIRS.csv");
-  cmd->add_flag("--half", raw->half, "Half lists: each pair once, j > i");
-  cmd->add_flag("--summary", raw->summary, "Print one JSON object with counts and timings");
-
-  return [raw]() -> int {
-    const Request request = validate(*raw);
-    const std::string text = read_text_file(request.input);
-    const int columns = points_csv_columns(text, request.input);
-    if (request.dim != 0 && request.dim != columns) {
-      throw InvalidParameter("--dim " + std::to_string(request.dim) + " disagrees with " +
-                             request.input + ", which has " + std::to_string(columns) + " columns");
+  auto request = std::make_shared<Request>();
+  add_search_options(*cmd, *request);
+  add_run_options(*cmd, *request);
+  return [request]() -> int {
+    check_method_options(*request);
+    const Request& r = *request;
+    const std::string text = read_text_file(r.input);
+    const int columns = points_csv_columns(text, r.input);
+    if (r.dim != 0 && r.dim != columns) {
+      throw InvalidParameter("--dim " + std::to_string(r.dim) + " disagrees with " + r.input +
+                             ", which has " + std::to_string(columns) + " columns");
     }
-    if (columns == 2) {
-      return request.single_precision ? run<2, float>(request, text)
-                                      : run<2, double>(request, text);
-    }
-    return request.single_precision ? run<3, float>(request, text) : run<3, double>(request, text);
+    return visit_dim_real(columns, r.precision, [&]<int Dim, std::floating_point Real>() {
+      return run<Dim, Real>(r, text);
+    });
   };
 }
 

@@ -20,6 +20,7 @@
 #include "run_summary.hpp"
 #include "sphns/cases/dam_break.hpp"
 #include "sphns/core/atomic_file.hpp"
+#include "sphns/core/dispatch.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
@@ -723,9 +724,8 @@ SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 RunReport run_simulation(const RunConfig& config, std::ostream& log, bool terminal,
                          const RunControl& control) {
   config.validate();
-  if (config.dimension == 2)
-    return RunDriver<2>(config, log, terminal, control).run();
-  return RunDriver<3>(config, log, terminal, control).run();
+  return visit_dim(config.dimension,
+                   [&]<int Dim>() { return RunDriver<Dim>(config, log, terminal, control).run(); });
 }
 
 }  // namespace sphns

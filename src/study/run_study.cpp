@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sphns/core/atomic_file.hpp"
+#include "sphns/core/dispatch.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/core/text.hpp"
@@ -217,9 +218,8 @@ StudyReport run_dim(const StudySetup& setup, std::ostream& log, const StudyConte
 
 StudyReport run_study(const StudySetup& setup, std::ostream& log, const StudyContext& context) {
   setup.validate();
-  if (setup.run.dimension == 2)
-    return run_dim<2>(setup, log, context);
-  return run_dim<3>(setup, log, context);
+  return visit_dim(setup.run.dimension,
+                   [&]<int Dim>() { return run_dim<Dim>(setup, log, context); });
 }
 
 }  // namespace sphns::study
