@@ -427,7 +427,7 @@ void RunDriver<Dim>::write_output() {
   if (root()) {
     const SphParams& sp = solver_->sph_params();
     const FlowDiagnostics d =
-        measure_flow(p, sp.particle_mass, sp.reference_density, c_.geometry.spacing);
+        measure_flow(p, sp.particle_mass, sp.density, c_.geometry.spacing);
     const auto g = [](double v) { return significant(v, 10, "nan"); };
     const detail::RunTimers tm = timers_now();
     series_->append(fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", g(solver_->time()),
@@ -671,7 +671,7 @@ std::unique_ptr<Solver<2, double>> make_periodic_solver(const RunConfig& c, cons
   domain.periodic = {true, vortex};
   if (vortex) {
     const TaylorGreenFlow flow = c.taylor_green_flow();
-    const double rho0 = sp.reference_density, b = sp.sound_speed * sp.sound_speed * rho0 / 7;
+    const double rho0 = sp.density, b = sp.sound_speed * sp.sound_speed * rho0 / 7;
     for (std::size_t i = 0; i < particles.n_fluid; ++i) {
       const double x = particles.position[0][i], y = particles.position[1][i];
       const auto v = flow.velocity_at(x, y, 0);

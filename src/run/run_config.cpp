@@ -430,7 +430,7 @@ SphParams RunConfig::sph_params() const {
   const double d0 = geometry.spacing;
   p.kernel = sph.kernel;
   p.smoothing_length = smoothing_length();
-  p.reference_density = sph.density;
+  p.density = sph.density;
   p.particle_mass = sph.density * std::pow(d0, dimension);
   p.gravity = sph.gravity;
   p.body_acceleration = {sph.body_acceleration_x, 0, 0};
@@ -438,13 +438,13 @@ SphParams RunConfig::sph_params() const {
   p.wall = sph.wall;
   p.sound_speed = sound_speed();
   p.background_pressure = sph.background_pressure;
-  p.viscosity_alpha = sph.viscosity;
-  p.viscosity_eta2_factor = sph.eta2_factor;
+  p.viscosity = sph.viscosity;
+  p.eta2_factor = sph.eta2_factor;
   p.viscosity_model = sph.viscosity_model;
   p.kinematic_viscosity = sph.kinematic_viscosity;
   p.density_diffusion = sph.density_diffusion;
-  p.diffusion_delta = sph.delta;
-  p.xsph_epsilon = sph.xsph;
+  p.delta = sph.delta;
+  p.xsph = sph.xsph;
   p.shifting = sph.shifting;
   p.shepard_every = sph.shepard_every;
   p.repulsion_strength = sph.repulsion_strength.value_or(5.0 * sph.gravity * depth());

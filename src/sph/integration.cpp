@@ -79,7 +79,7 @@ void Solver<Dim, Real>::update_pressure(const std::vector<Real>& rho, std::vecto
                                         std::vector<Real>& sound, std::vector<Real>& p_rho2) const {
   // Tait equation (Monaghan 1994): p = B ((rho/rho0)^7 - 1), B = c0^2 rho0 / 7; the sound speed
   // c = sqrt(dp/drho) = c0 (rho/rho0)^3.
-  const Real rho0 = static_cast<Real>(sph_.reference_density);
+  const Real rho0 = static_cast<Real>(sph_.density);
   const Real inv_rho0 = Real(1) / rho0;
   const Real c0 = static_cast<Real>(sph_.sound_speed);
   const Real b = c0 * c0 * rho0 / Real(7);

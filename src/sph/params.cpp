@@ -28,7 +28,7 @@ void non_negative(const std::string& prefix, const char* key, double v) {
 void SphParams::validate(const std::string& prefix) const {
   positive(prefix, "smoothing_length", smoothing_length);
   positive(prefix, "particle_mass", particle_mass);
-  positive(prefix, "density", reference_density);
+  positive(prefix, "density", density);
   non_negative(prefix, "gravity", gravity);
   positive(prefix, "sound_speed", sound_speed);
   if (!std::isfinite(shifting) || shifting < 0 || shifting > 100)
@@ -39,11 +39,11 @@ void SphParams::validate(const std::string& prefix) const {
     if (!std::isfinite(a))
       bad(prefix, "body_acceleration", "must be finite", a);
   }
-  non_negative(prefix, "viscosity", viscosity_alpha);
-  non_negative(prefix, "eta2_factor", viscosity_eta2_factor);
+  non_negative(prefix, "viscosity", viscosity);
+  non_negative(prefix, "eta2_factor", eta2_factor);
   positive(prefix, "kinematic_viscosity", kinematic_viscosity);
-  if (!std::isfinite(diffusion_delta) || diffusion_delta < 0 || diffusion_delta > 1)
-    bad(prefix, "delta", "must be in [0, 1]", diffusion_delta);
+  if (!std::isfinite(delta) || delta < 0 || delta > 1)
+    bad(prefix, "delta", "must be in [0, 1]", delta);
   // Fourtakas' hydrostatic density difference rho0 ((1 + x)^(1/7) - 1), x = rho0 g z_ij / B,
   // is a binomial series in x (HydrostaticDifference) over the support, |z_ij| < 2h, where
   // |x| <= 14 g h / c0^2; the series is kept to |x| <= hydrostatic_max_x = 0.25 (c0 = 10
@@ -54,8 +54,8 @@ void SphParams::validate(const std::string& prefix) const {
         "fourtakas needs c0^2 >= 56 g h (the hydrostatic correction's series over 2h)",
         sound_speed);
   }
-  if (!std::isfinite(xsph_epsilon) || xsph_epsilon < 0 || xsph_epsilon > 1) {
-    bad(prefix, "xsph", "must be in [0, 1]", xsph_epsilon);
+  if (!std::isfinite(xsph) || xsph < 0 || xsph > 1) {
+    bad(prefix, "xsph", "must be in [0, 1]", xsph);
   }
   if (shepard_every < 0)
     bad(prefix, "shepard_every", "must be >= 0", shepard_every);

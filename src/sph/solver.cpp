@@ -39,9 +39,9 @@ ParticleSet<Dim, Real> make_hydrostatic_particles(const PointCloud<Dim, Real>& c
     set.velocity[k].assign(n, Real(0));
   }
   set.n_fluid = cloud.n_moving;
-  set.density.assign(n, static_cast<Real>(params.reference_density));
+  set.density.assign(n, static_cast<Real>(params.density));
   set.pressure.assign(n, Real(0));
-  const double rho0 = params.reference_density;
+  const double rho0 = params.density;
   const double b = params.sound_speed * params.sound_speed * rho0 / 7.0;
   for (std::size_t i = 0; i < set.n_fluid; ++i) {
     const double depth = std::max(0.0, surface - double(set.position[Dim - 1][i]));
@@ -67,7 +67,7 @@ Solver<Dim, Real>::Solver(ParticleSet<Dim, Real> particles, const SphParams& sph
   if (sph_.density_diffusion == DensityDiffusion::fourtakas) {
     // rho0 g / B = 7 g / c0^2 (Tait, B = rho0 c0^2 / 7); pairs are at most 2h apart.
     hydrostatic_ = HydrostaticDifference<Real>(
-        sph_.reference_density, 7.0 * sph_.gravity / (sph_.sound_speed * sph_.sound_speed),
+        sph_.density, 7.0 * sph_.gravity / (sph_.sound_speed * sph_.sound_speed),
         2.0 * sph_.smoothing_length);
   }
   if (!(domain_.max_lost_fraction >= 0 && domain_.max_lost_fraction <= 1)) {

@@ -25,7 +25,7 @@ void Solver<Dim, Real>::extrapolate_walls(const Kernel& kernel, const StageField
   const auto& prs = y.pressure;
   const std::ptrdiff_t walls = static_cast<std::ptrdiff_t>(particles_.n_boundary());
   const Real support2 = static_cast<Real>(4.0 * sph_.smoothing_length * sph_.smoothing_length);
-  const Real rho0 = static_cast<Real>(sph_.reference_density);
+  const Real rho0 = static_cast<Real>(sph_.density);
   const Real c0 = static_cast<Real>(sph_.sound_speed);
   const Real inv_b = Real(7) / (c0 * c0 * rho0);  // 1 / B of the Tait equation
   const bool no_slip = sph_.wall == WallCondition::no_slip;

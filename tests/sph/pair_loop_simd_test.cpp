@@ -155,7 +155,7 @@ TYPED_TEST(PairLoopSimd, RatesAreThePlainLoopsBitForBitOnEveryTarget) {
       };
       const auto expected = restored(plain_loop)->rates();
       // The comparison sees both terms: without either, the rates change.
-      const auto no_viscosity = restored([](SphParams& p) { p.viscosity_alpha = 0; })->rates();
+      const auto no_viscosity = restored([](SphParams& p) { p.viscosity = 0; })->rates();
       const auto no_repulsion = restored([](SphParams& p) { p.repulsion_strength = 0; })->rates();
       ASSERT_FALSE(same_bits(expected.acceleration[0], no_viscosity.acceleration[0])) << what;
       ASSERT_FALSE(same_bits(expected.acceleration[Dim - 1], no_repulsion.acceleration[Dim - 1]))

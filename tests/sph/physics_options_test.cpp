@@ -46,12 +46,12 @@ struct Patch {
 
   Patch() {
     sph.smoothing_length = 1.3 * d0;
-    sph.reference_density = 1000;
+    sph.density = 1000;
     sph.particle_mass = 1000 * d0 * d0;
     sph.gravity = 0;
     sph.sound_speed = 10;
-    sph.viscosity_alpha = 0;  // rates(artificial, alpha 0) = the pressure part alone
-    sph.xsph_epsilon = 0;
+    sph.viscosity = 0;  // rates(artificial, alpha 0) = the pressure part alone
+    sph.xsph = 0;
     sph.repulsion_radius = d0;  // no walls: unused, but within 2h
   }
   static double x(int i) { return (i + 0.5) * d0; }
@@ -71,7 +71,7 @@ struct Patch {
         p.position[1].push_back(x(j));
         p.velocity[0].push_back(ux(x(j)));
         p.velocity[1].push_back(0);
-        p.density.push_back(sph.reference_density);
+        p.density.push_back(sph.density);
         p.pressure.push_back(0);
       }
     }
@@ -162,7 +162,7 @@ TEST(DensityDiffusion, FourtakasVanishesAtHydrostaticRestWhereMolteniDoesNot) {
 TEST(DensityDiffusion, IsAntisymmetricSoThatTheVolumeWeightedSumVanishes) {
   const Patch patch;
   auto p = patch.particles([](double) { return 0.0; });
-  randomise_density(p, patch.sph.reference_density, 7);
+  randomise_density(p, patch.sph.density, 7);
   for (const bool gravity : {false, true}) {
     for (const DensityDiffusion d : {DensityDiffusion::molteni, DensityDiffusion::fourtakas}) {
       SCOPED_TRACE(std::string(to_string(d)) + (gravity ? " with gravity" : " without gravity"));
@@ -259,7 +259,7 @@ TEST(LaminarViscosity, ConservesMomentumPairByPair) {
     for (double& v : p.velocity[k])
       v = u(rng);
   }
-  randomise_density(p, patch.sph.reference_density, 13);
+  randomise_density(p, patch.sph.density, 13);
   Patch low_c = patch;
   low_c.sph.sound_speed = 1e-3;
   const auto a = viscous_acceleration(low_c, p, 1e-3);
@@ -328,7 +328,7 @@ TEST(LaminarViscosity, ReplacesTheArtificialViscosity) {
   SphParams laminar = patch.sph;
   laminar.viscosity_model = ViscosityModel::laminar;
   SphParams laminar_alpha = laminar;
-  laminar_alpha.viscosity_alpha = 1.0;
+  laminar_alpha.viscosity = 1.0;
   const Rates a = patch.rates(p, laminar);
   const Rates b = patch.rates(p, laminar_alpha);
   EXPECT_EQ(a.acceleration[0], b.acceleration[0]);
@@ -342,7 +342,7 @@ TEST(PhysicsOptions, DefaultsAreThePapersScheme) {
   const SphParams s = c.sph_params();
   EXPECT_EQ(s.density_diffusion, DensityDiffusion::none);
   EXPECT_EQ(s.viscosity_model, ViscosityModel::artificial);
-  EXPECT_EQ(s.diffusion_delta, 0.1);
+  EXPECT_EQ(s.delta, 0.1);
   EXPECT_EQ(s.kinematic_viscosity, 1e-6);
 }
 
@@ -353,7 +353,7 @@ TEST(PhysicsOptions, KeysReachTheSolverParameters) {
   const RunConfig c = sphns::load_run_config(std::nullopt, set);
   const SphParams s = c.sph_params();
   EXPECT_EQ(s.density_diffusion, DensityDiffusion::fourtakas);
-  EXPECT_EQ(s.diffusion_delta, 0.05);
+  EXPECT_EQ(s.delta, 0.05);
   EXPECT_EQ(s.viscosity_model, ViscosityModel::laminar);
   EXPECT_EQ(s.kinematic_viscosity, 0.01);
   EXPECT_EQ(sphns::config_value(c, "sph.density_diffusion"), "\"fourtakas\"");
@@ -380,7 +380,7 @@ TEST(PhysicsOptions, BadValuesNameTheKey) {
   s.kinematic_viscosity = -1;
   EXPECT_THROW(s.validate(), sphns::InvalidParameter);
   s = SphParams{};
-  s.diffusion_delta = std::nan("");
+  s.delta = std::nan("");
   EXPECT_THROW(s.validate(), sphns::InvalidParameter);
   // Fourtakas' rho^H is a series in x = rho0 g z / B, |x| <= 0.25 over the support:
   // c0^2 >= 56 g h.

@@ -33,7 +33,7 @@ enum class DensityDiffusion {
 
 /// The viscous term of the momentum equation (`sph.viscosity_model`).
 enum class ViscosityModel {
-  artificial,  ///< Monaghan's (1992) artificial viscosity, alpha = viscosity_alpha (default).
+  artificial,  ///< Monaghan's (1992) artificial viscosity, alpha = viscosity (default).
   laminar,     ///< Morris et al. (1997) in the form of Lo & Shao (2002), nu = kinematic_viscosity.
 };
 /// "artificial" / "laminar".
@@ -71,7 +71,7 @@ struct SphParams {
   KernelKind kernel = KernelKind::cubic_spline;
   double smoothing_length = 0.052;  ///< h [m]; the support radius is 2h.
   double particle_mass = 1.6;       ///< m [kg per particle in 3D, kg/m per particle in 2D].
-  double reference_density = 1000;  ///< rho0 [kg/m^3] of the Tait equation.
+  double density = 1000;            ///< rho0 [kg/m^3] of the Tait equation.
   double gravity = 9.81;            ///< g [m/s^2], acting along -(last axis).
   /// A body acceleration [m/s^2] added to gravity, per axis (only the first Dim components are
   /// used): the pressure gradient that drives a periodic channel flow (Poiseuille).
@@ -89,10 +89,10 @@ struct SphParams {
   /// for their periodic flows). 0 (the paper's) wherever the fluid has a free surface.
   double background_pressure = 0;
   /// alpha of Monaghan's artificial viscosity (Monaghan 1992, Eq. 4.1 with beta = 0).
-  double viscosity_alpha = 0.1;
+  double viscosity = 0.1;
   /// eta^2 / h^2 in mu_ij = h v_ij.r_ij / (r_ij^2 + eta^2): 0.01 (Monaghan 1992).
-  double viscosity_eta2_factor = 0.01;
-  /// The viscous term. `laminar` replaces the artificial viscosity (viscosity_alpha is then
+  double eta2_factor = 0.01;
+  /// The viscous term. `laminar` replaces the artificial viscosity (viscosity is then
   /// unused), as DualSPHysics' "laminar" option does: the physical term alone, so that flows
   /// with an analytic solution (Poiseuille, Taylor-Green) see exactly the viscosity nu.
   ViscosityModel viscosity_model = ViscosityModel::artificial;
@@ -102,7 +102,7 @@ struct SphParams {
   DensityDiffusion density_diffusion = DensityDiffusion::none;
   /// delta of the density diffusion, D_i = delta h c0 sum_j psi_ij . grad_i W_ij V_j
   /// (Molteni & Colagrossi 2009 and DualSPHysics recommend 0.1). Used unless `none`.
-  double diffusion_delta = 0.1;
+  double delta = 0.1;
   /// A of the particle shifting (Lind et al. 2012, velocity scale of Xu et al. 2009): after
   /// each step r_i -= A h U dt grad C_i, U the largest fluid speed, off where
   /// div r < Dim - 1/2 (a free surface). It keeps the particles evenly spread where the flow
@@ -110,7 +110,7 @@ struct SphParams {
   double shifting = 0;
   /// epsilon of XSPH (Monaghan 1989): particles move with v + epsilon * smoothed velocity
   /// difference. 0 disables it.
-  double xsph_epsilon = 0.5;
+  double xsph = 0.5;
   /// Apply the Shepard density filter (zeroth-order reinitialisation, e.g. Colagrossi & Landrini
   /// 2003) every this many steps; 0 disables it.
   int shepard_every = 0;
