@@ -29,7 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // The surge-front plot of a finished dam break: DIR/front.png and its dimensionless curve
-// DIR/front.csv from DIR/series.csv (tools/sphns_tools/plot_dam_break_front.py). One line either way.
+// DIR/front.csv from DIR/series.csv (tools/sphns_tools/plot_dam_break_front.py). One line either
+// way.
 void plot_front(const RunConfig& config) {
   const fs::path dir = config.output.directory;
   const PlotOutcome outcome = run_plot_script(
