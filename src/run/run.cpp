@@ -426,8 +426,7 @@ void RunDriver<Dim>::write_output() {
   const auto p = solver_->particles_in_input_order();
   if (root()) {
     const SphParams& sp = solver_->sph_params();
-    const FlowDiagnostics d =
-        measure_flow(p, sp.particle_mass, sp.density, c_.geometry.spacing);
+    const FlowDiagnostics d = measure_flow(p, sp.particle_mass, sp.density, c_.geometry.spacing);
     const auto g = [](double v) { return significant(v, 10, "nan"); };
     const detail::RunTimers tm = timers_now();
     series_->append(fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", g(solver_->time()),

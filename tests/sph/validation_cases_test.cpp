@@ -301,9 +301,9 @@ TEST(DamBreakExperiment, SurgeReachesTheWallSensorsWhenTheExperimentsDo) {
   // validation/cases/dam_break_pressure.toml at H / d0 = 30 (1,800 particles) to t* = 3.2,
   // t* = t sqrt(g / H), p* = p / (rho g H): Lobovsky's P1 and P3 (6 and 60 mm in this tank).
   // The arrival is the first crossing of 0.3 times the experiment's maximum, as in
-  // tools/sphns_tools/validate_dam_break_pressure.py. Measured (2026-12-20): arrivals 2.445 and 2.449
-  // against the experiments' 2.435 and 2.542 (a front 5% slower arrives ~0.12 later); the dry
-  // wall reads 0 before; the impact peaks (9.8 and 10.6, the acoustic noise of the impact) lie
+  // tools/sphns_tools/validate_dam_break_pressure.py. Measured (2026-12-20): arrivals 2.445
+  // and 2.449 against the experiments' 2.435 and 2.542 (a front 5% slower arrives ~0.12 later); the
+  // dry wall reads 0 before; the impact peaks (9.8 and 10.6, the acoustic noise of the impact) lie
   // above the experiments' (2.8 and 1.5), as at every resolution (docs/validation.md).
   const RunConfig c = config({"case.spacing=0.02", "threads=1"},
                              source_file("validation/cases/dam_break_pressure.toml"));
