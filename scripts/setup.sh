@@ -7,6 +7,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libfmt-dev libhwy-dev libnanoflann-dev libtomlplusplus-dev nlohmann-json3-dev
   clang-format
+  # The clang pass of CI (.ci/run, the clang preset): clang-16 and its OpenMP runtime, so that
+  # code that only GCC accepts fails CI.
+  clang-16 libomp-16-dev
   python3 python3-matplotlib
   # The Python package (docs/python.md): pybind11, NumPy; SciPy and pytest for its tests and
   # benchmark; venv, pip and setuptools for the pip route.

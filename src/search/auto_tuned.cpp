@@ -60,6 +60,52 @@ std::string AutoTunedSearch<Dim, Real>::choice() const {
   return have_choice_ ? candidates_[chosen_].name : std::string("trial");
 }
 
+namespace {
+// Adds to `stats` one search served by a candidate whose counters went from `before` to
+// `after`; the gauges are the candidate's, the bytes those of every candidate.
+template <typename Candidates>
+void count_search(SearchStats& stats, const SearchStats& before, const SearchStats& after,
+                  const Candidates& candidates) {
+  ++stats.searches;
+  stats.distance_evaluations += after.distance_evaluations - before.distance_evaluations;
+  stats.full_rebuilds += after.full_rebuilds - before.full_rebuilds;
+  stats.refreshed_particles += after.refreshed_particles - before.refreshed_particles;
+  stats.cell_migrations += after.cell_migrations - before.cell_migrations;
+  stats.grid_rebuilds += after.grid_rebuilds - before.grid_rebuilds;
+  stats.axis_tests += after.axis_tests - before.axis_tests;
+  stats.filled_cells = after.filled_cells;
+  stats.grid_cells = after.grid_cells;
+  std::size_t bytes = 0;
+  for (const auto& c : candidates)
+    bytes += c.search->stats().bytes;
+  stats.bytes = bytes;
+}
+
+// The end of a trial round: the cheapest candidate wins unless the current choice (`chosen`,
+// if `have_choice`) is within the hysteresis of it.
+template <typename Decision, typename Candidates>
+Decision decide(const Candidates& candidates, const std::vector<double>& costs, bool have_choice,
+                std::size_t chosen, double hysteresis, std::uint64_t at_search) {
+  std::size_t best = 0;
+  for (std::size_t c = 1; c < candidates.size(); ++c) {
+    if (costs[c] < costs[best])
+      best = c;
+  }
+  std::ostringstream why;
+  why.precision(3);
+  why << candidates[best].name << " measured cheapest at " << costs[best] * 1e3 << " ms/search";
+  std::size_t choose = best;
+  if (have_choice && chosen != best && costs[best] > (1 - hysteresis) * costs[chosen]) {
+    choose = chosen;
+    why << "; kept " << candidates[chosen].name << " at " << costs[chosen] * 1e3
+        << " ms/search (within the " << hysteresis * 100 << "% hysteresis)";
+  } else if (have_choice && chosen != best) {
+    why << "; switched from " << candidates[chosen].name;
+  }
+  return Decision{at_search, costs, choose, why.str()};
+}
+}  // namespace
+
 template <int Dim, std::floating_point Real>
 void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                  NeighbourList& out) {
@@ -78,21 +124,7 @@ void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& pos
   const Stopwatch search_time;
   candidate.search->find_neighbours(positions, out);
   const double dt = search_time.seconds();
-  const auto& after = candidate.search->stats();
-  auto& stats = this->stats_;
-  ++stats.searches;
-  stats.distance_evaluations += after.distance_evaluations - before.distance_evaluations;
-  stats.full_rebuilds += after.full_rebuilds - before.full_rebuilds;
-  stats.refreshed_particles += after.refreshed_particles - before.refreshed_particles;
-  stats.cell_migrations += after.cell_migrations - before.cell_migrations;
-  stats.grid_rebuilds += after.grid_rebuilds - before.grid_rebuilds;
-  stats.axis_tests += after.axis_tests - before.axis_tests;
-  stats.filled_cells = after.filled_cells;
-  stats.grid_cells = after.grid_cells;
-  std::size_t bytes = 0;
-  for (const auto& c : candidates_)
-    bytes += c.search->stats().bytes;
-  stats.bytes = bytes;
+  count_search(this->stats_, before, candidate.search->stats(), candidates_);
 
   ++served_;
   spent_ += dt;
@@ -106,27 +138,9 @@ void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& pos
       switch_to(current_ + 1);
       return;
     }
-    // Round over: the cheapest wins unless the current choice is within the hysteresis.
-    std::size_t best = 0;
-    for (std::size_t c = 1; c < candidates_.size(); ++c) {
-      if (round_costs_[c] < round_costs_[best])
-        best = c;
-    }
-    std::ostringstream why;
-    why.precision(3);
-    why << candidates_[best].name << " measured cheapest at " << round_costs_[best] * 1e3
-        << " ms/search";
-    std::size_t choose = best;
-    if (have_choice_ && chosen_ != best &&
-        round_costs_[best] > (1 - tuner.hysteresis) * round_costs_[chosen_]) {
-      choose = chosen_;
-      why << "; kept " << candidates_[chosen_].name << " at " << round_costs_[chosen_] * 1e3
-          << " ms/search (within the " << tuner.hysteresis * 100 << "% hysteresis)";
-    } else if (have_choice_ && chosen_ != best) {
-      why << "; switched from " << candidates_[chosen_].name;
-    }
-    decisions_.push_back({stats.searches, round_costs_, choose, why.str()});
-    chosen_ = choose;
+    decisions_.push_back(decide<Decision>(candidates_, round_costs_, have_choice_, chosen_,
+                                          tuner.hysteresis, this->stats_.searches));
+    chosen_ = decisions_.back().chosen;
     have_choice_ = true;
     trial_ = false;
     // Free the memory of the candidates not chosen until the next round.

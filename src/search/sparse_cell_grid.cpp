@@ -24,6 +24,60 @@ std::string num(double v) {
 std::uint32_t spare_for(std::uint32_t count) {
   return count / 8 + 2;
 }
+
+// The box to lay the grid over: the fixed domain, or the particles' bounding box padded by an
+// eighth of its extent and one cell on each side, so that a spreading flow does not force a
+// re-lay every step.
+template <int Dim, std::floating_point Real>
+void grid_box(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain,
+              double requested, std::array<double, Dim>& lower, std::array<double, Dim>& upper) {
+  if (domain.box) {
+    detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower, upper);
+    return;
+  }
+  for (int k = 0; k < Dim; ++k) {
+    double lo = 0, hi = 0;
+    if (positions.size() > 0) {
+      const auto [mn, mx] =
+          std::minmax_element(positions.coord[k].begin(), positions.coord[k].end());
+      lo = *mn;
+      hi = *mx;
+    }
+    const double pad = std::max(requested, 0.125 * (hi - lo));
+    lower[k] = lo - pad;
+    upper[k] = hi + pad;
+  }
+}
+
+// Throws ResourceLimit when the laid grid has more cells than a 32-bit cell index can number,
+// or would need more than the memory limit for `n` particles.
+template <int Dim, std::floating_point Real>
+void check_grid_size(const detail::GridGeometry<Dim>& geometry, std::size_t n, double requested,
+                     const GridOptions<Dim, Real>& options) {
+  const auto& n_axis = geometry.n_axis;
+  const double cells = geometry.cells;
+  const double m = geometry.reach;
+  double stencil = 1;
+  for (int k = 0; k < Dim; ++k)
+    stencil *= std::min(2.0 * m + 1.0, double(n_axis[k]));
+  // PosCel (4 B) and PoNeiCel (8 B) per grid cell, NeiCel for at most min(cells, n) filled
+  // cells, and five 32-bit arrays per particle.
+  const double table_cells = std::min(cells, double(std::max<std::size_t>(n, 1)));
+  const double bytes_needed = cells * 12.0 + table_cells * stencil * 4.0 + double(n) * 20.0;
+  std::string shape;
+  for (int k = 0; k < Dim; ++k)
+    shape += (k ? " x " : "") + num(double(n_axis[k]));
+  if (cells >= double(SparseCellGrid<Dim, Real>::empty)) {
+    throw ResourceLimit("cell grid: cell size " + num(requested) + " over the box gives " + shape +
+                        " cells, beyond the 32-bit cell index");
+  }
+  if (bytes_needed > double(options.memory_limit_bytes)) {
+    throw ResourceLimit("cell grid: cell size " + num(requested) + " gives " + shape + " = " +
+                        num(cells) + " cells needing about " + num(bytes_needed / 1048576.0) +
+                        " MiB, above the memory limit of " +
+                        num(double(options.memory_limit_bytes) / 1048576.0) + " MiB");
+  }
+}
 }  // namespace
 
 template <int Dim, std::floating_point Real>
@@ -39,26 +93,8 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
   const std::size_t n = positions.size();
   const double reach = reach_radius;
   const double requested = options.cell_size > 0 ? double(options.cell_size) : reach;
-
-  // The box: the fixed domain, or the particles' bounding box padded by an eighth of its extent
-  // and one cell on each side, so that a spreading flow does not force a re-lay every step.
   std::array<double, Dim> lower{}, upper{};
-  if (domain.box) {
-    detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower, upper);
-  } else {
-    for (int k = 0; k < Dim; ++k) {
-      double lo = 0, hi = 0;
-      if (n > 0) {
-        const auto [mn, mx] =
-            std::minmax_element(positions.coord[k].begin(), positions.coord[k].end());
-        lo = *mn;
-        hi = *mx;
-      }
-      const double pad = std::max(requested, 0.125 * (hi - lo));
-      lower[k] = lo - pad;
-      upper[k] = hi + pad;
-    }
-  }
+  grid_box<Dim, Real>(positions, domain, requested, lower, upper);
 
   // Stencil reach and effective side: exact under rounding (docs/design.md); periodic axes get
   // n = floor(L / side) cells of side L / n.
@@ -69,34 +105,11 @@ void SparseCellGrid<Dim, Real>::build(const Positions<Dim, Real>& positions, Rea
     if (domain.periodic[k])
       accept_upper_[k] = double(domain.box->upper[k]);
   }
-  const auto& n_axis = geometry_.n_axis;
-  const double cells = geometry_.cells;
-  const double m = geometry_.reach;
-
-  double stencil = 1;
-  for (int k = 0; k < Dim; ++k)
-    stencil *= std::min(2.0 * m + 1.0, double(n_axis[k]));
-  // PosCel (4 B) and PoNeiCel (8 B) per grid cell, NeiCel for at most min(cells, n) filled
-  // cells, and five 32-bit arrays per particle.
-  const double table_cells = std::min(cells, double(std::max<std::size_t>(n, 1)));
-  const double bytes_needed = cells * 12.0 + table_cells * stencil * 4.0 + double(n) * 20.0;
-  std::string shape;
-  for (int k = 0; k < Dim; ++k)
-    shape += (k ? " x " : "") + num(double(n_axis[k]));
-  if (cells >= double(empty)) {
-    throw ResourceLimit("cell grid: cell size " + num(requested) + " over the box gives " + shape +
-                        " cells, beyond the 32-bit cell index");
-  }
-  if (bytes_needed > double(options.memory_limit_bytes)) {
-    throw ResourceLimit("cell grid: cell size " + num(requested) + " gives " + shape + " = " +
-                        num(cells) + " cells needing about " + num(bytes_needed / 1048576.0) +
-                        " MiB, above the memory limit of " +
-                        num(double(options.memory_limit_bytes) / 1048576.0) + " MiB");
-  }
+  check_grid_size(geometry_, n, requested, options);
   memory_limit_ = options.memory_limit_bytes;
-  fixed_bytes_ = static_cast<std::size_t>(cells * 12.0 + double(n) * 20.0);
+  fixed_bytes_ = static_cast<std::size_t>(geometry_.cells * 12.0 + double(n) * 20.0);
 
-  const std::size_t n_cells = static_cast<std::size_t>(cells);
+  const std::size_t n_cells = static_cast<std::size_t>(geometry_.cells);
   pos_cel_.assign(n_cells, empty);
   po_nei_cel_.assign(n_cells, CellRange{});
   nei_cel_.clear();
