@@ -138,7 +138,7 @@ void ReferencePairs<Dim, Real, Extended, Kernel>::fluid_pair(Row& r, Index j) co
   const Real inv_rho_mean = terms::inverse_mean_density(math_, terms_, r.rhoi, rho_[j]);
   // mu_ij also sets the variable step (max_mu), whichever viscous term is used.
   const Real mu = terms::viscous_mu(math_, terms_, vdotr, r2);
-  r.max_mu = terms::largest_mu(math_, r.max_mu, mu);
+  r.max_mu = terms::largest_mu(math_, r.max_mu, mu, true);
   const bool laminar = Extended && o_.laminar;
   const Real visc = laminar ? Real(0)
                             : terms::artificial_viscosity(math_, terms_, vdotr, mu,
@@ -182,7 +182,7 @@ void ReferencePairs<Dim, Real, Extended, Kernel>::dummy_pair(Row& r, Index j) co
   kernel_.evaluate(std::sqrt(r2), w, f);
   const Real rho_w = o_.wall_rho[b];
   const Real mu = terms::viscous_mu(math_, terms_, o_.no_slip ? vdotr : vdotr_wall, r2);
-  r.max_mu = terms::largest_mu(math_, r.max_mu, mu);
+  r.max_mu = terms::largest_mu(math_, r.max_mu, mu, true);
   const Real visc =
       o_.no_slip && !o_.laminar
           ? terms::artificial_viscosity(math_, terms_, vdotr, mu, r.ci + o_.wall_sound[b],

@@ -85,6 +85,7 @@ struct LaneMath {
   [[nodiscard]] static HWY_INLINE V sqrt(V a) { return hn::Sqrt(a); }
   [[nodiscard]] static HWY_INLINE V abs(V a) { return hn::Abs(a); }
   [[nodiscard]] static HWY_INLINE Mask lt(V a, V b) { return hn::Lt(a, b); }
+  [[nodiscard]] static HWY_INLINE Mask both(Mask a, Mask b) { return hn::And(a, b); }
   [[nodiscard]] static HWY_INLINE V select(Mask c, V a, V b) { return hn::IfThenElse(c, a, b); }
   [[nodiscard]] static HWY_INLINE V select_zero(Mask c, V a) { return hn::IfThenElseZero(c, a); }
   [[nodiscard]] static HWY_INLINE V zero_where(Mask c, V a) { return hn::IfThenZeroElse(c, a); }
@@ -510,7 +511,7 @@ HWY_INLINE void fluid_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   const V rho_j = n.rho;
   const V inv_rho_mean = inverse_mean_density(m, c.t, s.rho, rho_j);
   const V mu = viscous_mu(m, c.t, vdotr, r2);
-  s.max_mu = hn::IfThenElse(active, largest_mu(m, s.max_mu, mu), s.max_mu);
+  s.max_mu = largest_mu(m, s.max_mu, mu, active);
   const bool laminar = Extended && a.options.laminar;
   V visc = hn::Zero(d);
   if (!laminar)
@@ -553,7 +554,7 @@ HWY_INLINE void dummy_pairs(D d, const PairLoopData<Dim, hn::TFromD<D>>& a, cons
   kernel.evaluate(hn::Sqrt(r2), w, f);
   const V rho_w = n.rho;
   const V mu = viscous_mu(m, c.t, o.no_slip ? vdotr : vdotr_wall, r2);
-  s.max_mu = hn::IfThenElse(active, largest_mu(m, s.max_mu, mu), s.max_mu);
+  s.max_mu = largest_mu(m, s.max_mu, mu, active);
   V visc = hn::Zero(d);
   if (o.no_slip && !o.laminar) {
     visc = artificial_viscosity(m, c.t, vdotr, mu, hn::Add(s.sound, n.sound),

@@ -12,7 +12,7 @@
 //
 // The math of a backend M, all of it element-wise on M::V (a Real, or a vector of lanes):
 //   m.set(x), m.zero(), m.add(a, b), m.sub(a, b), m.mul(a, b), m.div(a, b), m.sqrt(a),
-//   m.abs(a), m.lt(a, b) (a mask), m.select(mask, a, b) (mask ? a : b),
+//   m.abs(a), m.lt(a, b) (a mask), m.both(mask, mask), m.select(mask, a, b) (mask ? a : b),
 //   m.select_zero(mask, a) (mask ? a : 0), m.zero_where(mask, a) (mask ? 0 : a).
 //
 // A Highway "-inl" header: it is compiled once per SIMD target, inside HWY_NAMESPACE with the
@@ -53,6 +53,7 @@ struct ScalarMath {
   [[nodiscard]] static HWY_INLINE V sqrt(V a) noexcept { return std::sqrt(a); }
   [[nodiscard]] static HWY_INLINE V abs(V a) noexcept { return std::abs(a); }
   [[nodiscard]] static HWY_INLINE Mask lt(V a, V b) noexcept { return a < b; }
+  [[nodiscard]] static HWY_INLINE Mask both(Mask a, Mask b) noexcept { return a && b; }
   [[nodiscard]] static HWY_INLINE V select(Mask c, V a, V b) noexcept { return c ? a : b; }
   [[nodiscard]] static HWY_INLINE V select_zero(Mask c, V a) noexcept { return c ? a : Real(0); }
   [[nodiscard]] static HWY_INLINE V zero_where(Mask c, V a) noexcept { return c ? Real(0) : a; }
@@ -191,12 +192,12 @@ template <class M, class V = typename M::V>
   return m.mul(volume_j, f);
 }
 
-/// The larger of the running max_j |mu_ij| and |mu|: max_mu < |mu| ? |mu| : max_mu
-/// (std::max(max_mu, |mu|)).
+/// The larger of the running max_j |mu_ij| and |mu| where `active` (the pairs within the
+/// support): max_mu < |mu| ? |mu| : max_mu, i.e. std::max(max_mu, |mu|); max_mu elsewhere.
 template <class M, class V = typename M::V>
-[[nodiscard]] HWY_INLINE V largest_mu(const M& m, V max_mu, V mu) {
+[[nodiscard]] HWY_INLINE V largest_mu(const M& m, V max_mu, V mu, typename M::Mask active) {
   const V abs_mu = m.abs(mu);
-  return m.select(m.lt(max_mu, abs_mu), abs_mu, max_mu);
+  return m.select(m.both(active, m.lt(max_mu, abs_mu)), abs_mu, max_mu);
 }
 
 }  // namespace sphns::detail::HWY_NAMESPACE
