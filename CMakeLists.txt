@@ -165,7 +165,7 @@ if(SPHNS_BUILD_TESTS)
 endif()
 
 # The library users' example programs (examples/), run by the tests.
-if(SPHNS_WITH_MPI AND (SPHNS_BUILD_APPS OR SPHNS_BUILD_TESTS))
+if(SPHNS_BUILD_APPS OR SPHNS_BUILD_TESTS)
   add_subdirectory(examples)
 endif()
 
