@@ -9,7 +9,7 @@ int main() {
   sphns::SearchParams<2, double> params;
   params.method = sphns::Method::sorted_cells;  // or brute_force, verlet_list, cell_list,
                                                 // cell_verlet, sorted_verlet, auto_tune
-  params.radius = 0.104;  // the cut-off rc
+  params.radius = 0.104;                        // the cut-off rc
   // params.verlet.skin = 0.03;                 // rv - rc, needed by the Verlet methods
   params.domain.box = sphns::Box<2, double>{{0, 0}, {1, 1}};  // optional fixed box [0, 1)^2 ...
   params.domain.periodic = {true, true};     // ... periodic on both axes (rc < L/2)
