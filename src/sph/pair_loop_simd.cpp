@@ -1,5 +1,5 @@
 // The SIMD pair loop of the paper's scheme, once per SIMD target (contract:
-// src/sph/pair_loop_simd.hpp; the reference: Solver::pair_loop<false> in src/sph/solver.cpp).
+// src/sph/pair_loop_simd.hpp; the reference: Solver::pair_loop<false> in src/sph/pair_loop.cpp).
 //
 // Google Highway's foreach_target re-includes this file for every compiled target, as
 // src/search/cell_scan.cpp does; HWY_DYNAMIC_DISPATCH picks the best one the CPU runs, and

@@ -3,7 +3,7 @@
 // and with PairLoopOptions::extended the options beyond it (dummy walls, laminar viscosity,
 // density diffusion, shifting, periodic axes, a body force).
 //
-// Solver::pair_loop<false> (src/sph/solver.cpp) is the plain reference of the paper's scheme,
+// Solver::pair_loop<false> (src/sph/pair_loop.cpp) is the plain reference of the paper's scheme,
 // Solver::pair_loop<true> the one of the options. The SIMD loop computes the same rates bit for
 // bit: it runs ACROSS fluid particles, one lane per particle i, and each
 // lane walks its own neighbour row in list order with the reference's operations in the

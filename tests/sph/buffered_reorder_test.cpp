@@ -83,7 +83,7 @@ TEST(BufferedLists, GiveTheTrajectoriesOfFilteredListsBitForBit) {
 }
 
 // After a full rebuild the solver sorts the potential list by transposing it (transpose_rows in
-// src/sph/solver.cpp: rows j read in ascending order, j appended to each row it holds, the
+// src/sph/neighbour_rows.cpp: rows j read in ascending order, j appended to each row it holds, the
 // entries without rows, walls, insertion-sorted behind). Every list the pair loops get must be
 // the search's potential list with each row sorted ascending: with 1, 2 and 3 threads (3
 // source ranges of unequal size), repulsive walls (sources only: sorted behind) and dummy walls
