@@ -4,7 +4,7 @@
 ///
 /// Everything here is in SI units and in physical quantities (h in metres, c0 in m/s, D in
 /// m^2/s^2): the solver does not know about the dam-break case. The run configuration
-/// (sph/run_config.hpp) derives these from the case: h = h_factor d0, c0 = factor sqrt(g H),
+/// (run/run_config.hpp) derives these from the case: h = h_factor d0, c0 = factor sqrt(g H),
 /// D = 5 g H, r0 = d0.
 
 #include <array>

@@ -1,6 +1,7 @@
 #pragma once
 // MPI helpers shared by the distributed domain (src/mpi/domain.cpp) and the decomposed solver
-// (src/mpi/solver_distribution.cpp); private to sphns_mpi.
+// (src/run/mpi/solver_distribution.cpp, a layer above): a detail of the library, not an interface
+// for users.
 #include <mpi.h>
 
 #include <concepts>
