@@ -184,7 +184,14 @@ if(SPHNS_INSTALL)
   if(SPHNS_WITH_MPI)
     sphns_install_component(mpi sphnsMpiTargets mpi)
   endif()
-  sphns_install_component(sph sphnsSphTargets cases sph io run)
+  # Without MPI the decomposed solver is not built: its header (which includes <mpi.h>) is not
+  # installed either.
+  if(SPHNS_WITH_MPI)
+    sphns_install_component(sph sphnsSphTargets cases sph io run)
+  else()
+    sphns_install_component(sph sphnsSphTargets cases sph io run
+                            EXCLUDE_HEADERS solver_distribution.hpp)
+  endif()
   install(TARGETS sphns EXPORT sphnsTargets COMPONENT sph)
   install(EXPORT sphnsTargets NAMESPACE sphns:: DESTINATION ${SPHNS_INSTALL_CMAKEDIR} COMPONENT sph)
 

@@ -54,14 +54,20 @@ function(sphns_add_layer layer)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${layer})
 endfunction()
 
-# sphns_install_component(<component> <export set> <layer>...): installs the layers' libraries,
-# their headers and the export set <export set>.cmake, all in install component <component>.
+# sphns_install_component(<component> <export set> <layer>... [EXCLUDE_HEADERS <name>...]):
+# installs the layers' libraries, their headers (less the EXCLUDE_HEADERS file names) and the
+# export set <export set>.cmake, all in install component <component>.
 function(sphns_install_component component export_set)
-  foreach(part IN LISTS ARGN)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "EXCLUDE_HEADERS")
+  set(_excluded "")
+  foreach(name IN LISTS arg_EXCLUDE_HEADERS)
+    list(APPEND _excluded PATTERN ${name} EXCLUDE)
+  endforeach()
+  foreach(part IN LISTS arg_UNPARSED_ARGUMENTS)
     install(TARGETS sphns_${part} EXPORT ${export_set} COMPONENT ${component})
     if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/include/sphns/${part})
       install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/sphns/${part}
-              DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sphns COMPONENT ${component})
+              DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sphns COMPONENT ${component} ${_excluded})
     endif()
   endforeach()
   install(EXPORT ${export_set} NAMESPACE sphns:: DESTINATION ${SPHNS_INSTALL_CMAKEDIR}
