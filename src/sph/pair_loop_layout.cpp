@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "pair_loop_simd.hpp"
-#include "solver_detail.hpp"
 #include "sphns/core/instantiate.hpp"
 #include "sphns/sph/solver.hpp"
 

@@ -738,8 +738,6 @@ bool RecordsD() {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "sphns/core/instantiate.hpp"
-#include "sphns/sph/solver.hpp"
 
 namespace sphns {
 namespace detail {
