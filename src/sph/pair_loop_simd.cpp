@@ -85,97 +85,37 @@ struct LaneMath {
   [[nodiscard]] static HWY_INLINE V sqrt(V a) { return hn::Sqrt(a); }
   [[nodiscard]] static HWY_INLINE V abs(V a) { return hn::Abs(a); }
   [[nodiscard]] static HWY_INLINE Mask lt(V a, V b) { return hn::Lt(a, b); }
+  [[nodiscard]] static HWY_INLINE Mask ge(V a, V b) { return hn::Ge(a, b); }
   [[nodiscard]] static HWY_INLINE Mask both(Mask a, Mask b) { return hn::And(a, b); }
   [[nodiscard]] static HWY_INLINE V select(Mask c, V a, V b) { return hn::IfThenElse(c, a, b); }
   [[nodiscard]] static HWY_INLINE V select_zero(Mask c, V a) { return hn::IfThenElseZero(c, a); }
   [[nodiscard]] static HWY_INLINE V zero_where(Mask c, V a) { return hn::IfThenZeroElse(c, a); }
 };
 
-/// CubicSplineKernel::evaluate, lane by lane: both branches computed, the reference's selected.
-template <int Dim, class D>
-struct CubicSplineLanes {
-  using Real = hn::TFromD<D>;
-  using V = hn::Vec<D>;
-  V inv_h, norm, s, norm_sixth, neg_half_s, two_thirds, half, minus_two, three_halves, one, two;
-  CubicSplineLanes(D d, Real h) {
-    // The kernel's members, as its constructor and evaluate() compute them.
-    const Real ih = Real(1) / h;
-    const Real nm = CubicSplineKernel<Dim, Real>::normalisation(h);
-    const Real sv = nm * ih * ih;
-    inv_h = hn::Set(d, ih);
-    norm = hn::Set(d, nm);
-    s = hn::Set(d, sv);
-    norm_sixth = hn::Set(d, nm * (Real(1) / Real(6)));
-    neg_half_s = hn::Set(d, -sv * Real(0.5));
-    two_thirds = hn::Set(d, Real(2) / Real(3));
-    half = hn::Set(d, Real(0.5));
-    minus_two = hn::Set(d, Real(-2));
-    three_halves = hn::Set(d, Real(1.5));
-    one = hn::Set(d, Real(1));
-    two = hn::Set(d, Real(2));
-  }
-  HWY_INLINE void evaluate(V r, V& w, V& f) const {
-    const V q = hn::Mul(r, inv_h);
-    // q < 1: norm (2/3 - q^2 + 0.5 q^3), s (-2 + 1.5 q).
-    const V w1 = hn::Mul(norm, hn::Add(hn::Sub(two_thirds, hn::Mul(q, q)),
-                                       hn::Mul(hn::Mul(hn::Mul(half, q), q), q)));
-    const V f1 = hn::Mul(s, hn::Add(minus_two, hn::Mul(three_halves, q)));
-    // 1 <= q < 2: norm / 6 t^3, -s 0.5 t^2 / q with t = 2 - q.
-    const V t = hn::Sub(two, q);
-    const V w2 = hn::Mul(hn::Mul(hn::Mul(norm_sixth, t), t), t);
-    const V f2 = hn::Div(hn::Mul(hn::Mul(neg_half_s, t), t), q);
-    const auto inner = hn::Lt(q, one);
-    const auto support = hn::Lt(q, two);
-    w = hn::IfThenElse(inner, w1, hn::IfThenElseZero(support, w2));
-    f = hn::IfThenElse(inner, f1, hn::IfThenElseZero(support, f2));
-  }
-};
-
-/// WendlandC2Kernel::evaluate, lane by lane.
-template <int Dim, class D>
-struct WendlandC2Lanes {
-  using Real = hn::TFromD<D>;
-  using V = hn::Vec<D>;
-  V inv_h, norm, f_factor, one, half, two;
-  WendlandC2Lanes(D d, Real h) {
-    const Real ih = Real(1) / h;
-    const Real nm = WendlandC2Kernel<Dim, Real>::normalisation(h);
-    inv_h = hn::Set(d, ih);
-    norm = hn::Set(d, nm);
-    f_factor = hn::Set(d, Real(-5) * nm * ih * ih);
-    one = hn::Set(d, Real(1));
-    half = hn::Set(d, Real(0.5));
-    two = hn::Set(d, Real(2));
-  }
-  HWY_INLINE void evaluate(V r, V& w, V& f) const {
-    const V q = hn::Mul(r, inv_h);
-    const V t = hn::Sub(one, hn::Mul(half, q));
-    const V t3 = hn::Mul(hn::Mul(t, t), t);
-    // q >= 2 gives 0 (the reference's test, so that a NaN q is computed as it is there).
-    const auto outside = hn::Ge(q, two);
-    w = hn::IfThenZeroElse(outside,
-                           hn::Mul(hn::Mul(hn::Mul(norm, t3), t), hn::Add(hn::Mul(two, q), one)));
-    f = hn::IfThenZeroElse(outside, hn::Mul(f_factor, t3));
-  }
-};
-
-/// The run's kernel: a uniform branch per evaluation (every lane takes the same one) instead of
-/// the loops compiled once per kernel. With the options' loop the file had become the longest
-/// compile of the build (392 s in CI's sanitizer pass); this cut it from 43.5 to 25.1 s alone
-/// in the Release build.
+/// The run's kernel on the lanes (kernel_formulas.inc, as CubicSplineKernel::evaluate and
+/// WendlandC2Kernel::evaluate compute it): a uniform branch per evaluation (every lane takes the
+/// same one) instead of the loops compiled once per kernel. With the options' loop the file had
+/// become the longest compile of the build (392 s in CI's sanitizer pass); this cut it from 43.5
+/// to 25.1 s alone in the Release build.
 template <int Dim, class D>
 struct KernelLanes {
+  using Real = hn::TFromD<D>;
   using V = hn::Vec<D>;
+  LaneMath<D> math;
   bool cubic;
-  CubicSplineLanes<Dim, D> cubic_spline;
-  WendlandC2Lanes<Dim, D> wendland;
-  KernelLanes(D d, KernelKind kind, hn::TFromD<D> h)
-      : cubic(kind == KernelKind::cubic_spline), cubic_spline(d, h), wendland(d, h) {}
+  CubicSplineConstants<V> cubic_spline;
+  WendlandC2Constants<V> wendland;
+  KernelLanes(D d, KernelKind kind, Real h)
+      : math{d},
+        cubic(kind == KernelKind::cubic_spline),
+        cubic_spline(
+            cubic_spline_constants(math, h, CubicSplineKernel<Dim, Real>::normalisation(h))),
+        wendland(wendland_c2_constants(math, h, WendlandC2Kernel<Dim, Real>::normalisation(h))) {}
   HWY_INLINE void evaluate(V r, V& w, V& f) const {
     if (cubic) {
-      cubic_spline.evaluate(r, w, f);
+      cubic_spline_evaluate(math, cubic_spline, r, w, f);
     } else {
-      wendland.evaluate(r, w, f);
+      wendland_c2_evaluate(math, wendland, r, w, f);
     }
   }
 };

@@ -12,8 +12,10 @@
 //
 // The math of a backend M, all of it element-wise on M::V (a Real, or a vector of lanes):
 //   m.set(x), m.zero(), m.add(a, b), m.sub(a, b), m.mul(a, b), m.div(a, b), m.sqrt(a),
-//   m.abs(a), m.lt(a, b) (a mask), m.both(mask, mask), m.select(mask, a, b) (mask ? a : b),
-//   m.select_zero(mask, a) (mask ? a : 0), m.zero_where(mask, a) (mask ? 0 : a).
+//   m.abs(a), m.lt(a, b) and m.ge(a, b) (masks), m.both(mask, mask), m.select(mask, a, b)
+//   (mask ? a : b), m.select_zero(mask, a) (mask ? a : 0), m.zero_where(mask, a) (mask ? 0 : a).
+// The kernel's W and F are sphns/sph/detail/kernel_formulas.inc, included below in this
+// namespace (so, once per target) together with the plain backend ScalarMath.
 //
 // A Highway "-inl" header: it is compiled once per SIMD target, inside HWY_NAMESPACE with the
 // target's attributes, so that the terms inline into each target's loop (include it after
@@ -39,25 +41,8 @@
 HWY_BEFORE_NAMESPACE();
 namespace sphns::detail::HWY_NAMESPACE {
 
-/// The plain backend: one pair at a time, a Real each.
-template <std::floating_point Real>
-struct ScalarMath {
-  using V = Real;
-  using Mask = bool;
-  [[nodiscard]] static HWY_INLINE V set(Real x) noexcept { return x; }
-  [[nodiscard]] static HWY_INLINE V zero() noexcept { return Real(0); }
-  [[nodiscard]] static HWY_INLINE V add(V a, V b) noexcept { return a + b; }
-  [[nodiscard]] static HWY_INLINE V sub(V a, V b) noexcept { return a - b; }
-  [[nodiscard]] static HWY_INLINE V mul(V a, V b) noexcept { return a * b; }
-  [[nodiscard]] static HWY_INLINE V div(V a, V b) noexcept { return a / b; }
-  [[nodiscard]] static HWY_INLINE V sqrt(V a) noexcept { return std::sqrt(a); }
-  [[nodiscard]] static HWY_INLINE V abs(V a) noexcept { return std::abs(a); }
-  [[nodiscard]] static HWY_INLINE Mask lt(V a, V b) noexcept { return a < b; }
-  [[nodiscard]] static HWY_INLINE Mask both(Mask a, Mask b) noexcept { return a && b; }
-  [[nodiscard]] static HWY_INLINE V select(Mask c, V a, V b) noexcept { return c ? a : b; }
-  [[nodiscard]] static HWY_INLINE V select_zero(Mask c, V a) noexcept { return c ? a : Real(0); }
-  [[nodiscard]] static HWY_INLINE V zero_where(Mask c, V a) noexcept { return c ? Real(0) : a; }
-};
+// The plain backend ScalarMath and the kernels' formulas, compiled for this target.
+#include "sphns/sph/detail/kernel_formulas.inc"
 
 /// The constants of the terms, as the backend's values (SphParams in the working precision;
 /// Solver::set_pair_constants computes the scalars).

@@ -9,9 +9,15 @@
 /// (r_i - r_j) * gradient_factor(|r_i - r_j|); writing it this way avoids a division by r in
 /// the pair loop and is exact at r = 0 (the factor has a finite limit there for both kernels).
 
+#include <cmath>
 #include <concepts>
 #include <numbers>
 #include <string_view>
+
+namespace sphns::kernel_formulas {
+// W and F written once, for these classes and for the solver's SIMD pair loop.
+#include "sphns/sph/detail/kernel_formulas.inc"
+}  // namespace sphns::kernel_formulas
 
 namespace sphns {
 
@@ -39,19 +45,20 @@ class CubicSplineKernel {
  public:
   /// h > 0 is the smoothing length; the support radius is 2h.
   explicit CubicSplineKernel(Real h) noexcept
-      : h_(h), inv_h_(Real(1) / h), norm_(normalisation(h)) {}
+      : h_(h), c_(kernel_formulas::cubic_spline_constants(Math{}, h, normalisation(h))) {}
 
   [[nodiscard]] Real smoothing_length() const noexcept { return h_; }
   [[nodiscard]] Real support_radius() const noexcept { return Real(2) * h_; }
 
-  /// W(r); zero for r >= 2h.
+  /// W(r); zero for r >= 2h. (Its outer branch rounds as A_n t^3 / 6 is written, and may differ
+  /// in the last bit from evaluate()'s w, which the pair loops use.)
   [[nodiscard]] Real value(Real r) const noexcept {
-    const Real q = r * inv_h_;
+    const Real q = r * c_.inv_h;
     if (q < Real(1))
-      return norm_ * (Real(2) / Real(3) - q * q + Real(0.5) * q * q * q);
+      return c_.norm * (Real(2) / Real(3) - q * q + Real(0.5) * q * q * q);
     if (q < Real(2)) {
       const Real t = Real(2) - q;
-      return norm_ * t * t * t / Real(6);
+      return c_.norm * t * t * t / Real(6);
     }
     return Real(0);
   }
@@ -59,34 +66,26 @@ class CubicSplineKernel {
   /// (dW/dr) / r, so that grad_i W_ij = (r_i - r_j) * gradient_factor(r_ij). Finite at r = 0:
   /// dW/dr = A_n (-2q + 3q^2/2) / h, divided by r = q h gives A_n (-2 + 3q/2) / h^2.
   [[nodiscard]] Real gradient_factor(Real r) const noexcept {
-    const Real q = r * inv_h_;
-    const Real s = norm_ * inv_h_ * inv_h_;
-    if (q < Real(1))
-      return s * (Real(-2) + Real(1.5) * q);
-    if (q < Real(2)) {
-      const Real t = Real(2) - q;
-      return -s * Real(0.5) * t * t / q;
-    }
-    return Real(0);
+    Real w, f;
+    evaluate(r, w, f);
+    return f;
   }
 
-  /// value(r) and gradient_factor(r) at once (one branch; the pair loop wants both).
+  /// W(r) and gradient_factor(r) at once (one branch; the pair loops want both). The SIMD pair
+  /// loop computes the same formulas (kernel_formulas.inc) on its lanes, bit for bit.
   void evaluate(Real r, Real& w, Real& f) const noexcept {
-    const Real q = r * inv_h_;
-    const Real s = norm_ * inv_h_ * inv_h_;
+    const Real q = r * c_.inv_h;
     if (q < Real(1)) {
-      w = norm_ * (Real(2) / Real(3) - q * q + Real(0.5) * q * q * q);
-      f = s * (Real(-2) + Real(1.5) * q);
+      kernel_formulas::cubic_spline_inner(Math{}, c_, q, w, f);
     } else if (q < Real(2)) {
-      const Real t = Real(2) - q;
-      w = norm_ * (Real(1) / Real(6)) * t * t * t;
-      f = -s * Real(0.5) * t * t / q;
+      kernel_formulas::cubic_spline_outer(Math{}, c_, q, w, f);
     } else {
       w = Real(0);
       f = Real(0);
     }
   }
 
+  /// A_n: 15 / (7 pi h^2) in 2D, 3 / (2 pi h^3) in 3D.
   [[nodiscard]] static Real normalisation(Real h) noexcept {
     if constexpr (Dim == 2) {
       return Real(15) / (Real(7) * std::numbers::pi_v<Real> * h * h);
@@ -96,9 +95,9 @@ class CubicSplineKernel {
   }
 
  private:
+  using Math = kernel_formulas::ScalarMath<Real>;
   Real h_;
-  Real inv_h_;
-  Real norm_;
+  kernel_formulas::CubicSplineConstants<Real> c_;
 };
 
 /// Wendland C2 kernel (Wendland 1995; SPH normalisation of Dehnen & Aly 2012, Table 1, written
@@ -112,43 +111,36 @@ class WendlandC2Kernel {
 
  public:
   explicit WendlandC2Kernel(Real h) noexcept
-      : h_(h), inv_h_(Real(1) / h), norm_(normalisation(h)) {}
+      : h_(h), c_(kernel_formulas::wendland_c2_constants(Math{}, h, normalisation(h))) {}
 
   [[nodiscard]] Real smoothing_length() const noexcept { return h_; }
   [[nodiscard]] Real support_radius() const noexcept { return Real(2) * h_; }
 
+  /// W(r); zero for r >= 2h. (It rounds as a_D t^2 t^2 (2q + 1) is written, and may differ in
+  /// the last bit from evaluate()'s w, which the pair loops use.)
   [[nodiscard]] Real value(Real r) const noexcept {
-    const Real q = r * inv_h_;
+    const Real q = r * c_.inv_h;
     if (q >= Real(2))
       return Real(0);
     const Real t = Real(1) - Real(0.5) * q;
     const Real t2 = t * t;
-    return norm_ * t2 * t2 * (Real(2) * q + Real(1));
+    return c_.norm * t2 * t2 * (Real(2) * q + Real(1));
   }
 
   /// (dW/dr) / r. dW/dq = a_D (-5 q) (1 - q/2)^3, so (dW/dr)/r = -5 a_D (1 - q/2)^3 / h^2.
   [[nodiscard]] Real gradient_factor(Real r) const noexcept {
-    const Real q = r * inv_h_;
-    if (q >= Real(2))
-      return Real(0);
-    const Real t = Real(1) - Real(0.5) * q;
-    return Real(-5) * norm_ * inv_h_ * inv_h_ * t * t * t;
+    Real w, f;
+    evaluate(r, w, f);
+    return f;
   }
 
-  /// value(r) and gradient_factor(r) at once.
+  /// W(r) and gradient_factor(r) at once; the SIMD pair loop computes the same formula
+  /// (kernel_formulas.inc) on its lanes, bit for bit.
   void evaluate(Real r, Real& w, Real& f) const noexcept {
-    const Real q = r * inv_h_;
-    if (q >= Real(2)) {
-      w = Real(0);
-      f = Real(0);
-      return;
-    }
-    const Real t = Real(1) - Real(0.5) * q;
-    const Real t3 = t * t * t;
-    w = norm_ * t3 * t * (Real(2) * q + Real(1));
-    f = Real(-5) * norm_ * inv_h_ * inv_h_ * t3;
+    kernel_formulas::wendland_c2_evaluate(Math{}, c_, r, w, f);
   }
 
+  /// a_D: 7 / (4 pi h^2) in 2D, 21 / (16 pi h^3) in 3D.
   [[nodiscard]] static Real normalisation(Real h) noexcept {
     if constexpr (Dim == 2) {
       return Real(7) / (Real(4) * std::numbers::pi_v<Real> * h * h);
@@ -158,9 +150,9 @@ class WendlandC2Kernel {
   }
 
  private:
+  using Math = kernel_formulas::ScalarMath<Real>;
   Real h_;
-  Real inv_h_;
-  Real norm_;
+  kernel_formulas::WendlandC2Constants<Real> c_;
 };
 
 }  // namespace sphns
