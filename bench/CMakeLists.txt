@@ -8,6 +8,10 @@ target_link_libraries(sphns_solver_bench PRIVATE sphns::sphns sphns_warnings)
 add_executable(sphns_float_step_bench float_step_bench.cpp)
 target_link_libraries(sphns_float_step_bench PRIVATE sphns::sphns sphns_warnings)
 
+# Ordered against shuffled inputs of sorted-cells and sorted-verlet, interleaved.
+add_executable(sphns_order_bench order_bench.cpp)
+target_link_libraries(sphns_order_bench PRIVATE sphns::search sphns::cases sphns_warnings)
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "sphns: Google Benchmark not found; the benchmarks are not built")

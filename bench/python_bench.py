@@ -6,7 +6,8 @@ Not a test: it prints measured times. Workloads:
       read from a state file (--state, the points CSV of bench/dam_break_state.hpp, e.g. the
       W2t1 cache of sphns_search_bench), else the initial state generated here in NumPy after
       the layout documented in include/sphns/cases/dam_break.hpp;
-  B3  a 3D jittered block of 100 x 50 x 40 = 200,000 points (jitter 0.15 d0, rc = 2 d0).
+  B3  a 3D jittered block of 100 x 50 x 40 = 200,000 points (jitter 0.15 d0, rc = 2 d0), in
+      its generated order and shuffled (one fixed permutation).
 Per workload, medians over --repeats runs, each timed as a Python caller sees it:
   full lists  sphns NeighbourSearch.find (the same object every repeat, its steady state, and
               a fresh object) against cKDTree build + query_ball_point(return_sorted=False);
@@ -110,7 +111,11 @@ def measure(name: str, points: np.ndarray, moving: int, radius: float, repeats: 
         print(f"  {label:28s} {seconds * 1e3:10.2f} ms")
     full = times["cKDTree query_ball_point"] / times["sphns find, same object"]
     pairs = times["cKDTree query_pairs"] / times["sphns pairs"]
-    print(f"  speed-up full lists {full:.1f}x, pairs {pairs:.1f}x (target >= 20x)")
+    find_vs_pairs = times["cKDTree query_pairs"] / times["sphns find, same object"]
+    pairs_over_find = times["sphns pairs"] / times["sphns find, same object"]
+    print(f"  speed-up full lists {full:.1f}x, pairs {pairs:.1f}x; find against query_pairs "
+          f"{find_vs_pairs:.1f}x (target >= 20x); pairs / find {pairs_over_find:.2f} "
+          f"(target <= 1.3)")  # fmt: skip
 
 
 def main() -> None:
@@ -129,6 +134,8 @@ def main() -> None:
     measure(label, points, moving, 2.6 * D0, args.repeats)
     block = block_3d(args.scale)
     measure("B3 3D jittered block", block, block.shape[0], 2.0 * D0, args.repeats)
+    shuffled = block[np.random.default_rng(2026).permutation(block.shape[0])]
+    measure("B3 shuffled", shuffled, shuffled.shape[0], 2.0 * D0, args.repeats)
 
 
 if __name__ == "__main__":

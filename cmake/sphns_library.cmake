@@ -22,10 +22,12 @@ endfunction()
 
 # sphns_add_layer(<layer> [LINKS <layer>...] [EXCLUDE <regex>]): the static library
 # sphns_<layer>, alias sphns::<layer>, of the sources under src/<layer> (any depth; those whose
-# path matches EXCLUDE left out), with the include directory, C++20 and the private warnings. It
+# path matches EXCLUDE left out), with the include directory, C++20, the private warnings and the
+# build's own options (sphns_build_options: -ffp-contract=off, OpenMP), neither exported. It
 # links the LINKS layers PUBLIC; configuration fails when one of them is not a layer that
 # cmake/layers.cmake lets <layer> use. Private headers: src/ is on the private include path, so
-# a layer reaches its own and lower layers' private headers as "<layer>/name.hpp".
+# a layer reaches its own and lower layers' private headers as "<layer>/name.hpp". A layer left
+# without sources (core under SPHNS_SEARCH_ONLY) is a header-only INTERFACE library.
 function(sphns_add_layer layer)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "EXCLUDE" "LINKS")
   foreach(dep IN LISTS arg_LINKS)
@@ -39,19 +41,30 @@ function(sphns_add_layer layer)
     list(FILTER _sources EXCLUDE REGEX "${arg_EXCLUDE}")
   endif()
   set(target sphns_${layer})
-  add_library(${target} ${_sources})
+  if(_sources)
+    add_library(${target} ${_sources})
+    set(public PUBLIC)
+  else()
+    add_library(${target} INTERFACE)
+    set(public INTERFACE)
+  endif()
   add_library(sphns::${layer} ALIAS ${target})
-  target_include_directories(${target} PUBLIC
+  target_include_directories(${target} ${public}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_features(${target} ${public} cxx_std_20)
   foreach(dep IN LISTS arg_LINKS)
-    target_link_libraries(${target} PUBLIC sphns_${dep})
+    target_link_libraries(${target} ${public} sphns_${dep})
   endforeach()
-  # BUILD_INTERFACE: the warnings target is never exported to users.
-  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:sphns_warnings>)
-  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${layer})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
+  if(NOT _sources)
+    return()
+  endif()
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  # BUILD_INTERFACE: the warnings and the build's options are never exported to users.
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:sphns_warnings>
+                                          $<BUILD_INTERFACE:sphns_build_options>)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
 # sphns_install_component(<component> <export set> <layer>... [EXCLUDE_HEADERS <name>...]):

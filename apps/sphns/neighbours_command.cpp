@@ -23,6 +23,7 @@
 #include "sphns/core/stopwatch.hpp"
 #include "sphns/io/csv_points.hpp"
 #include "sphns/search/neighbour_search.hpp"
+#include "sphns/search/options.hpp"
 #include "sphns/search/simd.hpp"
 
 namespace sphns::cli {
@@ -47,7 +48,7 @@ struct Request {
   int dim = 0;  // 0: the file's column count
   Precision precision = Precision::double_;
   std::size_t repeat = 1;
-  std::size_t memory_limit_bytes = std::size_t{4096} << 20;  // --max-memory 4096 (MiB)
+  std::size_t memory_limit_bytes = std::size_t{4096} << 20;  // --memory-limit 4096 (MiB)
   int threads = 1;
   std::vector<double> box;         // lo, hi per axis; empty: no fixed box
   std::array<bool, 3> periodic{};  // per axis x, y, z
@@ -109,7 +110,7 @@ auto optional_value(Convert convert) {
   };
 }
 
-// --max-memory MIB in whole bytes, still as a double: the range check precedes the cast.
+// --memory-limit MIB in whole bytes, still as a double: the range check precedes the cast.
 double mib_bytes(const std::string& text) {
   return std::floor(real_value(text) * 1048576.0);
 }
@@ -214,38 +215,44 @@ CLI::Option* check_range(CLI::Option* option, Convert convert, Ok ok, const std:
   });
 }
 
+// The help of the search's option `name` (sphns/search/options.hpp) with this command's default.
+std::string help(std::string_view name, std::string_view default_value = {}) {
+  std::string h(search_option(name).help);
+  if (!default_value.empty())
+    h += " Default: " + std::string(default_value) + ".";
+  return h;
+}
+
+// The option table's row `name` added as its flag; a range check for a number from the row.
+template <class T, class Convert>
+CLI::Option* add_search_value(CLI::App& cmd, std::string_view name, T& field, Convert convert,
+                              const std::string& help_text, const std::string& type) {
+  const SearchOption& o = search_option(name);
+  CLI::Option* option = add_value(cmd, o.flag(), field, convert, help_text, type);
+  if (o.type == SearchOptionType::number) {
+    const std::string quantity = o.quantity.empty() ? "" : std::string(o.quantity) + "; ";
+    check_range(
+        option, real_value, [&o](double v) { return o.in_range(v); },
+        "must be " + o.accepted() + " (" + quantity + "got {})");
+  }
+  return option;
+}
+
 // The options of the search: the input, the radius, the method, its cells and Verlet lists.
 void add_search_options(CLI::App& cmd, Request& r) {
   cmd.add_option("--input", r.input, "CSV file of points: x,y[,z] per line")
       ->required()
       ->type_name("FILE");
-  auto* radius = add_value(cmd, "--radius", r.radius, real_value,
-                           "Cut-off radius R (neighbours: distance < R)", "R");
-  check_range(
-      radius->required(), real_value, [](double v) { return v > 0; }, "must be > 0 (got {})");
-  add_value(cmd, "--method", r.method, parse_method,
-            "brute-force, verlet-list, cell-list, cell-verlet (the paper's four), "
-            "sorted-cells (default) or sorted-verlet",
-            "METHOD");
+  add_search_value(cmd, "radius", r.radius, real_value, help("radius"), "R")->required();
+  add_search_value(cmd, "method", r.method, parse_method, help("method", "sorted-cells"), "METHOD");
   const auto optional_real = optional_value(real_value);
-  check_range(
-      add_value(cmd, "--cell-size", r.cell_size, optional_real,
-                "Cell side L (default 0: R for cell-list, R + skin for cell-verlet, "
-                "R for sorted-cells)",
-                "L"),
-      real_value, [](double v) { return v >= 0; },
-      "must be >= 0 (got {}; 0 means the method's default)");
-  auto* skin = add_value(cmd, "--skin", r.skin, optional_real, "Verlet skin S = rv - R", "S");
-  check_range(
-      skin, real_value, [](double v) { return v >= 0; }, "must be >= 0 (got {})");
-  auto* alpha = add_value(cmd, "--alpha", r.alpha, optional_real,
-                          "Verlet ratio A = rv / R (skin (A-1) R)", "A");
-  check_range(
-      alpha, real_value, [](double v) { return v >= 1; }, "must be >= 1 (alpha = rv/rc; got {})");
+  add_search_value(cmd, "cell_size", r.cell_size, optional_real, help("cell_size", "0"), "L");
+  auto* skin = add_search_value(cmd, "skin", r.skin, optional_real, help("skin"), "S");
+  auto* alpha = add_search_value(cmd, "alpha", r.alpha, optional_real, help("alpha"), "A");
   skin->excludes(alpha);
   alpha->excludes(skin);
-  add_value(cmd, "--refresh", r.refresh, parse_refresh_policy,
-            "Verlet refresh policy: paper or safe (default)", "POLICY");
+  add_search_value(cmd, "refresh", r.refresh, parse_refresh_policy, help("refresh", "safe"),
+                   "POLICY");
 }
 
 // The options of the queries, the precision, the timing, the threads, the domain and the output.
@@ -253,27 +260,31 @@ void add_run_options(CLI::App& cmd, Request& r) {
   add_value(cmd, "--moving", r.moving, optional_value(count_value),
             "The first N points are the queries (default all)", "N");
   add_value(cmd, "--dim", r.dim, dimension_value, "2 or 3 (default: the file's column count)", "D");
-  add_value(cmd, "--precision", r.precision, precision_value, "float or double (default)", "P");
+  add_search_value(cmd, "precision", r.precision, precision_value, help("precision", "double"),
+                   "P");
   check_range(
       add_value(cmd, "--repeat", r.repeat, count_value,
                 "Timed builds and queries, K each (default 1)", "K"),
       count_value, [](std::uint64_t k) { return k >= 1 && k <= max_repeat; },
       "must be between 1 and " + std::to_string(max_repeat) + " (got {})");
+  const SearchOption& threads = search_option("threads");
   check_range(
-      add_value(cmd, "--threads", r.threads, count_value,
-                "Threads for sorted-cells / sorted-verlet (default 1; 0: OpenMP's default)", "N"),
-      count_value, [](std::uint64_t n) { return n <= 256; }, "must be between 0 and 256 (got {})");
+      add_search_value(cmd, "threads", r.threads, count_value, help("threads", "1"), "N"),
+      count_value, [&threads](std::uint64_t n) { return threads.in_range(double(n)); },
+      "must be between 0 and 256 (got {})");
+  // In MiB here; --max-memory is its former name.
+  auto* memory =
+      add_value(cmd, search_option("memory_limit").flag() + ",--max-memory", r.memory_limit_bytes,
+                mib_bytes, help("memory_limit", "4096 MiB"), "MIB");
   check_range(
-      add_value(cmd, "--max-memory", r.memory_limit_bytes, mib_bytes,
-                "Memory cap of the cell grid in MiB (4096)", "MIB"),
-      mib_bytes, [](double bytes) { return bytes >= 1 && bytes < 0x1p63; },
+      memory, mib_bytes, [](double bytes) { return bytes >= 1 && bytes < 0x1p63; },
       "must be a positive number of MiB below 2^43 (got {})");
-  add_value(cmd, "--box", r.box, box_value,
-            "Fixed box, LO,HI per axis (points outside it are an error)", "LO,HI,...");
+  add_search_value(cmd, "box", r.box, box_value, help("box") + " As LO,HI per axis.", "LO,HI,...");
   // Added after --box, so that CLI11 has stored r.box when it checks --periodic.
   cmd.add_option_function<std::string>(
-         "--periodic", [&r](const std::string& text) { r.periodic = periodic_value(text); },
-         "Periodic axes (minimum image), letters x,y,z separated by commas; needs --box")
+         search_option("periodic").flag(),
+         [&r](const std::string& text) { r.periodic = periodic_value(text); },
+         help("periodic") + " As letters x,y,z separated by commas.")
       ->type_name("AXES")
       ->check([&r](const std::string& text) {
         if (!text.empty() && r.box.empty())
@@ -284,7 +295,7 @@ void add_run_options(CLI::App& cmd, Request& r) {
   cmd.add_option("--output", r.output, "Write the pairs i,j (sorted) to this CSV file")
       ->type_name("PAIRS.csv");
   cmd.add_flag_callback(
-      "--half", [&r] { r.list_kind = ListKind::half; }, "Half lists: each pair once, j > i");
+      search_option("half").flag(), [&r] { r.list_kind = ListKind::half; }, help("half"));
   cmd.add_flag("--summary", r.summary, "Print one JSON object with counts and timings");
 }
 
@@ -426,7 +437,7 @@ Timing time_search(NeighbourSearch<Dim, Real>& search, const Positions<Dim, Real
         timing.query = search.stats();
     }
   } catch (const ResourceLimit& e) {
-    throw ResourceLimit(std::string(e.what()) + " (see --cell-size and --max-memory)");
+    throw ResourceLimit(std::string(e.what()) + " (see --cell-size and --memory-limit)");
   }
   timing.build_seconds = median(build_times);
   timing.query_seconds = median(query_times);

@@ -11,6 +11,9 @@ METHODS: tuple[str, ...]
 # The constructors' arguments (name, default as a Python literal or None if required, annotation,
 # description), from which both __init__ are made; tests/python/test_stubs.py checks the stubs.
 OPTIONS: tuple[tuple[str, str | None, str, str], ...]
+# The search's option table (name, flag, front ends, accepted values, meaning) that names the
+# options of Python, of `sphns neighbours` and of a run's [search] section.
+SEARCH_OPTIONS: tuple[tuple[str, str, tuple[str, ...], str, str], ...]
 
 class NeighbourSearch:
     def __init__(

@@ -18,6 +18,7 @@
 #include "options.hpp"
 #include "point_sets_object.hpp"
 #include "search_object.hpp"
+#include "sphns/search/options.hpp"
 
 namespace sphns::python {
 
@@ -30,7 +31,9 @@ struct Keyword {
   const char* name;
   const char* default_value;  ///< A Python literal; nullptr: required (the positional radius).
   const char* annotation;     ///< Its type as the stubs write it (python/sphns/_sphns.pyi).
-  const char* doc;            ///< For the docstrings: the accepted values and the meaning.
+  /// What the docstrings add to the option's meaning in the search's option table
+  /// (sphns/search/options.hpp), which names every row: Python's own forms of the value.
+  const char* note;
   void (*set)(SearchOptions&, const T&);
 };
 
@@ -83,55 +86,37 @@ void parse_precision(SearchOptions& o, const py::object& precision) {
 // first invalid one raises); the first row is the only positional one, the others are
 // keyword-only.
 constexpr std::tuple kKeywords{
-    Keyword<double>{"radius", nullptr, "float", "The cut-off rc (> 0).",
+    Keyword<double>{"radius", nullptr, "float", "",
                     [](SearchOptions& o, const double& v) { o.radius = v; }},
     Keyword<std::string>{
-        "method", R"("sorted-cells")", "str",
-        R"("brute-force", "verlet-list", "cell-list", "cell-verlet", "sorted-cells" (the fastest),)"
-        R"( "sorted-verlet" or "auto" (the online auto-tuner); sphns.METHODS lists them.)",
+        "method", R"("sorted-cells")", "str", "sphns.METHODS lists the names.",
         [](SearchOptions& o, const std::string& v) { o.method = parse_method(v); }},
-    Keyword<double>{
-        "cell_size", "0.0", "float",
-        "Cell side of the cell methods; 0 means the reach radius (rc, or rv for Verlet lists).",
-        [](SearchOptions& o, const double& v) { o.cell_size = v; }},
+    Keyword<double>{"cell_size", "0.0", "float", "",
+                    [](SearchOptions& o, const double& v) { o.cell_size = v; }},
     Keyword<std::optional<double>>{
-        "skin", "None", "float | None",
-        "Verlet skin rv - rc (give skin or alpha, not both). The Verlet methods (verlet-list, "
-        "cell-verlet, sorted-verlet) need one of them.",
+        "skin", "None", "float | None", "",
         [](SearchOptions& o, const std::optional<double>& v) { o.skin = v; }},
     Keyword<std::optional<double>>{
-        "alpha", "None", "float | None", "rv / rc >= 1, instead of skin: skin = (alpha - 1) * rc.",
+        "alpha", "None", "float | None", "",
         [](SearchOptions& o, const std::optional<double>& v) { o.alpha = v; }},
     Keyword<std::string>{
-        "refresh", R"("safe")", "str",
-        R"("safe" (all lists rebuilt when twice the largest displacement reaches the skin: never)"
-        R"( misses a pair) or "paper" (the paper's per-particle criterion, Eq. 3).)",
+        "refresh", R"("safe")", "str", "",
         [](SearchOptions& o, const std::string& v) { o.refresh = parse_refresh_policy(v); }},
     Keyword<py::object>{"box", "None", "npt.ArrayLike | None",
-                        "(lower, upper), each corner 2 or 3 values, or a (2, d) array: a fixed "
-                        "domain; particles must lie inside it.",
+                        "As (lower, upper), each corner 2 or 3 values, or a (2, d) array.",
                         &parse_box},
     Keyword<py::object>{"periodic", "None", "bool | Sequence[bool] | None",
-                        "Periodic axes (True: every axis; or one flag per axis); needs a box and "
-                        "radius < L/2 on each periodic axis. Particles must lie in [lower, upper) "
-                        "on a periodic axis: wrap them first.",
-                        &parse_periodic},
-    Keyword<int>{"threads", "1", "int",
-                 "OpenMP threads of sorted-cells / sorted-verlet (0: OpenMP's default). The list "
-                 "is the same for any thread count.",
-                 [](SearchOptions& o, const int& v) { o.threads = v; }},
-    Keyword<bool>{"half", "False", "bool",
-                  "False: row i holds every neighbour of i. True: only j > i, so each pair "
-                  "appears once.",
+                        "True: every axis; or one flag per axis.", &parse_periodic},
+    Keyword<int>{"threads", "1", "int", "", [](SearchOptions& o, const int& v) { o.threads = v; }},
+    Keyword<bool>{"half", "False", "bool", "False: row i holds every neighbour of i.",
                   [](SearchOptions& o, const bool& v) { o.half = v; }},
     Keyword<py::object>{
         "precision", "None", "str | np.dtype | type | None",
-        R"(Working precision, "float32" or "float64" (or a NumPy float dtype). None: the dtype of)"
-        R"( the first points array; later arrays of the other dtype are converted.)",
+        R"("float32" or "float64", or a NumPy float dtype. None: the dtype of the first points)"
+        R"( array; later arrays of the other dtype are converted.)",
         &parse_precision},
     Keyword<std::optional<std::size_t>>{
-        "memory_limit", "None", "int | None",
-        "Cap in bytes on the grid structures (default 4 GiB); exceeding it raises MemoryError.",
+        "memory_limit", "None", "int | None", "None: 4 GiB. Exceeding it raises MemoryError.",
         [](SearchOptions& o, const std::optional<std::size_t>& v) { o.memory_limit = v; }},
 };
 
@@ -201,6 +186,16 @@ std::vector<std::string> words_of(const std::string& text) {
   return words;
 }
 
+/// A row's description: the option table's meaning, its accepted values and the row's note.
+template <class Row>
+std::string description(const Row& row) {
+  const SearchOption& o = search_option(row.name);
+  std::string d = std::string(o.help) + " Accepted: " + o.accepted() + ".";
+  if (*row.note != '\0')
+    d += std::string(" ") + row.note;
+  return d;
+}
+
 /// "name(radius, *, method="sorted-cells", ...)", wrapped under the opening parenthesis.
 std::string signature(const std::string& name) {
   std::vector<std::string> pieces;
@@ -224,7 +219,7 @@ std::string parameters() {
     out += std::string("\n") + row.name + " : " + row.annotation;
     if (row.default_value)
       out += std::string(", default ") + row.default_value;
-    out += '\n' + wrap(words_of(row.doc), 4, 4);
+    out += '\n' + wrap(words_of(description(row)), 4, 4);
   });
   return out;
 }
@@ -249,8 +244,26 @@ py::tuple option_table() {
   for_each_keyword([&](const auto& row) {
     const py::object default_value =
         row.default_value ? py::object(py::str(row.default_value)) : py::object(py::none());
-    table[i++] = py::make_tuple(row.name, default_value, row.annotation, row.doc);
+    table[i++] = py::make_tuple(row.name, default_value, row.annotation, description(row));
   });
+  return table;
+}
+
+py::tuple search_option_table() {
+  const auto options = search_options();
+  py::tuple table(options.size());
+  std::size_t i = 0;
+  for (const SearchOption& o : options) {
+    py::list fronts;
+    for (const auto& [front, name] :
+         {std::pair{front_config, "config"}, std::pair{front_cli, "cli"},
+          std::pair{front_python, "python"}}) {
+      if (o.offered_by(front))
+        fronts.append(name);
+    }
+    table[i++] = py::make_tuple(std::string(o.name), o.flag(), py::tuple(fronts), o.accepted(),
+                                std::string(o.help));
+  }
   return table;
 }
 

@@ -29,4 +29,9 @@ std::string class_doc(const char* name, const char* intro, const char* body);
 /// description), default being the Python literal as text, or None for the required radius.
 py::tuple option_table();
 
+/// The search's option table (sphns/search/options.hpp) for Python (the module attribute
+/// SEARCH_OPTIONS): a tuple of (name, flag, fronts, accepted, help), fronts being the names of
+/// the front ends that offer the option ("config", "cli", "python").
+py::tuple search_option_table();
+
 }  // namespace sphns::python

@@ -147,6 +147,7 @@ PYBIND11_MODULE(_sphns, m) {
     methods[i] = std::string(sphns::to_string(sphns::all_methods[i]));
   m.attr("METHODS") = methods;
   m.attr("OPTIONS") = sphns::python::option_table();
+  m.attr("SEARCH_OPTIONS") = sphns::python::search_option_table();
   sphns::python::register_errors();
   sphns::python::bind_search(m);
   sphns::python::bind_point_sets(m);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "config_keys.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/text.hpp"
+#include "sphns/search/options.hpp"
 
 namespace sphns {
 
@@ -252,31 +254,42 @@ void add_sph_boundary_keys(KeyTable<RunConfig>& t) {
       "curve of the reordering, over cells of side 2h", "\"z-order\""));
 }
 
+// The [search] keys: their meaning and range are the rows of the search's option table
+// (sphns/search/options.hpp) that the configuration offers, named as there.
+std::string search_help(std::string_view key) {
+  return std::string(search_option(key.substr(key.find('.') + 1)).help);
+}
+RealKind search_range(std::string_view key) {
+  const SearchOption& o = search_option(key.substr(key.find('.') + 1));
+  return real_in(o.least, std::numeric_limits<double>::infinity(), o.least_open, false, o.quantity);
+}
+
 void add_search_keys(KeyTable<RunConfig>& t) {
   t.push_back(key(
       "search.method", NamedKind<Method>{{std::begin(all_methods), std::end(all_methods)}},
-      [](auto& c) -> auto& { return c.search.method; },
-      "neighbour search method (auto: the online auto-tuner)", "\"cell-verlet\""));
+      [](auto& c) -> auto& { return c.search.method; }, search_help("search.method"),
+      "\"cell-verlet\""));
   t.push_back(key(
-      "search.cell_size", at_least(0), [](auto& c) -> auto& { return c.search.cell_size; },
-      "cell side L_c [m] (0: the reach radius, rc or rv)", "0.25"));
+      "search.cell_size", search_range("search.cell_size"),
+      [](auto& c) -> auto& { return c.search.cell_size; }, search_help("search.cell_size"),
+      "0.25"));
   t.push_back(key(
-      "search.alpha", at_least(1), [](auto& c) -> auto& { return c.search.alpha; },
-      "rv / rc, the Verlet radius over the cut-off (> 1 for the Verlet methods)", "1.3",
+      "search.alpha", search_range("search.alpha"), [](auto& c) -> auto& { return c.search.alpha; },
+      search_help("search.alpha"), "1.3",
       [](const RunConfig& c) {
         return "rv = " + significant(c.search.alpha * 2 * c.smoothing_length(), 6) + " m";
       }));
   t.push_back(key(
       "search.refresh", NamedKind<RefreshPolicy>{{RefreshPolicy::paper, RefreshPolicy::safe}},
-      [](auto& c) -> auto& { return c.search.refresh; },
-      "Verlet refresh policy (paper: Eq. 3, can miss pairs; safe: never does)", "\"paper\""));
+      [](auto& c) -> auto& { return c.search.refresh; }, search_help("search.refresh"),
+      "\"paper\""));
   t.push_back(key(
       "search.cell_update", NamedKind<CellUpdate>{{CellUpdate::incremental, CellUpdate::rebuild}},
-      [](auto& c) -> auto& { return c.search.cell_update; },
-      "how the sparse cell list follows the particles", "\"rebuild\""));
+      [](auto& c) -> auto& { return c.search.cell_update; }, search_help("search.cell_update"),
+      "\"rebuild\""));
   t.push_back(key(
       "search.buffered_lists", BoolKind{}, [](auto& c) -> auto& { return c.search.buffered_lists; },
-      "Verlet methods: the pair loops read the lists within rv and cut at 2h", "false"));
+      search_help("search.buffered_lists"), "false"));
 }
 
 void add_output_keys(KeyTable<RunConfig>& t) {

@@ -11,7 +11,7 @@ template <int Dim, std::floating_point Real, class Distance>
 std::uint64_t scan_pairs(const Positions<Dim, Real>& positions, Real radius2, bool both_directions,
                          Distance d2, std::vector<Index>& first, std::vector<Index>& second) {
   const std::size_t n = positions.size();
-  const std::size_t nm = positions.n_moving;
+  const std::size_t nm = positions.moving();
   std::uint64_t evaluations = 0;
   for (std::size_t i = 0; i < nm; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
@@ -64,7 +64,7 @@ void BruteForceSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& po
   // Pairs are generated with i ascending and, per i, j ascending; the counting sort keeps that
   // order, and the reversed pairs (j, i) of row j arrive with i ascending before any j' > j:
   // every row comes out sorted.
-  build_from_pairs(positions.n_moving, first_, second_, this->params_.list_kind, out);
+  build_from_pairs(positions.moving(), first_, second_, this->params_.list_kind, out);
   ++this->stats_.searches;
   this->stats_.bytes = (first_.capacity() + second_.capacity()) * sizeof(Index);
 }

@@ -80,12 +80,12 @@ void CellListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& posi
   const auto image = p.domain.minimum_image();
   if (image.any) {
     stats.distance_evaluations += scan_cells(
-        grid_, positions.n_moving, radius2, half,
+        grid_, positions.moving(), radius2, half,
         [&](std::size_t i, std::size_t j) { return squared_distance(positions, i, j, image); },
         out);
   } else {
     stats.distance_evaluations += scan_cells(
-        grid_, positions.n_moving, radius2, half,
+        grid_, positions.moving(), radius2, half,
         [&](std::size_t i, std::size_t j) { return squared_distance(positions, i, j); }, out);
   }
   ++stats.searches;

@@ -299,15 +299,15 @@ void scan_queries(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
   std::size_t w = 0, candidates = 0;
   std::uint64_t evaluations = 0;
   std::uint32_t ranges_cell = std::numeric_limits<std::uint32_t>::max();
-  // Queries in the caller's order, so that rows land where the CSR wants them; simulation
-  // particles are spatially ordered, so consecutive queries usually share a cell and its ranges.
-  for (std::size_t i = buffer.first_query; i < buffer.end_query; ++i) {
-    const std::uint32_t cell = s.key[i];
+  // Visits in cell order: consecutive queries usually share a cell and its ranges.
+  for (std::size_t p = buffer.first_query; p < buffer.end_query; ++p) {
+    const std::size_t slot = s.visit_slots != nullptr ? s.visit_slots[p] : p;
+    const std::uint32_t cell = s.slot_key[slot];
+    const std::size_t i = s.order[slot];
     if (cell != ranges_cell) {
       ranges_cell = cell;
       candidates = cell_ranges(*s.geometry, s.cell_start, cell, buffer.ranges);
     }
-    const std::size_t slot = s.slot_of[i];
     std::array<Real, Dim> xi;
     for (int k = 0; k < Dim; ++k)
       xi[k] = s.xs[k][slot];
@@ -326,7 +326,7 @@ void scan_queries(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
         w +=
             filter_slots_plain<Dim, Real, Half, Periodic>(s, xi, r.begin, r.end, slot, qi, out + w);
     }
-    s.row_count[i] = static_cast<std::uint32_t>(w - row_begin);
+    s.row_count[p] = static_cast<std::uint32_t>(w - row_begin);
   }
   buffer.used = w;
   buffer.evaluations = evaluations;

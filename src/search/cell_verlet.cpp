@@ -63,13 +63,13 @@ bool CellVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
   if (decision == State::Decision::all) {
     NeighbourList& pot = state_.potential();
     pot.clear(ListKind::full);
-    for (std::size_t i = 0; i < positions.n_moving; ++i) {
+    for (std::size_t i = 0; i < positions.moving(); ++i) {
       fill_row(positions, i, pot.indices);
       pot.close_row();
     }
     state_.mark_all_built(positions, list_radius_);
     ++stats.full_rebuilds;
-    stats.refreshed_particles += positions.n_moving;
+    stats.refreshed_particles += positions.moving();
   } else if (decision == State::Decision::some) {
     state_.refresh_rows(
         refresh_, [&](std::size_t i, std::vector<Index>& r) { fill_row(positions, i, r); }, row_);

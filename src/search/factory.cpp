@@ -187,7 +187,7 @@ void check_positions(const Positions<Dim, Real>& positions) {
                          " values but axis 0 has " + str(n));
     }
   }
-  if (positions.n_moving > n) {
+  if (positions.moving() > n) {
     throw InvalidInput("positions: n_moving = " + str(positions.n_moving) +
                        " exceeds the particle count " + str(n));
   }

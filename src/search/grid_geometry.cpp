@@ -12,10 +12,10 @@
 namespace sphns::detail {
 
 template <int Dim>
-GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
-                           const std::array<double, Dim>& upper, double requested_side,
+GridGeometry<Dim> lay_grid(const std::array<double, std::size_t{Dim}>& lower,
+                           const std::array<double, std::size_t{Dim}>& upper, double requested_side,
                            double reach_radius, double eps_real,
-                           const std::array<bool, Dim>& periodic) {
+                           const std::array<bool, std::size_t{Dim}>& periodic) {
   GridGeometry<Dim> g;
   g.lower = lower;
   g.upper = upper;
@@ -31,6 +31,16 @@ GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
   // shifting the image of a cell by up to eps_d |bound| / side, which delta2 absorbs.
   double extent = 0, period = 0, far = 0;
   for (int k = 0; k < Dim; ++k) {
+    if (!std::isfinite(upper[k] - lower[k])) {
+      // Cell coordinates (x - lower) / side would overflow: no grid of any cell size fits.
+      std::ostringstream s;
+      s.precision(17);
+      s << "cell grid: the box around the points, [" << lower[k] << ", " << upper[k] << "] on axis "
+        << k << ", is wider than the largest double; no grid of cells of side " << requested_side
+        << " (or any other: the cell count would be infinite) can be laid "
+        << "over it (brute-force and verlet-list need no grid)";
+      throw ResourceLimit(s.str());
+    }
     extent = std::max(extent, upper[k] - lower[k]);
     if (periodic[k]) {
       period = std::max(period, upper[k] - lower[k]);
@@ -95,7 +105,8 @@ void check_in_domain(const Positions<Dim, Real>& positions, const Domain<Dim, Re
 
 template <int Dim, std::floating_point Real>
 void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain,
-                         std::array<double, Dim>& lower, std::array<double, Dim>& upper) {
+                         std::array<double, std::size_t{Dim}>& lower,
+                         std::array<double, std::size_t{Dim}>& upper) {
   check_in_domain(positions, domain);
   for (int k = 0; k < Dim; ++k) {
     lower[k] = domain.box->lower[k];

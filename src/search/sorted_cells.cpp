@@ -75,7 +75,15 @@ void SortedCellsSearch<Dim, Real>::lay_out(const Positions<Dim, Real>& positions
   // A dense grid over a sparse box (far outliers) would be mostly empty cells: coarsen it.
   const double max_cells = std::max(4.0 * double(n), 4096.0);
   while (geometry_.cells > max_cells) {
-    requested *= std::pow(geometry_.cells / max_cells, 1.0 / Dim) * 1.01;
+    if (std::isfinite(geometry_.cells)) {
+      requested *= std::pow(geometry_.cells / max_cells, 1.0 / Dim) * 1.01;
+    } else {
+      // Cells too small for their count to be finite: start from the widest axis.
+      double widest = 0;
+      for (int k = 0; k < Dim; ++k)
+        widest = std::max(widest, upper[k] - lower[k]);
+      requested = std::max(requested, widest / std::floor(std::pow(max_cells, 1.0 / Dim)));
+    }
     geometry_ =
         detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps, domain.periodic);
   }
@@ -91,8 +99,8 @@ void SortedCellsSearch<Dim, Real>::lay_out(const Positions<Dim, Real>& positions
 
 template <int Dim, std::floating_point Real>
 void SortedCellsSearch<Dim, Real>::bounding_box(const Positions<Dim, Real>& positions, int threads,
-                                                std::array<double, Dim>& lower,
-                                                std::array<double, Dim>& upper) const {
+                                                std::array<double, std::size_t{Dim}>& lower,
+                                                std::array<double, std::size_t{Dim}>& upper) const {
   const std::size_t n = positions.size();
   for (int k = 0; k < Dim; ++k) {
     const Real* x = positions.coord[k].data();
@@ -197,7 +205,8 @@ void SortedCellsSearch<Dim, Real>::gather(const Positions<Dim, Real>& positions,
   const std::size_t n = positions.size();
   // Padding: the SIMD filters load whole vectors from any slot below n (masked lanes).
   order_.resize(n + detail::scan_padding, 0);
-  slot_of_.resize(n);
+  particles_ = n;
+  slot_key_.resize(n);
   std::array<Real*, Dim> y;
   for (int k = 0; k < Dim; ++k) {
     sorted_[k].resize(n + detail::scan_padding, Real(0));
@@ -208,26 +217,72 @@ void SortedCellsSearch<Dim, Real>::gather(const Positions<Dim, Real>& positions,
     const Index i = order_[s];
     for (int k = 0; k < Dim; ++k)
       y[k][s] = positions.coord[k][i];
-    slot_of_[i] = static_cast<Index>(s);
+    slot_key_[s] = key_[i];
   }
 }
 
 template <int Dim, std::floating_point Real>
-void SortedCellsSearch<Dim, Real>::append_runs(int threads, NeighbourList& out) const {
-  // The rows of runs 1.. behind run 0's, each run's copy cut into `threads` pieces so that all
-  // threads copy (the copy is memory-bound: one thread alone does not saturate the bandwidth).
-  const auto T = static_cast<std::size_t>(threads);
-  const auto pieces = static_cast<std::ptrdiff_t>((T - 1) * T);
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::ptrdiff_t q = 0; q < pieces; ++q) {
-    const detail::ScanBuffer& run = buffers_[1 + static_cast<std::size_t>(q) / T];
-    const std::size_t part = static_cast<std::size_t>(q) % T;
-    const std::size_t b = run.used * part / T, e = run.used * (part + 1) / T;
-    if (e > b) {
-      std::memcpy(out.indices.data() + out.offsets[run.first_query] + b, run.indices.data() + b,
-                  (e - b) * sizeof(Index));
+void SortedCellsSearch<Dim, Real>::scatter_runs(int threads, const Index* visit_slots,
+                                                NeighbourList& out) const {
+  // Each run's rows, in visit order in its buffer, to their rows in the caller's numbering.
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    const detail::ScanBuffer& run = buffers_[static_cast<std::size_t>(t)];
+    const Index* src = run.indices.data();
+    Index* dst = out.indices.data();
+    for (std::size_t p = run.first_query; p < run.end_query; ++p) {
+      const Index i = order_[visit_slots != nullptr ? visit_slots[p] : p];
+      const std::uint32_t count = row_count_[p];
+      // An inline loop: rows are short (20-40 entries), a library call per row cost 0.3 ms of
+      // the 2D dam break's 1.7.
+      Index* row = dst + out.offsets[i];
+      for (std::uint32_t e = 0; e < count; ++e)
+        row[e] = src[e];
+      src += count;
     }
   }
+}
+
+template <int Dim, std::floating_point Real>
+detail::CellScan<Dim, Real> SortedCellsSearch<Dim, Real>::cell_scan(Real radius, ListKind kind) {
+  detail::CellScan<Dim, Real> scan;
+  for (int k = 0; k < Dim; ++k)
+    scan.xs[k] = sorted_[k].data();
+  scan.order = order_.data();
+  scan.slot_key = slot_key_.data();
+  scan.cell_start = cell_start_.data();
+  scan.geometry = &geometry_;
+  scan.image = this->params_.domain.minimum_image();
+  scan.radius2 = radius * radius;
+  scan.half = kind == ListKind::half;
+  scan.simd = this->params_.simd;
+  scan.row_count = row_count_.data();
+  return scan;
+}
+
+template <int Dim, std::floating_point Real>
+const Index* SortedCellsSearch<Dim, Real>::visit_slots(std::size_t n_queries) {
+  const std::size_t n = particles_;
+  if (n_queries == n)
+    return nullptr;  // every particle a query: visit p is slot p
+  visit_slots_.clear();
+  for (std::size_t s = 0; s < n; ++s) {
+    if (order_[s] < n_queries)
+      visit_slots_.push_back(static_cast<Index>(s));
+  }
+  return visit_slots_.data();
+}
+
+template <int Dim, std::floating_point Real>
+void SortedCellsSearch<Dim, Real>::offsets_from_counts(std::size_t n_queries,
+                                                       const detail::CellScan<Dim, Real>& scan,
+                                                       NeighbourList& out) const {
+  out.offsets.resize(n_queries + 1);
+  out.offsets[0] = 0;
+  for (std::size_t p = 0; p < n_queries; ++p)
+    out.offsets[1 + order_[scan.visit_slots != nullptr ? scan.visit_slots[p] : p]] = row_count_[p];
+  for (std::size_t i = 0; i < n_queries; ++i)
+    out.offsets[i + 1] += out.offsets[i];
 }
 
 template <int Dim, std::floating_point Real>
@@ -238,33 +293,21 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   bin(positions, radius, threads);
   phases_.bin = phase.seconds();
   phase.restart();
-  const std::size_t nm = positions.n_moving;
+  const std::size_t nm = positions.moving();
   if (buffers_.size() < static_cast<std::size_t>(threads))
     buffers_.resize(threads);
   row_count_.resize(nm);
-  detail::CellScan<Dim, Real> scan;
-  for (int k = 0; k < Dim; ++k)
-    scan.xs[k] = sorted_[k].data();
-  scan.order = order_.data();
-  scan.key = key_.data();
-  scan.slot_of = slot_of_.data();
-  scan.cell_start = cell_start_.data();
-  scan.geometry = &geometry_;
-  scan.image = this->params_.domain.minimum_image();
-  scan.radius2 = radius * radius;
-  scan.half = kind == ListKind::half;
-  scan.simd = this->params_.simd;
-  scan.row_count = row_count_.data();
-  // Threads take contiguous runs of queries (rows), so that their buffers concatenate into the
-  // CSR in order.
+  detail::CellScan<Dim, Real> scan = cell_scan(radius, kind);
+  // The queries are visited in cell order, so that consecutive visits share their cells'
+  // ranges and cache lines whatever the caller's numbering (visited in its own order, a
+  // shuffled 3D block took 1.8x its ordered time, docs/performance.md); threads take contiguous
+  // runs of visits. Each row goes to its run's buffer and is then copied to the caller's row.
+  scan.visit_slots = visit_slots(nm);
   for (int t = 0; t < threads; ++t) {
     buffers_[t].first_query = nm * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
     buffers_[t].end_query =
         nm * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
   }
-  // The first run's buffer is the caller's index vector itself: its rows are written in place,
-  // and with one thread nothing is copied at all.
-  std::swap(buffers_[0].indices, out.indices);
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
   for (int t = 0; t < threads; ++t) {
     detail::scan_cell_queries(scan, buffers_[t]);
@@ -272,30 +315,29 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   phases_.scan = phase.seconds();
   phase.restart();
   out.kind = kind;
-  out.offsets.resize(nm + 1);
-  out.offsets[0] = 0;
-  for (std::size_t i = 0; i < nm; ++i)
-    out.offsets[i + 1] = out.offsets[i] + row_count_[i];
+  offsets_from_counts(nm, scan, out);
   std::uint64_t evaluations = 0;
   for (int t = 0; t < threads; ++t)
     evaluations += buffers_[t].evaluations;
-  std::swap(buffers_[0].indices, out.indices);
-  buffers_[0].indices.clear();
   out.indices.resize(out.offsets[nm]);  // within the capacity in the steady state
-  if (threads > 1)
-    append_runs(threads, out);
+  scatter_runs(threads, scan.visit_slots, out);
   phases_.copy = phase.seconds();
   this->stats_.distance_evaluations += evaluations;
   this->stats_.filled_cells = 0;
   this->stats_.grid_cells = static_cast<std::size_t>(geometry_.cells);
-  std::size_t bytes = (order_.capacity() + slot_of_.capacity() + key_.capacity() +
-                       cell_start_.capacity() + row_count_.capacity()) *
+  this->stats_.bytes = held_bytes();
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t SortedCellsSearch<Dim, Real>::held_bytes() const {
+  std::size_t bytes = (order_.capacity() + key_.capacity() + cell_start_.capacity() +
+                       row_count_.capacity() + visit_slots_.capacity() + slot_key_.capacity()) *
                       4;
   for (int k = 0; k < Dim; ++k)
     bytes += sorted_[k].capacity() * sizeof(Real);
   for (const auto& b : buffers_)
     bytes += b.indices.capacity() * sizeof(Index);
-  this->stats_.bytes = bytes;
+  return bytes;
 }
 
 template <int Dim, std::floating_point Real>
@@ -333,7 +375,7 @@ bool SortedVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& po
     stats.distance_evaluations += cells_.stats().distance_evaluations - before;
     state_.mark_all_built(positions, rl);
     ++stats.full_rebuilds;
-    stats.refreshed_particles += positions.n_moving;
+    stats.refreshed_particles += positions.moving();
   }
   stats.grid_cells = cells_.stats().grid_cells;
   stats.bytes = cells_.stats().bytes + state_.bytes();

@@ -180,7 +180,8 @@ void SparseCellGrid<Dim, Real>::ensure_adjoining(std::uint32_t grid_cell) {
 }
 
 template <int Dim, std::floating_point Real>
-std::uint32_t SparseCellGrid<Dim, Real>::locate(const std::array<Real, Dim>& x) const noexcept {
+std::uint32_t SparseCellGrid<Dim, Real>::locate(
+    const std::array<Real, std::size_t{Dim}>& x) const noexcept {
   std::uint64_t c = 0;
   for (int k = 0; k < Dim; ++k) {
     const double v = x[k];

@@ -38,7 +38,7 @@ std::uint64_t spread3(std::uint64_t x) noexcept {
 }  // namespace
 
 template <int Dim>
-std::uint64_t morton_code(const std::uint32_t (&cell)[Dim]) noexcept {
+std::uint64_t morton_code(const std::uint32_t (&cell)[std::size_t{Dim}]) noexcept {
   if constexpr (Dim == 2) {
     return spread2(cell[0]) | (spread2(cell[1]) << 1);
   } else {

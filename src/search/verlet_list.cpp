@@ -26,7 +26,7 @@ typename VerletState<Dim, Real>::Decision VerletState<Dim, Real>::decide(
     const Positions<Dim, Real>& positions, const VerletOptions<Real>& options,
     std::vector<Index>& to_refresh, [[maybe_unused]] int threads) {
   to_refresh.clear();
-  if (!built_ || positions.size() != size_ || positions.n_moving != n_moving_) {
+  if (!built_ || positions.size() != size_ || positions.moving() != n_moving_) {
     return Decision::all;
   }
   const std::size_t n = positions.size();
@@ -189,7 +189,7 @@ void VerletState<Dim, Real>::mark_all_built(const Positions<Dim, Real>& position
                                             Real list_radius) {
   built_ = true;
   size_ = positions.size();
-  n_moving_ = positions.n_moving;
+  n_moving_ = positions.moving();
   for (int k = 0; k < Dim; ++k) {
     reference_[k].assign(positions.coord[k].begin(), positions.coord[k].end());
     previous_[k].assign(positions.coord[k].begin(),
@@ -229,10 +229,10 @@ bool VerletListSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& posi
     second_.clear();
     stats.distance_evaluations +=
         brute_force_pairs(positions, rl * rl, true, state_.image(), first_, second_);
-    build_from_pairs(positions.n_moving, first_, second_, ListKind::full, state_.potential());
+    build_from_pairs(positions.moving(), first_, second_, ListKind::full, state_.potential());
     state_.mark_all_built(positions, rl);
     ++stats.full_rebuilds;
-    stats.refreshed_particles += positions.n_moving;
+    stats.refreshed_particles += positions.moving();
   } else if (decision == State::Decision::some) {
     const Real rl = State::list_radius(positions, p.verlet_radius());
     const Real rl2 = rl * rl;

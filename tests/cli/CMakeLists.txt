@@ -222,7 +222,7 @@ bad(input_missing [[--input is required]] neighbours --radius 1)
 bad(cell_size_negative [[--cell-size must be >= 0 \(got -0.5]] ${ok2d} --radius 1 --cell-size -0.5)
 bad(cell_size_not_a_number [[--cell-size: 'big' is not a number]]
     ${ok2d} --radius 1 --cell-size big)
-bad(alpha_below_one [[--alpha must be >= 1 \(alpha = rv/rc; got 0.5\)]]
+bad(alpha_below_one [[--alpha must be >= 1 \(alpha = rv / rc; got 0.5\)]]
     ${ok2d} --radius 1 --method verlet-list --alpha 0.5)
 bad(alpha_one_verlet [[--method cell-verlet keeps Verlet lists and needs a skin > 0.*got skin 0]]
     ${ok2d} --radius 1 --method cell-verlet --alpha 1)
@@ -234,13 +234,20 @@ bad(skin_negative [[--skin must be >= 0 \(got -0.1\)]]
     ${ok2d} --radius 1 --method verlet-list --skin -0.1)
 bad(skin_and_alpha [[--skin excludes --alpha]]
     ${ok2d} --radius 1 --method verlet-list --skin 0.5 --alpha 1.5)
-# Memory: the library's ResourceLimit message, under an explicit and under the default cap.
-bad(max_memory_exceeded [[cell grid: cell size 0.01 .*above the memory limit of 1 MiB.*--max-memory]]
-    ${ok2d} --method cell-list --radius 1 --cell-size 0.01 --max-memory 1)
+# Memory: the library's ResourceLimit message, under an explicit and under the default cap;
+# --max-memory is the former name of --memory-limit (an alias).
+bad(max_memory_exceeded [[cell grid: cell size 0.01 .*above the memory limit of 1 MiB.*--memory-limit]]
+    ${ok2d} --method cell-list --radius 1 --cell-size 0.01 --memory-limit 1)
 bad(default_memory_cap [[cell grid: cell size 0.0003 .*above the memory limit of 4096 MiB]]
     ${ok2d} --method cell-list --radius 0.1 --cell-size 0.0003)
-bad(max_memory_zero [[--max-memory must be a positive number of MiB]]
+bad(max_memory_zero [[--memory-limit must be a positive number of MiB]]
     ${ok2d} --radius 1 --max-memory 0)
+# Points whose box is wider than the largest double: the grid methods refuse it by name (a box
+# of +-1e300 is coarsened instead: SortedCells.HugeExtents* in tests/search).
+foreach(method sorted-cells cell-list)
+  bad(huge_extent_${method} [[the box around the points, \[.*\] on axis 0, is wider than the largest double]]
+      neighbours --input ${data}/huge_extent2d.csv --radius 1 --method ${method})
+endforeach()
 # Queries, dimension, repeat and the other options.
 bad(moving_zero [[--moving 0 is out of range: .*small2d\.csv has 9 points]]
     ${ok2d} --radius 1 --moving 0)

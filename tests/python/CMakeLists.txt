@@ -24,8 +24,10 @@ get_filename_component(_python_path ${_package_dir} DIRECTORY)
 add_test(NAME python.pytest
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${_python_path} PYTHONDONTWRITEBYTECODE=1
           ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
+# SPHNS_CLI: the program, whose options test_option_table.py checks against the option table.
 set_tests_properties(python.pytest PROPERTIES
-  LABELS "python" TIMEOUT 900 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  LABELS "python" TIMEOUT 900
+  ENVIRONMENT "OMP_WAIT_POLICY=passive;SPHNS_CLI=$<TARGET_FILE:sphns_cli>")
 
 if(SPHNS_INSTALL)
   add_test(NAME python.install

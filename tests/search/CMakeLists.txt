@@ -8,6 +8,8 @@ add_executable(search_tests
   simd_targets_test.cpp
   spatial_order_test.cpp
   point_sets_test.cpp
+  defaults_test.cpp
+  options_test.cpp
 )
 target_link_libraries(search_tests PRIVATE sphns::search sphns::cases sphns_warnings GTest::gtest_main)
 # Passive OpenMP waiting: the 2-thread cases must not spin against a loaded CI machine.

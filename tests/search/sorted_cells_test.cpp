@@ -2,6 +2,14 @@
 // against one thread (identical lists, not just equal sets), and particles already in cell order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
 #include "sphns/search/auto_tuned.hpp"
 #include "sphns/search/sorted_cells.hpp"
 #include "test_support.hpp"
@@ -126,6 +134,98 @@ TYPED_TEST(SortedCells, SparseBoxIsCoarsenedNotRefused) {
   search.find_neighbours(c.positions(), list);
   EXPECT_LE(search.geometry().cells, 4096.0);
   EXPECT_EQ(compare_with_oracle(list, oracle(c.positions(), rc), "sparse"), 0u);
+}
+
+// The queries are visited in cell order whatever the caller's numbering: a shuffled input
+// gives the shuffled ordered list, row for row the same neighbours (within a row the order
+// follows the slots, which a stable sort makes depend on the numbering).
+TYPED_TEST(SortedCells, ShuffledInputGivesTheSameRowsInTheCallersNumbering) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  for (const auto& input : standard_inputs<Dim, Real>()) {
+    const auto& cloud = input.cloud;
+    const std::size_t n = cloud.size(), nm = cloud.positions().moving();
+    // old_of_new: moving points among themselves, fixed ones among themselves.
+    std::vector<Index> old_of_new(n), new_of_old(n);
+    std::iota(old_of_new.begin(), old_of_new.end(), Index{0});
+    std::mt19937 rng(7);
+    std::shuffle(old_of_new.begin(), old_of_new.begin() + std::ptrdiff_t(nm), rng);
+    std::shuffle(old_of_new.begin() + std::ptrdiff_t(nm), old_of_new.end(), rng);
+    PointCloud<Dim, Real> shuffled;
+    for (std::size_t s = 0; s < n; ++s) {
+      new_of_old[old_of_new[s]] = Index(s);
+      std::array<Real, Dim> x;
+      for (int k = 0; k < Dim; ++k)
+        x[k] = cloud.coord[k][old_of_new[s]];
+      shuffled.push_back(x);
+    }
+    shuffled.n_moving = cloud.n_moving;
+    for (ListKind kind : {ListKind::full, ListKind::half}) {
+      for (int threads : {1, 2}) {
+        const auto a = run(cloud, input.radius, true, threads, kind);
+        const auto b = run(shuffled, input.radius, true, threads, kind);
+        ASSERT_EQ(a.pair_count(), b.pair_count()) << input.name;
+        if (kind == ListKind::half) {
+          EXPECT_EQ(compare_with_oracle(b, oracle(shuffled.positions(), input.radius), "shuffled"),
+                    0u)
+              << input.name;
+          continue;
+        }
+        for (std::size_t i = 0; i < nm; ++i) {
+          std::vector<Index> ra(a.neighbours(i).begin(), a.neighbours(i).end()), rb;
+          for (const Index j : b.neighbours(new_of_old[i]))
+            rb.push_back(old_of_new[j]);
+          std::sort(ra.begin(), ra.end());
+          std::sort(rb.begin(), rb.end());
+          ASSERT_EQ(ra, rb) << input.name << ", row " << i;
+        }
+      }
+    }
+  }
+}
+
+// Extents too wide for a grid: points at +-0.75 of the largest Real, whose box is wider than the
+// largest double in double precision, are refused with a message naming the axis (in float the
+// box fits in double and the grid coarsens); at +-1e-8 of it the grid coarsens and stays exact.
+TYPED_TEST(SortedCells, HugeExtentsAreCoarsenedOrRefusedWithAMessage) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  const Real big = std::numeric_limits<Real>::max() / Real(2) * Real(1.5);
+  for (const Real far : {big, std::numeric_limits<Real>::max() / Real(1e8)}) {
+    PointCloud<Dim, Real> c;
+    std::array<Real, Dim> x{};
+    x[0] = -far;
+    c.push_back(x);
+    x[0] = far;
+    c.push_back(x);
+    x[0] = 0;
+    c.push_back(x);
+    x[0] = Real(0.5);
+    c.push_back(x);
+    c.n_moving = c.size();
+    SearchParams<Dim, Real> p;
+    p.radius = Real(1);
+    for (const Method m : {Method::sorted_cells, Method::sorted_verlet}) {
+      p.method = m;
+      p.verlet.skin = m == Method::sorted_verlet ? Real(0.1) : Real(0);
+      auto search = make_search(p);
+      NeighbourList list;
+      if (!std::isfinite(double(far) + double(far))) {
+        try {
+          search->find_neighbours(c.positions(), list);
+          ADD_FAILURE() << "an extent wider than the largest double was accepted";
+        } catch (const ResourceLimit& e) {
+          EXPECT_NE(std::string(e.what()).find("on axis 0, is wider than the largest double"),
+                    std::string::npos)
+              << e.what();
+        }
+      } else {
+        search->find_neighbours(c.positions(), list);
+        EXPECT_EQ(compare_with_oracle(list, oracle(c.positions(), p.radius), "huge"), 0u);
+        EXPECT_EQ(list.pair_count(), 2u);
+      }
+    }
+  }
 }
 
 }  // namespace

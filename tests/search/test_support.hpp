@@ -33,8 +33,8 @@ using AllConfigs =
 template <int Dim, class Real>
 std::vector<std::vector<Index>> oracle(const Positions<Dim, Real>& p, Real radius) {
   const Real r2 = radius * radius;
-  std::vector<std::vector<Index>> rows(p.n_moving);
-  for (std::size_t i = 0; i < p.n_moving; ++i) {
+  std::vector<std::vector<Index>> rows(p.moving());
+  for (std::size_t i = 0; i < p.moving(); ++i) {
     for (std::size_t j = 0; j < p.size(); ++j) {
       if (j != i && squared_distance(p, i, j) < r2)
         rows[i].push_back(static_cast<Index>(j));
@@ -53,8 +53,8 @@ std::vector<std::vector<Index>> periodic_oracle(const Positions<Dim, Real>& p, R
   std::array<Real, Dim> length{};
   for (int k = 0; k < Dim; ++k)
     length[k] = domain.periodic[k] ? domain.box->upper[k] - domain.box->lower[k] : Real(0);
-  std::vector<std::vector<Index>> rows(p.n_moving);
-  for (std::size_t i = 0; i < p.n_moving; ++i) {
+  std::vector<std::vector<Index>> rows(p.moving());
+  for (std::size_t i = 0; i < p.moving(); ++i) {
     for (std::size_t j = 0; j < p.size(); ++j) {
       Real d2 = 0;
       for (int k = 0; k < Dim; ++k) {

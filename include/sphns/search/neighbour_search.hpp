@@ -21,7 +21,7 @@ namespace sphns {
 /// `find_neighbours` once per time step with the current positions.
 ///
 /// Contract of `find_neighbours(positions, out)`:
-///  - `out` receives, for every moving particle i < positions.n_moving, the neighbours j != i
+///  - `out` receives, for every moving particle i < positions.moving(), the neighbours j != i
 ///    among all positions.size() particles with squared_distance(i, j) < radius^2 (strict), as a
 ///    full or half list (SearchParams::list_kind). With RefreshPolicy::paper a Verlet method may
 ///    miss pairs (that is the paper's criterion); every other configuration returns exactly the

@@ -91,8 +91,8 @@ ListKind parse_list_kind(std::string_view name);
 /// An axis-aligned box [lower, upper] (both faces included).
 template <int Dim, std::floating_point Real>
 struct Box {
-  std::array<Real, Dim> lower{};
-  std::array<Real, Dim> upper{};
+  std::array<Real, std::size_t{Dim}> lower{};
+  std::array<Real, std::size_t{Dim}> upper{};
   /// Throws InvalidParameter unless every bound is finite and lower <= upper.
   void validate(std::string_view name = "domain") const;
 };
@@ -113,7 +113,7 @@ struct Box {
 template <int Dim, std::floating_point Real>
 struct Domain {
   std::optional<Box<Dim, Real>> box;  ///< Fixed bounds; required when any axis is periodic.
-  std::array<bool, Dim> periodic{};   ///< periodic[k]: axis k wraps around.
+  std::array<bool, std::size_t{Dim}> periodic{};  ///< periodic[k]: axis k wraps around.
 
   [[nodiscard]] bool any_periodic() const noexcept {
     for (const bool p : periodic)
@@ -125,8 +125,9 @@ struct Domain {
   [[nodiscard]] MinimumImage<Dim, Real> minimum_image() const noexcept {
     MinimumImage<Dim, Real> image;
     for (int k = 0; k < Dim; ++k) {
-      if (periodic[k] && box)
-        image.set_length(k, box->upper[k] - box->lower[k]);
+      const auto axis = static_cast<std::size_t>(k);
+      if (periodic[axis] && box)
+        image.set_length(k, box->upper[axis] - box->lower[axis]);
     }
     return image;
   }
@@ -173,7 +174,10 @@ struct TunerOptions {
 /// Everything needed to construct any search method.
 template <int Dim, std::floating_point Real>
 struct SearchParams {
-  Method method = Method::cell_list;
+  /// The fast exact method by default (every method returns the same neighbour set); the
+  /// paper's methods are for comparison (the run configuration has its own default,
+  /// sorted-verlet: docs/cli.md).
+  Method method = Method::sorted_cells;
   /// The cut-off (support) radius rc: j is a neighbour of i when |r_i - r_j|^2 < rc^2.
   Real radius = 0;
   ListKind list_kind = ListKind::full;

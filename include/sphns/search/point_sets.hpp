@@ -58,7 +58,7 @@ template <int Dim, std::floating_point Real>
 class PointSets {
  public:
   /// One span per axis, all of the same length: the set's points.
-  using Coordinates = std::array<std::span<const Real>, Dim>;
+  using Coordinates = std::array<std::span<const Real>, std::size_t{Dim}>;
   /// combined_offset() of a set that takes part in no active pair.
   static constexpr std::size_t not_searched = std::numeric_limits<std::size_t>::max();
 
@@ -164,7 +164,8 @@ class PointSets {
   std::vector<Segment> layout_;       // the combined numbering, query sets first
   std::vector<Segment> next_layout_;  // scratch of lay_out()
   std::vector<std::size_t> segment_end_;
-  std::array<std::vector<Real>, Dim> buffer_{};  // copied axes of the combined positions
+  std::array<std::vector<Real>, std::size_t{Dim}>
+      buffer_{};  // copied axes of the combined positions
   Positions<Dim, Real> combined_;
   NeighbourList combined_list_;
   std::vector<std::size_t> cursor_;  // per layout segment: entries counted / written

@@ -15,26 +15,41 @@ namespace sphns {
 /// search to 2^32 - 1 particles, which `check_positions` enforces.
 using Index = std::uint32_t;
 
+/// The default of Positions::n_moving: every particle is a query (a moving one).
+inline constexpr std::size_t all_moving = std::numeric_limits<std::size_t>::max();
+
 /// Positions of N particles in `Dim` dimensions, one contiguous array per coordinate
 /// (structure of arrays), owned by the caller and only borrowed by the search.
 ///
-/// The paper's two blocks (Section 2.1): particles [0, n_moving) are the moving (fluid) particles,
-/// the queries; particles [n_moving, size()) are fixed boundary particles that are only sources.
-/// Every particle, moving or fixed, is a potential neighbour of a moving one.
+/// The paper's two blocks (Section 2.1): particles [0, moving()) are the moving (fluid)
+/// particles, the queries; particles [moving(), size()) are fixed boundary particles that are
+/// only sources. Every particle, moving or fixed, is a potential neighbour of a moving one.
+/// `n_moving` defaults to all_moving, every particle a query (`Positions<2, double> p{{x, y}}`
+/// gives a row for every point); 0 makes them all sources (no rows), as for a point set that
+/// searches nothing.
 template <int Dim, std::floating_point Real>
 struct Positions {
   static_assert(Dim == 2 || Dim == 3, "sphns supports 2D and 3D");
   static constexpr int dimension = Dim;
   using real_type = Real;
 
-  std::array<std::span<const Real>, Dim> coord{};  ///< coord[k][i]: coordinate k of particle i.
-  std::size_t n_moving = 0;                        ///< Number of query (moving) particles.
+  /// coord[k][i]: coordinate k of particle i.
+  std::array<std::span<const Real>, std::size_t{Dim}> coord{};
+  /// Number of query (moving) particles, the first ones; all_moving: every particle. Read it
+  /// through moving().
+  std::size_t n_moving = all_moving;
 
   [[nodiscard]] std::size_t size() const noexcept { return coord[0].size(); }
-  [[nodiscard]] Real operator()(int k, std::size_t i) const noexcept { return coord[k][i]; }
+  /// The number of query (moving) particles: n_moving, or size() for all_moving.
+  [[nodiscard]] std::size_t moving() const noexcept {
+    return n_moving == all_moving ? size() : n_moving;
+  }
+  [[nodiscard]] Real operator()(int k, std::size_t i) const noexcept {
+    return coord[static_cast<std::size_t>(k)][i];
+  }
 };
 
-/// Throws InvalidInput if the view is inconsistent (axes of different length, n_moving > size,
+/// Throws InvalidInput if the view is inconsistent (axes of different length, moving() > size,
 /// more than 2^32 - 1 particles) or any coordinate is NaN or infinite; the message names the
 /// particle index and the axis.
 template <int Dim, std::floating_point Real>
@@ -47,7 +62,7 @@ template <int Dim, std::floating_point Real>
 [[nodiscard]] inline Real squared_distance(const Positions<Dim, Real>& p, std::size_t i,
                                            std::size_t j) noexcept {
   Real d2 = 0;
-  for (int k = 0; k < Dim; ++k) {
+  for (std::size_t k = 0; k < std::size_t{Dim}; ++k) {
     const Real d = p.coord[k][i] - p.coord[k][j];
     d2 += d * d;
   }
@@ -61,26 +76,27 @@ template <int Dim, std::floating_point Real>
 /// distance is the same whether d is taken as x_j - x_i or x_i - x_j.
 template <int Dim, std::floating_point Real>
 struct MinimumImage {
-  std::array<Real, Dim> length = filled(std::numeric_limits<Real>::infinity());
-  std::array<Real, Dim> half = filled(std::numeric_limits<Real>::infinity());
+  std::array<Real, std::size_t{Dim}> length = filled(std::numeric_limits<Real>::infinity());
+  std::array<Real, std::size_t{Dim}> half = filled(std::numeric_limits<Real>::infinity());
   bool any = false;  ///< Some axis is periodic.
 
   void set_length(int k, Real L) noexcept {
-    length[k] = L;
-    half[k] = L / 2;
+    length[axis(k)] = L;
+    half[axis(k)] = L / 2;
     any = true;
   }
   [[nodiscard]] Real wrap(int k, Real d) const noexcept {
-    if (d > half[k])
-      return d - length[k];
-    if (d < -half[k])
-      return d + length[k];
+    if (d > half[axis(k)])
+      return d - length[axis(k)];
+    if (d < -half[axis(k)])
+      return d + length[axis(k)];
     return d;
   }
 
  private:
-  static constexpr std::array<Real, Dim> filled(Real v) noexcept {
-    std::array<Real, Dim> a{};
+  static constexpr std::size_t axis(int k) noexcept { return static_cast<std::size_t>(k); }
+  static constexpr std::array<Real, std::size_t{Dim}> filled(Real v) noexcept {
+    std::array<Real, std::size_t{Dim}> a{};
     a.fill(v);
     return a;
   }
@@ -95,7 +111,8 @@ template <int Dim, std::floating_point Real>
                                            const MinimumImage<Dim, Real>& image) noexcept {
   Real d2 = 0;
   for (int k = 0; k < Dim; ++k) {
-    const Real d = image.wrap(k, p.coord[k][i] - p.coord[k][j]);
+    const auto axis = static_cast<std::size_t>(k);
+    const Real d = image.wrap(k, p.coord[axis][i] - p.coord[axis][j]);
     d2 += d * d;
   }
   return d2;

@@ -52,7 +52,7 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   /// cell_order()[s]. A solver reorders its particle fields by it for locality.
   /// (The span covers the particles only, not the SIMD padding behind them.)
   [[nodiscard]] std::span<const Index> cell_order() const noexcept {
-    return {order_.data(), slot_of_.size()};
+    return {order_.data(), particles_};
   }
   /// The side and cell counts of the last search's grid.
   [[nodiscard]] const detail::GridGeometry<Dim>& geometry() const noexcept { return geometry_; }
@@ -71,22 +71,30 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   void bin(const Positions<Dim, Real>& positions, Real radius, int threads);
   void lay_out(const Positions<Dim, Real>& positions, Real radius, int threads);
   void bounding_box(const Positions<Dim, Real>& positions, int threads,
-                    std::array<double, Dim>& lower, std::array<double, Dim>& upper) const;
+                    std::array<double, std::size_t{Dim}>& lower,
+                    std::array<double, std::size_t{Dim}>& upper) const;
   void compute_keys(const Positions<Dim, Real>& positions, int threads);
   void counting_sort(int threads);
   void counting_sort_threaded(int threads);
   void gather(const Positions<Dim, Real>& positions, int threads);
-  void append_runs(int threads, NeighbourList& out) const;
+  void scatter_runs(int threads, const Index* visit_slots, NeighbourList& out) const;
+  [[nodiscard]] detail::CellScan<Dim, Real> cell_scan(Real radius, ListKind kind);
+  [[nodiscard]] const Index* visit_slots(std::size_t n_queries);
+  void offsets_from_counts(std::size_t n_queries, const detail::CellScan<Dim, Real>& scan,
+                           NeighbourList& out) const;
+  [[nodiscard]] std::size_t held_bytes() const;
 
   detail::GridGeometry<Dim> geometry_{};
-  std::array<std::vector<Real>, Dim> sorted_{};  // coordinates in cell order
-  std::vector<Index> order_;                     // slot -> particle
-  std::vector<std::uint32_t> key_;               // particle -> cell
-  std::vector<std::uint32_t> cell_start_;        // cell -> first slot (cells + 1 entries)
-  std::vector<std::uint32_t> row_count_;         // query particle -> neighbours
-  std::vector<Index> slot_of_;                   // particle -> slot
-  std::vector<std::uint32_t> cursor_;            // counting sort: placement cursors per thread
-  std::vector<std::uint32_t> range_total_;       // counting sort: particles per cell range
+  std::array<std::vector<Real>, std::size_t{Dim}> sorted_{};  // coordinates in cell order
+  std::vector<Index> order_;                                  // slot -> particle
+  std::vector<std::uint32_t> key_;                            // particle -> cell
+  std::vector<std::uint32_t> cell_start_;   // cell -> first slot (cells + 1 entries)
+  std::vector<std::uint32_t> row_count_;    // query particle -> neighbours
+  std::size_t particles_ = 0;               // of the last search
+  std::vector<std::uint32_t> cursor_;       // counting sort: placement cursors per thread
+  std::vector<std::uint32_t> range_total_;  // counting sort: particles per cell range
+  std::vector<Index> visit_slots_;          // the queries' slots, when some are fixed
+  std::vector<std::uint32_t> slot_key_;     // slot -> cell
   std::vector<detail::ScanBuffer> buffers_;
   PhaseSeconds phases_;
 };

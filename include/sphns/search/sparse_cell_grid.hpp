@@ -79,13 +79,17 @@ class SparseCellGrid {
   // --- queries -----------------------------------------------------------------------------
   [[nodiscard]] std::size_t grid_cells() const noexcept { return pos_cel_.size(); }
   [[nodiscard]] std::size_t filled_cells() const noexcept { return filled_.size(); }
-  [[nodiscard]] const std::array<std::int64_t, Dim>& cells_per_axis() const noexcept {
+  [[nodiscard]] const std::array<std::int64_t, std::size_t{Dim}>& cells_per_axis() const noexcept {
     return geometry_.n_axis;
   }
   /// The side of an open axis's cells (a periodic axis's are L / n, at least this).
   [[nodiscard]] double cell_side() const noexcept { return geometry_.side; }
-  [[nodiscard]] const std::array<double, Dim>& lower() const noexcept { return geometry_.lower; }
-  [[nodiscard]] const std::array<double, Dim>& upper() const noexcept { return geometry_.upper; }
+  [[nodiscard]] const std::array<double, std::size_t{Dim}>& lower() const noexcept {
+    return geometry_.lower;
+  }
+  [[nodiscard]] const std::array<double, std::size_t{Dim}>& upper() const noexcept {
+    return geometry_.upper;
+  }
   /// Cells to scan on each side of a particle's own cell.
   [[nodiscard]] int reach() const noexcept { return geometry_.reach; }
   /// PosCel: the filled-list entry of a grid cell, or `empty`.
@@ -111,7 +115,7 @@ class SparseCellGrid {
   [[nodiscard]] std::uint32_t cell_of(std::size_t i) const noexcept { return particle_cell_[i]; }
   /// The grid cell of a point, or `empty` if it is outside the box ([lower, upper] on an open
   /// axis, the domain's [lo, hi) on a periodic one) or NaN.
-  [[nodiscard]] std::uint32_t locate(const std::array<Real, Dim>& x) const noexcept;
+  [[nodiscard]] std::uint32_t locate(const std::array<Real, std::size_t{Dim}>& x) const noexcept;
   /// Particles moved between cells by the last update().
   [[nodiscard]] std::size_t last_migrations() const noexcept { return last_migrations_; }
   /// Bytes held by all structures (capacities).
@@ -134,7 +138,7 @@ class SparseCellGrid {
   detail::GridGeometry<Dim> geometry_;
   // Largest coordinate accepted per axis: upper (included) on an open axis, the domain's hi
   // (excluded) on a periodic one, which may differ from lower + L by the rounding of L.
-  std::array<double, Dim> accept_upper_{};
+  std::array<double, std::size_t{Dim}> accept_upper_{};
 
   std::vector<std::uint32_t> pos_cel_;        // PosCel: grid cell -> filled index or empty
   std::vector<FilledCell> filled_;            // the NuHeCels filled cells

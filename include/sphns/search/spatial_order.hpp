@@ -18,7 +18,7 @@ namespace sphns {
 /// The Morton (Z-order) code of integer cell coordinates: the bits of the axes interleaved,
 /// axis 0 in the lowest bit. Each coordinate must be below 2^21 (3D) or 2^32 (2D).
 template <int Dim>
-[[nodiscard]] std::uint64_t morton_code(const std::uint32_t (&cell)[Dim]) noexcept;
+[[nodiscard]] std::uint64_t morton_code(const std::uint32_t (&cell)[std::size_t{Dim}]) noexcept;
 
 /// The orders spatial_order() can produce.
 enum class SpatialCurve : std::uint8_t {

@@ -90,6 +90,24 @@ void sorted_cells_agrees(const std::string& name, std::size_t n, Real rc) {
   }
 }
 
+/// The defaults: a radius is all a search needs (sorted-cells), and positions given without
+/// n_moving make every point a query.
+void defaults_search_every_point() {
+  const auto x = random_points<2, double>(500, 11);
+  sphns::SearchParams<2, double> params;
+  params.radius = 0.08;
+  auto search = sphns::make_search(params);
+  check(search->method() == sphns::Method::sorted_cells, "the default method is sorted-cells");
+  sphns::NeighbourList got;
+  search->find_neighbours(sphns::Positions<2, double>{{x[0], x[1]}}, got);
+  got.sort_rows();
+  const auto want = double_loop<2, double>(x, 500, 0.08, sphns::ListKind::full);
+  check(got.size() == 500 && got == want, "default n_moving: " + std::to_string(got.size()) +
+                                              " rows, " + std::to_string(got.pair_count()) +
+                                              " pairs, double loop " +
+                                              std::to_string(want.pair_count()));
+}
+
 /// Bad input is reported with the installed error types.
 void nan_is_rejected() {
   auto x = random_points<2, double>(10, 7);
@@ -113,6 +131,7 @@ int main() {
   return consumer::run("search-only consumer", [] {
     sorted_cells_agrees<2, double>("2D double", 2000, 0.05);
     sorted_cells_agrees<3, float>("3D float", 2000, 0.12F);
+    defaults_search_every_point();
     nan_is_rejected();
   });
 }

@@ -50,30 +50,34 @@ struct alignas(64) ScanBuffer {
 /// What a sorted-cells scan reads: the particles binned by SortedCellsSearch.
 template <int Dim, std::floating_point Real>
 struct CellScan {
-  std::array<const Real*, Dim> xs{};          ///< Coordinates in cell order, + scan_padding.
-  const Index* order = nullptr;               ///< Slot -> particle, + scan_padding.
-  const std::uint32_t* key = nullptr;         ///< Particle -> cell.
-  const Index* slot_of = nullptr;             ///< Particle -> slot.
-  const std::uint32_t* cell_start = nullptr;  ///< Cell c: slots [start[c], start[c + 1]).
+  std::array<const Real*, std::size_t{Dim}> xs{};  ///< Coordinates in cell order, + scan_padding.
+  const Index* order = nullptr;                    ///< Slot -> particle, + scan_padding.
+  const std::uint32_t* cell_start = nullptr;       ///< Cell c: slots [start[c], start[c + 1]).
   const GridGeometry<Dim>* geometry = nullptr;
   MinimumImage<Dim, Real> image;  ///< Periodic axes (image.any) or none.
   Real radius2 = 0;
-  bool half = false;                   ///< Keep only j > i.
-  bool simd = true;                    ///< false: the plain branch-free reference filter.
-  std::uint32_t* row_count = nullptr;  ///< Out: neighbours of each query particle.
+  bool half = false;  ///< Keep only j > i.
+  bool simd = true;   ///< false: the plain branch-free reference filter.
+  /// Out: the row length of each visit.
+  std::uint32_t* row_count = nullptr;
+  /// The queries are visited in cell order (slot order), so that consecutive visits share their
+  /// candidates' cache lines whatever the caller's numbering: visit p is slot visit_slots[p]
+  /// (or slot p when visit_slots is nullptr: every particle a query), query order[slot].
+  const Index* visit_slots = nullptr;
+  const std::uint32_t* slot_key = nullptr;  ///< Slot -> cell.
 };
 
-/// Scans the queries [buffer.first_query, buffer.end_query) in that order, writing each row's
+/// Scans the visits [buffer.first_query, buffer.end_query) in that order, writing each row's
 /// neighbours (original indices, in slot order of the (2m+1)^(Dim-1) column ranges) to
-/// buffer.indices and its length to scan.row_count. Periodic axes wrap the stencil; on an axis
-/// with fewer than 2m+1 cells every cell is visited once.
+/// buffer.indices, row after row in visit order, and its length to scan.row_count[visit]. Periodic
+/// axes wrap the stencil; on an axis with fewer than 2m+1 cells every cell is visited once.
 template <int Dim, std::floating_point Real>
 void scan_cell_queries(const CellScan<Dim, Real>& scan, ScanBuffer& buffer);
 
 /// What the Verlet exact filter reads and writes (filled by filter_potential_lists).
 template <int Dim, std::floating_point Real>
 struct VerletFilter {
-  std::array<const Real*, Dim> x{};
+  std::array<const Real*, std::size_t{Dim}> x{};
   const NeighbourList* potential = nullptr;
   NeighbourList* out = nullptr;
   MinimumImage<Dim, Real> image;

@@ -15,16 +15,16 @@ namespace sphns::detail {
 
 template <int Dim>
 struct GridGeometry {
-  std::array<double, Dim> lower{}, upper{};
-  std::array<std::int64_t, Dim> n_axis{};  ///< Cells per axis.
-  double side = 0, inv_side = 0;           ///< Cell side actually used, and its inverse.
+  std::array<double, std::size_t{Dim}> lower{}, upper{};
+  std::array<std::int64_t, std::size_t{Dim}> n_axis{};  ///< Cells per axis.
+  double side = 0, inv_side = 0;  ///< Cell side actually used, and its inverse.
   /// Per-axis inverse side: inv_side, except on a periodic axis, whose n_axis cells divide the
   /// period exactly (side L / n >= side), so that the cells tile the box with no partial cell
   /// at the seam.
-  std::array<double, Dim> axis_inv_side{};
-  std::array<bool, Dim> periodic{};  ///< Axes whose cell columns wrap around.
-  int reach = 1;                     ///< Stencil half-width m in cells.
-  double cells = 0;                  ///< Product of n_axis (as double: may overflow ints).
+  std::array<double, std::size_t{Dim}> axis_inv_side{};
+  std::array<bool, std::size_t{Dim}> periodic{};  ///< Axes whose cell columns wrap around.
+  int reach = 1;                                  ///< Stencil half-width m in cells.
+  double cells = 0;  ///< Product of n_axis (as double: may overflow ints).
 };
 
 /// The cell coordinate of x on axis k, computed in double: INT((x - lower) * inv_side),
@@ -36,8 +36,9 @@ struct GridGeometry {
 template <int Dim>
 [[nodiscard]] inline std::int64_t cell_coordinate(const GridGeometry<Dim>& g, int k,
                                                   double x) noexcept {
-  const auto ix = static_cast<std::int64_t>((x - g.lower[k]) * g.axis_inv_side[k]);
-  return std::clamp<std::int64_t>(ix, 0, g.n_axis[k] - 1);
+  const auto axis = static_cast<std::size_t>(k);
+  const auto ix = static_cast<std::int64_t>((x - g.lower[axis]) * g.axis_inv_side[axis]);
+  return std::clamp<std::int64_t>(ix, 0, g.n_axis[axis] - 1);
 }
 
 /// Lays cells of side >= requested_side over the box [lower, upper] and picks the stencil
@@ -50,10 +51,10 @@ template <int Dim>
 /// On a periodic axis the box [lower, upper) is cut into n = floor(L / side) cells of side
 /// L / n (at least one cell), which is never below the side an open axis gets.
 template <int Dim>
-GridGeometry<Dim> lay_grid(const std::array<double, Dim>& lower,
-                           const std::array<double, Dim>& upper, double requested_side,
+GridGeometry<Dim> lay_grid(const std::array<double, std::size_t{Dim}>& lower,
+                           const std::array<double, std::size_t{Dim}>& upper, double requested_side,
                            double reach_radius, double eps_real,
-                           const std::array<bool, Dim>& periodic = {});
+                           const std::array<bool, std::size_t{Dim}>& periodic = {});
 
 /// Checks that every particle lies in the domain's box: [lower, upper] on an open axis,
 /// [lower, upper) on a periodic one. Throws InvalidInput naming the first particle outside, its
@@ -65,6 +66,7 @@ void check_in_domain(const Positions<Dim, Real>& positions, const Domain<Dim, Re
 /// accepts a fixed box.
 template <int Dim, std::floating_point Real>
 void fixed_domain_bounds(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain,
-                         std::array<double, Dim>& lower, std::array<double, Dim>& upper);
+                         std::array<double, std::size_t{Dim}>& lower,
+                         std::array<double, std::size_t{Dim}>& upper);
 
 }  // namespace sphns::detail

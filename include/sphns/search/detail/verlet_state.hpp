@@ -90,13 +90,15 @@ class VerletState {
   bool built_ = false;
   std::size_t size_ = 0, n_moving_ = 0;
   NeighbourList potential_, scratch_;
-  std::array<std::vector<Real>, Dim> reference_{};  // safe: positions at the last full build
-  std::array<std::vector<Real>, Dim> previous_{};   // paper: positions at the previous search
-  std::vector<Real> travelled_;                     // paper: s_i of Eq. 3
+  std::array<std::vector<Real>, std::size_t{Dim}>
+      reference_{};  // safe: positions at the last full build
+  std::array<std::vector<Real>, std::size_t{Dim}>
+      previous_{};               // paper: positions at the previous search
+  std::vector<Real> travelled_;  // paper: s_i of Eq. 3
   // safe, bound (2): cells of side 2 rl over the build positions (row-major, axis 0 fastest).
   bool cells_valid_ = false;
   Real list_radius_ = 0;
-  std::array<std::size_t, Dim> cells_per_axis_{};
+  std::array<std::size_t, std::size_t{Dim}> cells_per_axis_{};
   std::vector<std::size_t> cell_start_;  // members_ of cell c: [cell_start_[c], cell_start_[c+1])
   std::vector<Index> members_;           // particles by the cell of their build position
   std::vector<Real> boxes_;              // per cell: lower[Dim], upper[Dim] of the displacements
