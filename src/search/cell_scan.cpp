@@ -440,6 +440,68 @@ std::uint64_t FilterLists3d(const VerletFilter<3, double>& f) {
   return filter_any(f);
 }
 
+template <int Dim, class Real, bool Half, bool Periodic>
+void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
+  std::size_t w = 0;
+  std::uint64_t evaluations = 0;
+  for (std::size_t p = buffer.first_query; p < buffer.end_query; ++p) {
+    const std::size_t si = f.visit_slots != nullptr ? f.visit_slots[p] : p;
+    const Index qi = f.order[si];
+    std::array<Real, Dim> xi;
+    for (int k = 0; k < Dim; ++k)
+      xi[k] = f.xs[k][si];
+    const std::size_t b = f.offsets[p], len = f.offsets[p + 1] - b;
+    reserve_room(buffer.indices, w, len);
+    Index* out = buffer.indices.data() + w;
+    std::size_t kept = 0;
+    for (std::size_t e = 0; e < len; ++e) {
+      const Index sj = f.slots[b + e];
+      Real d2 = 0;
+      for (int k = 0; k < Dim; ++k) {
+        Real dk = xi[k] - f.xs[k][sj];  // filter_row's operations, in its order
+        if constexpr (Periodic)
+          dk = f.image.wrap(k, dk);
+        d2 += dk * dk;
+      }
+      const Index j = f.order[sj];
+      out[kept] = j;
+      bool keep = d2 < f.radius2;
+      if constexpr (Half)
+        keep &= j > qi;
+      kept += keep;
+    }
+    f.row_count[p] = static_cast<std::uint32_t>(kept);
+    w += kept;
+    evaluations += len;
+  }
+  buffer.used = w;
+  buffer.evaluations = evaluations;
+}
+
+template <int Dim, class Real>
+void filter_slots_any(const SlotFilter<Dim, Real>& f, ScanBuffer& b) {
+  const bool periodic = f.image.any;
+  if (f.half)
+    periodic ? filter_slots_of_runs<Dim, Real, true, true>(f, b)
+             : filter_slots_of_runs<Dim, Real, true, false>(f, b);
+  else
+    periodic ? filter_slots_of_runs<Dim, Real, false, true>(f, b)
+             : filter_slots_of_runs<Dim, Real, false, false>(f, b);
+}
+
+void FilterSlots2f(const SlotFilter<2, float>& f, ScanBuffer& b) {
+  filter_slots_any(f, b);
+}
+void FilterSlots2d(const SlotFilter<2, double>& f, ScanBuffer& b) {
+  filter_slots_any(f, b);
+}
+void FilterSlots3f(const SlotFilter<3, float>& f, ScanBuffer& b) {
+  filter_slots_any(f, b);
+}
+void FilterSlots3d(const SlotFilter<3, double>& f, ScanBuffer& b) {
+  filter_slots_any(f, b);
+}
+
 const char* TargetName() {
   return hwy::TargetName(HWY_TARGET);
 }
@@ -458,6 +520,10 @@ HWY_EXPORT(FilterLists2f);
 HWY_EXPORT(FilterLists2d);
 HWY_EXPORT(FilterLists3f);
 HWY_EXPORT(FilterLists3d);
+HWY_EXPORT(FilterSlots2f);
+HWY_EXPORT(FilterSlots2d);
+HWY_EXPORT(FilterSlots3f);
+HWY_EXPORT(FilterSlots3d);
 HWY_EXPORT(TargetName);
 
 namespace {
@@ -503,6 +569,17 @@ SPHNS_SCAN(2, double, ScanCells2d)
 SPHNS_SCAN(3, float, ScanCells3f)
 SPHNS_SCAN(3, double, ScanCells3d)
 #undef SPHNS_SCAN
+
+#define SPHNS_SLOT_FILTER(D, R, NAME)                                      \
+  template <>                                                              \
+  void filter_slot_lists<D, R>(const SlotFilter<D, R>& f, ScanBuffer& b) { \
+    HWY_DYNAMIC_DISPATCH(NAME)(f, b);                                      \
+  }
+SPHNS_SLOT_FILTER(2, float, FilterSlots2f)
+SPHNS_SLOT_FILTER(2, double, FilterSlots2d)
+SPHNS_SLOT_FILTER(3, float, FilterSlots3f)
+SPHNS_SLOT_FILTER(3, double, FilterSlots3d)
+#undef SPHNS_SLOT_FILTER
 
 /// The name of the target the dispatcher picks now.
 const char* dispatched_target_name() {

@@ -37,6 +37,57 @@ int thread_count([[maybe_unused]] int requested) {
 #endif
 }
 
+// The rows of `runs`, written in visit order (visit p: the query in slot visit_slots[p], or in
+// slot p), to the caller's numbering: the offsets from the row lengths, then each run's rows
+// copied to their places, a run per thread.
+void rows_to_caller_order(int threads, std::span<const detail::ScanBuffer> runs,
+                          const std::uint32_t* row_count, const Index* order,
+                          const Index* visit_slots, std::size_t n_queries, NeighbourList& out) {
+  out.offsets.resize(n_queries + 1);
+  out.offsets[0] = 0;
+  for (std::size_t p = 0; p < n_queries; ++p)
+    out.offsets[1 + order[visit_slots != nullptr ? visit_slots[p] : p]] = row_count[p];
+  for (std::size_t i = 0; i < n_queries; ++i)
+    out.offsets[i + 1] += out.offsets[i];
+  out.indices.resize(out.offsets[n_queries]);  // within the capacity in the steady state
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    const detail::ScanBuffer& run = runs[static_cast<std::size_t>(t)];
+    const Index* src = run.indices.data();
+    Index* dst = out.indices.data();
+    for (std::size_t p = run.first_query; p < run.end_query; ++p) {
+      const Index i = order[visit_slots != nullptr ? visit_slots[p] : p];
+      const std::uint32_t count = row_count[p];
+      // An inline loop: rows are short (20-40 entries), a library call per row cost 0.3 ms of
+      // the 2D dam break's 1.7.
+      Index* row = dst + out.offsets[i];
+      for (std::uint32_t e = 0; e < count; ++e)
+        row[e] = src[e];
+      src += count;
+    }
+  }
+}
+
+// Contiguous runs of the n visits, one per thread.
+void split_visits(std::vector<detail::ScanBuffer>& runs, int threads, std::size_t n) {
+  if (runs.size() < static_cast<std::size_t>(threads))
+    runs.resize(static_cast<std::size_t>(threads));
+  const auto T = static_cast<std::size_t>(threads);
+  for (std::size_t t = 0; t < T; ++t) {
+    runs[t].first_query = n * t / T;
+    runs[t].end_query = n * (t + 1) / T;
+  }
+}
+
+// The slots, in slot order, of the particles of `order` below n_queries (the queries).
+void query_slots(std::span<const Index> order, std::size_t n_queries, std::vector<Index>& out) {
+  out.clear();
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    if (order[s] < n_queries)
+      out.push_back(static_cast<Index>(s));
+  }
+}
+
 }  // namespace
 
 template <int Dim, std::floating_point Real>
@@ -222,28 +273,6 @@ void SortedCellsSearch<Dim, Real>::gather(const Positions<Dim, Real>& positions,
 }
 
 template <int Dim, std::floating_point Real>
-void SortedCellsSearch<Dim, Real>::scatter_runs(int threads, const Index* visit_slots,
-                                                NeighbourList& out) const {
-  // Each run's rows, in visit order in its buffer, to their rows in the caller's numbering.
-#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
-  for (int t = 0; t < threads; ++t) {
-    const detail::ScanBuffer& run = buffers_[static_cast<std::size_t>(t)];
-    const Index* src = run.indices.data();
-    Index* dst = out.indices.data();
-    for (std::size_t p = run.first_query; p < run.end_query; ++p) {
-      const Index i = order_[visit_slots != nullptr ? visit_slots[p] : p];
-      const std::uint32_t count = row_count_[p];
-      // An inline loop: rows are short (20-40 entries), a library call per row cost 0.3 ms of
-      // the 2D dam break's 1.7.
-      Index* row = dst + out.offsets[i];
-      for (std::uint32_t e = 0; e < count; ++e)
-        row[e] = src[e];
-      src += count;
-    }
-  }
-}
-
-template <int Dim, std::floating_point Real>
 detail::CellScan<Dim, Real> SortedCellsSearch<Dim, Real>::cell_scan(Real radius, ListKind kind) {
   detail::CellScan<Dim, Real> scan;
   for (int k = 0; k < Dim; ++k)
@@ -262,27 +291,10 @@ detail::CellScan<Dim, Real> SortedCellsSearch<Dim, Real>::cell_scan(Real radius,
 
 template <int Dim, std::floating_point Real>
 const Index* SortedCellsSearch<Dim, Real>::visit_slots(std::size_t n_queries) {
-  const std::size_t n = particles_;
-  if (n_queries == n)
+  if (n_queries == particles_)
     return nullptr;  // every particle a query: visit p is slot p
-  visit_slots_.clear();
-  for (std::size_t s = 0; s < n; ++s) {
-    if (order_[s] < n_queries)
-      visit_slots_.push_back(static_cast<Index>(s));
-  }
+  query_slots(cell_order(), n_queries, visit_slots_);
   return visit_slots_.data();
-}
-
-template <int Dim, std::floating_point Real>
-void SortedCellsSearch<Dim, Real>::offsets_from_counts(std::size_t n_queries,
-                                                       const detail::CellScan<Dim, Real>& scan,
-                                                       NeighbourList& out) const {
-  out.offsets.resize(n_queries + 1);
-  out.offsets[0] = 0;
-  for (std::size_t p = 0; p < n_queries; ++p)
-    out.offsets[1 + order_[scan.visit_slots != nullptr ? scan.visit_slots[p] : p]] = row_count_[p];
-  for (std::size_t i = 0; i < n_queries; ++i)
-    out.offsets[i + 1] += out.offsets[i];
 }
 
 template <int Dim, std::floating_point Real>
@@ -294,8 +306,6 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   phases_.bin = phase.seconds();
   phase.restart();
   const std::size_t nm = positions.moving();
-  if (buffers_.size() < static_cast<std::size_t>(threads))
-    buffers_.resize(threads);
   row_count_.resize(nm);
   detail::CellScan<Dim, Real> scan = cell_scan(radius, kind);
   // The queries are visited in cell order, so that consecutive visits share their cells'
@@ -303,11 +313,7 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   // shuffled 3D block took 1.8x its ordered time, docs/performance.md); threads take contiguous
   // runs of visits. Each row goes to its run's buffer and is then copied to the caller's row.
   scan.visit_slots = visit_slots(nm);
-  for (int t = 0; t < threads; ++t) {
-    buffers_[t].first_query = nm * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-    buffers_[t].end_query =
-        nm * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
-  }
+  split_visits(buffers_, threads, nm);
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
   for (int t = 0; t < threads; ++t) {
     detail::scan_cell_queries(scan, buffers_[t]);
@@ -315,12 +321,11 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   phases_.scan = phase.seconds();
   phase.restart();
   out.kind = kind;
-  offsets_from_counts(nm, scan, out);
   std::uint64_t evaluations = 0;
   for (int t = 0; t < threads; ++t)
     evaluations += buffers_[t].evaluations;
-  out.indices.resize(out.offsets[nm]);  // within the capacity in the steady state
-  scatter_runs(threads, scan.visit_slots, out);
+  rows_to_caller_order(threads, buffers_, row_count_.data(), order_.data(), scan.visit_slots, nm,
+                       out);
   phases_.copy = phase.seconds();
   this->stats_.distance_evaluations += evaluations;
   this->stats_.filled_cells = 0;
@@ -374,12 +379,105 @@ bool SortedVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& po
     cells_.find_within(positions, rl, ListKind::full, state_.potential());
     stats.distance_evaluations += cells_.stats().distance_evaluations - before;
     state_.mark_all_built(positions, rl);
+    renumbered_ = false;
     ++stats.full_rebuilds;
     stats.refreshed_particles += positions.moving();
   }
   stats.grid_cells = cells_.stats().grid_cells;
-  stats.bytes = cells_.stats().bytes + state_.bytes();
+  std::size_t slot_bytes = (slot_lists_.capacity() + slot_of_.capacity() + visit_slots_.capacity() +
+                            row_count_.capacity()) *
+                               4 +
+                           slot_offsets_.capacity() * sizeof(std::size_t);
+  for (int k = 0; k < Dim; ++k)
+    slot_bytes += slot_x_[k].capacity() * sizeof(Real);
+  for (const auto& r : runs_)
+    slot_bytes += r.indices.capacity() * sizeof(Index);
+  stats.bytes = cells_.stats().bytes + state_.bytes() + slot_bytes;
   return rebuild;
+}
+
+template <int Dim, std::floating_point Real>
+void SortedVerletSearch<Dim, Real>::renumber_lists(std::span<const Index> order,
+                                                   std::size_t n_queries) {
+  const NeighbourList& potential = state_.potential();
+  const std::size_t n = order.size();
+  slot_of_.resize(n);
+  for (std::size_t s = 0; s < n; ++s)
+    slot_of_[order[s]] = static_cast<Index>(s);
+  renumbered_ = true;
+  // A step from query i - 1 to query i is far when it leaves the slots of a few columns of
+  // cells along the last axis: consecutive rows then share no candidates' cache lines. Inputs
+  // in spatial order make few far steps, and their rows are filtered in place (faster there:
+  // no gather, no copy); a shuffled input makes one at nearly every query.
+  const auto& g = cells_.geometry();
+  const double columns = g.cells / double(g.n_axis[Dim - 1]);
+  const auto near = static_cast<std::int64_t>(4.0 * double(n) / columns) + 8;
+  std::size_t far = 0;
+  for (std::size_t i = 1; i < n_queries; ++i) {
+    const std::int64_t step = std::int64_t(slot_of_[i]) - std::int64_t(slot_of_[i - 1]);
+    far += step > near || step < -near;
+  }
+  scattered_ = double(far) > 0.05 * double(n_queries);
+  if (!scattered_)
+    return;
+  if (n_queries != n)
+    query_slots(order, n_queries, visit_slots_);
+  slot_offsets_.resize(n_queries + 1);
+  slot_offsets_[0] = 0;
+  slot_lists_.resize(potential.pair_count());
+  std::size_t w = 0;
+  for (std::size_t p = 0; p < n_queries; ++p) {
+    const Index i = order[n_queries != n ? visit_slots_[p] : p];
+    for (const Index j : potential.neighbours(i))
+      slot_lists_[w++] = slot_of_[j];
+    slot_offsets_[p + 1] = w;
+  }
+}
+
+template <int Dim, std::floating_point Real>
+std::uint64_t SortedVerletSearch<Dim, Real>::filter(const Positions<Dim, Real>& positions,
+                                                    NeighbourList& out) {
+  const auto& p = this->params_;
+  const std::span<const Index> order = cells_.cell_order();
+  const std::size_t n = positions.size(), nm = positions.moving();
+  if (order.size() != n || state_.potential().size() != nm)
+    return detail::VerletMethod<Dim, Real>::filter(positions, out);  // no build of these yet
+  if (!renumbered_)
+    renumber_lists(order, nm);
+  if (!scattered_)
+    return detail::VerletMethod<Dim, Real>::filter(positions, out);
+  const int threads = std::max(1, std::min<int>(thread_count(p.threads), 255));
+  const int gather_threads = n >= 50000 ? threads : 1;
+  for (int k = 0; k < Dim; ++k)
+    slot_x_[k].resize(n);
+#pragma omp parallel for num_threads(gather_threads) if (gather_threads > 1) schedule(static)
+  for (std::size_t s = 0; s < n; ++s) {
+    for (int k = 0; k < Dim; ++k)
+      slot_x_[k][s] = positions.coord[k][order[s]];
+  }
+  detail::SlotFilter<Dim, Real> f;
+  for (int k = 0; k < Dim; ++k)
+    f.xs[k] = slot_x_[k].data();
+  f.order = order.data();
+  f.visit_slots = nm != n ? visit_slots_.data() : nullptr;
+  f.offsets = slot_offsets_.data();
+  f.slots = slot_lists_.data();
+  f.image = state_.image();
+  f.radius2 = p.radius * p.radius;
+  f.half = p.list_kind == ListKind::half;
+  row_count_.resize(nm);
+  f.row_count = row_count_.data();
+  split_visits(runs_, threads, nm);
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    detail::filter_slot_lists(f, runs_[t]);
+  }
+  out.kind = p.list_kind;
+  rows_to_caller_order(threads, runs_, row_count_.data(), order.data(), f.visit_slots, nm, out);
+  std::uint64_t evaluations = 0;
+  for (int t = 0; t < threads; ++t)
+    evaluations += runs_[t].evaluations;
+  return evaluations;
 }
 
 #define SPHNS_INST(D, R)                  \

@@ -184,6 +184,56 @@ TYPED_TEST(SortedCells, ShuffledInputGivesTheSameRowsInTheCallersNumbering) {
   }
 }
 
+// sorted-verlet filters its lists renumbered by the build's slots, in the build's cell order:
+// the list must be the one the row-by-row filter of its caller-numbered potential lists gives,
+// entry for entry, after moves that keep the lists (shuffled inputs, full and half lists, one
+// and two threads, open and periodic boxes).
+TYPED_TEST(SortedCells, SortedVerletFilterEqualsTheRowByRowFilter) {
+  constexpr int Dim = TypeParam::dim;
+  using Real = typename TypeParam::real;
+  auto cloud = uniform_random<Dim, Real>(3000, Real(1), 11);
+  std::mt19937 rng(3);
+  std::shuffle(cloud.coord[0].begin(), cloud.coord[0].end(), rng);  // another numbering
+  cloud.n_moving = 2500;
+  const Real rc = Real(0.07);
+  for (const bool periodic : {false, true}) {
+    for (ListKind kind : {ListKind::full, ListKind::half}) {
+      for (int threads : {1, 2}) {
+        SearchParams<Dim, Real> p;
+        p.method = Method::sorted_verlet;
+        p.radius = rc;
+        p.verlet.skin = Real(0.02);
+        p.list_kind = kind;
+        p.threads = threads;
+        if (periodic) {
+          Box<Dim, Real> box;
+          box.upper.fill(Real(1));
+          p.domain.box = box;
+          p.domain.periodic.fill(true);
+        }
+        auto search = make_search(p);
+        PointCloud<Dim, Real> moved = cloud;
+        std::uniform_real_distribution<double> step(-0.001, 0.001);
+        for (int round = 0; round < 3; ++round) {
+          NeighbourList list;
+          search->find_neighbours(moved.positions(), list);
+          NeighbourList expected;
+          detail::filter_potential_lists(*search->potential_list(), moved.positions(), rc * rc,
+                                         kind, p.domain.minimum_image(), expected);
+          ASSERT_EQ(list, expected) << "round " << round << (periodic ? ", periodic" : "");
+          for (int k = 0; k < Dim; ++k) {
+            for (auto& x : moved.coord[k]) {
+              x += Real(step(rng));
+              x = std::clamp(x, Real(0), std::nextafter(Real(1), Real(0)));
+            }
+          }
+        }
+        EXPECT_EQ(search->stats().full_rebuilds, 1u) << "the moves keep the lists";
+      }
+    }
+  }
+}
+
 // Extents too wide for a grid: points at +-0.75 of the largest Real, whose box is wider than the
 // largest double in double precision, are refused with a message naming the axis (in float the
 // box fits in double and the grid coarsens); at +-1e-8 of it the grid coarsens and stays exact.

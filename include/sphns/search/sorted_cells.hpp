@@ -77,11 +77,8 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   void counting_sort(int threads);
   void counting_sort_threaded(int threads);
   void gather(const Positions<Dim, Real>& positions, int threads);
-  void scatter_runs(int threads, const Index* visit_slots, NeighbourList& out) const;
   [[nodiscard]] detail::CellScan<Dim, Real> cell_scan(Real radius, ListKind kind);
   [[nodiscard]] const Index* visit_slots(std::size_t n_queries);
-  void offsets_from_counts(std::size_t n_queries, const detail::CellScan<Dim, Real>& scan,
-                           NeighbourList& out) const;
   [[nodiscard]] std::size_t held_bytes() const;
 
   detail::GridGeometry<Dim> geometry_{};
@@ -112,8 +109,24 @@ class SortedVerletSearch final : public detail::VerletMethod<Dim, Real> {
  private:
   using detail::VerletMethod<Dim, Real>::state_;
   bool refresh_lists(const Positions<Dim, Real>& positions) override;
+  /// For queries far from cell order, the exact filter over the lists renumbered by the build's
+  /// slots (detail::SlotFilter), the rows visited in the build's cell order and copied to the
+  /// caller's numbering: the same list as filtering the caller-numbered lists row by row (what
+  /// queries in spatial order get), with the candidates' coordinates read from nearby memory.
+  std::uint64_t filter(const Positions<Dim, Real>& positions, NeighbourList& out) override;
+  /// scattered_, and slot_lists_ from the potential lists of the last build when scattered_
+  /// (once per build).
+  void renumber_lists(std::span<const Index> order, std::size_t n_queries);
   SortedCellsSearch<Dim, Real> cells_;
   std::vector<Index> refresh_, row_;
+  std::array<std::vector<Real>, std::size_t{Dim}> slot_x_{};  // coordinates by build slot
+  std::vector<std::size_t> slot_offsets_;                     // visit -> its candidates
+  std::vector<Index> slot_lists_;                             // the candidates' build slots
+  std::vector<Index> slot_of_, visit_slots_;
+  std::vector<std::uint32_t> row_count_;
+  std::vector<detail::ScanBuffer> runs_;
+  bool renumbered_ = false;  // scattered_ and slot_lists_ are the last build's
+  bool scattered_ = false;   // the queries far from cell order: filtered by slots
 };
 
 }  // namespace sphns

@@ -74,6 +74,31 @@ struct CellScan {
 template <int Dim, std::floating_point Real>
 void scan_cell_queries(const CellScan<Dim, Real>& scan, ScanBuffer& buffer);
 
+/// What the exact filter of sorted-verlet reads: its potential lists numbered by the slots of
+/// their build (rows in visit order, candidates as slots) and the current coordinates gathered
+/// into those slots, so that a row's candidates are read from nearby memory whatever the
+/// caller's numbering.
+template <int Dim, std::floating_point Real>
+struct SlotFilter {
+  std::array<const Real*, std::size_t{Dim}> xs{};  ///< Coordinates by build slot.
+  const Index* order = nullptr;                    ///< Build slot -> particle.
+  const Index* visit_slots = nullptr;              ///< Visit p -> slot (nullptr: slot p).
+  const std::size_t* offsets = nullptr;            ///< Visit p: slots[offsets[p], offsets[p + 1]).
+  const Index* slots = nullptr;                    ///< The candidates' slots.
+  MinimumImage<Dim, Real> image;
+  Real radius2 = 0;
+  bool half = false;                   ///< Keep only j > i (particle numbers).
+  std::uint32_t* row_count = nullptr;  ///< Out: the row length of each visit.
+};
+
+/// The exact filter of the visits [buffer.first_query, buffer.end_query): each candidate slot
+/// s_j of visit p (query i = order[s_i]) is kept, as particle order[s_j], when the squared
+/// distance of the contract (the operations of filter_potential_lists, in its order) is below
+/// radius2 (and order[s_j] > i for a half list), in the row's order; rows go to
+/// buffer.indices in visit order, their lengths to row_count. Compiled for every SIMD target.
+template <int Dim, std::floating_point Real>
+void filter_slot_lists(const SlotFilter<Dim, Real>& filter, ScanBuffer& buffer);
+
 /// What the Verlet exact filter reads and writes (filled by filter_potential_lists).
 template <int Dim, std::floating_point Real>
 struct VerletFilter {

@@ -22,9 +22,7 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
     check_positions(positions);
     check_in_domain(positions, this->params_.domain);
     refresh_lists(positions);
-    const auto& p = this->params_;
-    this->stats_.distance_evaluations += filter_potential_lists(
-        state_.potential(), positions, p.radius * p.radius, p.list_kind, state_.image(), out);
+    this->stats_.distance_evaluations += filter(positions, out);
     ++this->stats_.searches;
   }
   bool update_potential_lists(const Positions<Dim, Real>& positions) final {
@@ -43,6 +41,13 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
   /// Brings the potential lists up to date for `positions` by the refresh policy (positions
   /// already checked, also against a fixed box); returns true when any row changed.
   virtual bool refresh_lists(const Positions<Dim, Real>& positions) = 0;
+  /// The exact filter of the potential lists to rc into `out`; returns the distance
+  /// evaluations. The default filters the caller-numbered lists row by row.
+  virtual std::uint64_t filter(const Positions<Dim, Real>& positions, NeighbourList& out) {
+    const auto& p = this->params_;
+    return filter_potential_lists(state_.potential(), positions, p.radius * p.radius, p.list_kind,
+                                  state_.image(), out);
+  }
 
   VerletState<Dim, Real> state_;
 };
