@@ -364,24 +364,37 @@ void ScanCells3d(const CellScan<3, double>& s, ScanBuffer& b) {
   scan_any(s, b);
 }
 
-/// The Verlet exact filter of one potential-list row: the entries src[0, len) against particle
-/// qi, branch-free. A plain loop, compiled for every target (a SIMD form with gathers measured
-/// slower on AVX-512 and AVX2: docs/performance.md).
-template <int Dim, class Real, bool Half, bool Periodic>
+/// An entry's particle is the entry itself (caller-numbered lists).
+struct SameIndex {
+  [[nodiscard]] HWY_INLINE Index operator()(Index j) const { return j; }
+};
+/// An entry's particle is order[entry] (lists numbered by slots).
+struct SlotParticle {
+  const Index* order;
+  [[nodiscard]] HWY_INLINE Index operator()(Index s) const { return order[s]; }
+};
+
+/// The Verlet exact filter of one potential-list row: the entries src[0, len), whose
+/// coordinates are x[k][entry], against particle qi at xi, branch-free; a kept entry is written
+/// as its particle, particle(entry). A plain loop, compiled for every target (a SIMD form with
+/// gathers measured slower on AVX-512 and AVX2: docs/performance.md).
+template <int Dim, class Real, bool Half, bool Periodic, class Particle>
 HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
                                   const std::array<Real, Dim>& xi,
                                   const MinimumImage<Dim, Real>& image, Real radius2,
-                                  const Index* src, std::size_t len, Index qi, Index* out) {
+                                  const Index* src, std::size_t len, Index qi, Index* out,
+                                  Particle particle) {
   std::size_t w = 0;
   for (std::size_t e = 0; e < len; ++e) {
-    const Index j = src[e];
+    const Index entry = src[e];
     Real d2 = 0;
     for (int k = 0; k < Dim; ++k) {
-      Real dk = xi[k] - x[k][j];  // the operations of squared_distance, in its order
+      Real dk = xi[k] - x[k][entry];  // the operations of squared_distance, in its order
       if constexpr (Periodic)
         dk = image.wrap(k, dk);
       d2 += dk * dk;
     }
+    const Index j = particle(entry);
     out[w] = j;
     bool keep = d2 < radius2;
     if constexpr (Half)
@@ -389,6 +402,14 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
     w += keep;
   }
   return w;
+}
+
+/// f.template operator()<Half, Periodic>() for the run-time flags.
+template <class F>
+HWY_INLINE decltype(auto) with_half_and_periodic(bool half, bool periodic, F&& f) {
+  if (half)
+    return periodic ? f.template operator()<true, true>() : f.template operator()<true, false>();
+  return periodic ? f.template operator()<false, true>() : f.template operator()<false, false>();
 }
 
 template <int Dim, class Real, bool Half, bool Periodic>
@@ -410,7 +431,7 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
     const std::size_t b = src_offsets[i], len = src_offsets[i + 1] - b;
     const auto qi = static_cast<Index>(i);
     written += filter_row<Dim, Real, Half, Periodic>(f.x, xi, f.image, f.radius2, src + b, len, qi,
-                                                     dst + written);
+                                                     dst + written, SameIndex{});
     out.offsets[i + 1] = written;
   }
   out.indices.resize(written);  // shrinks the size only; the capacity stays
@@ -419,12 +440,9 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
 
 template <int Dim, class Real>
 std::uint64_t filter_any(const VerletFilter<Dim, Real>& f) {
-  const bool periodic = f.image.any;
-  if (f.half)
-    return periodic ? filter_lists<Dim, Real, true, true>(f)
-                    : filter_lists<Dim, Real, true, false>(f);
-  return periodic ? filter_lists<Dim, Real, false, true>(f)
-                  : filter_lists<Dim, Real, false, false>(f);
+  return with_half_and_periodic(f.half, f.image.any, [&]<bool Half, bool Periodic>() {
+    return filter_lists<Dim, Real, Half, Periodic>(f);
+  });
 }
 
 std::uint64_t FilterLists2f(const VerletFilter<2, float>& f) {
@@ -446,30 +464,14 @@ void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
   std::uint64_t evaluations = 0;
   for (std::size_t p = buffer.first_query; p < buffer.end_query; ++p) {
     const std::size_t si = f.visit_slots != nullptr ? f.visit_slots[p] : p;
-    const Index qi = f.order[si];
     std::array<Real, Dim> xi;
     for (int k = 0; k < Dim; ++k)
       xi[k] = f.xs[k][si];
     const std::size_t b = f.offsets[p], len = f.offsets[p + 1] - b;
     reserve_room(buffer.indices, w, len);
-    Index* out = buffer.indices.data() + w;
-    std::size_t kept = 0;
-    for (std::size_t e = 0; e < len; ++e) {
-      const Index sj = f.slots[b + e];
-      Real d2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        Real dk = xi[k] - f.xs[k][sj];  // filter_row's operations, in its order
-        if constexpr (Periodic)
-          dk = f.image.wrap(k, dk);
-        d2 += dk * dk;
-      }
-      const Index j = f.order[sj];
-      out[kept] = j;
-      bool keep = d2 < f.radius2;
-      if constexpr (Half)
-        keep &= j > qi;
-      kept += keep;
-    }
+    const std::size_t kept = filter_row<Dim, Real, Half, Periodic>(
+        f.xs, xi, f.image, f.radius2, f.slots + b, len, f.order[si], buffer.indices.data() + w,
+        SlotParticle{f.order});
     f.row_count[p] = static_cast<std::uint32_t>(kept);
     w += kept;
     evaluations += len;
@@ -480,13 +482,9 @@ void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
 
 template <int Dim, class Real>
 void filter_slots_any(const SlotFilter<Dim, Real>& f, ScanBuffer& b) {
-  const bool periodic = f.image.any;
-  if (f.half)
-    periodic ? filter_slots_of_runs<Dim, Real, true, true>(f, b)
-             : filter_slots_of_runs<Dim, Real, true, false>(f, b);
-  else
-    periodic ? filter_slots_of_runs<Dim, Real, false, true>(f, b)
-             : filter_slots_of_runs<Dim, Real, false, false>(f, b);
+  with_half_and_periodic(f.half, f.image.any, [&]<bool Half, bool Periodic>() {
+    filter_slots_of_runs<Dim, Real, Half, Periodic>(f, b);
+  });
 }
 
 void FilterSlots2f(const SlotFilter<2, float>& f, ScanBuffer& b) {

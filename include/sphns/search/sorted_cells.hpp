@@ -86,7 +86,7 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   std::vector<Index> order_;                                  // slot -> particle
   std::vector<std::uint32_t> key_;                            // particle -> cell
   std::vector<std::uint32_t> cell_start_;   // cell -> first slot (cells + 1 entries)
-  std::vector<std::uint32_t> row_count_;    // query particle -> neighbours
+  std::vector<std::uint32_t> row_count_;    // visit -> its row's length
   std::size_t particles_ = 0;               // of the last search
   std::vector<std::uint32_t> cursor_;       // counting sort: placement cursors per thread
   std::vector<std::uint32_t> range_total_;  // counting sort: particles per cell range

@@ -38,7 +38,8 @@ struct SlotRange {
   }
 };
 
-/// Output of one thread's run of queries [first_query, end_query).
+/// Output of one thread's run of visits [first_query, end_query) (a visit is a query: see
+/// CellScan::visit_slots and SlotFilter::visit_slots).
 struct alignas(64) ScanBuffer {
   std::vector<Index> indices;  ///< Rows of the run, concatenated.
   std::uint64_t evaluations = 0;
