@@ -11,6 +11,8 @@ target_link_libraries(sphns_float_step_bench PRIVATE sphns::sphns sphns_warnings
 # Ordered against shuffled inputs of sorted-cells and sorted-verlet, interleaved.
 add_executable(sphns_order_bench order_bench.cpp)
 target_link_libraries(sphns_order_bench PRIVATE sphns::search sphns::cases sphns_warnings)
+add_executable(sphns_radii_bench radii_bench.cpp)
+target_link_libraries(sphns_radii_bench PRIVATE sphns::search sphns::cases sphns_warnings)
 
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

@@ -40,7 +40,9 @@ struct Request {
   Method method = Method::sorted_cells;
   ListKind list_kind = ListKind::full;
   RefreshPolicy refresh = RefreshPolicy::safe;
-  double radius = 0;
+  double radius = 0;  // 0: not given (then --radii's largest value)
+  std::string radii;  // --radii: the input's radius column; empty: one radius
+  RadiusRule radius_rule = RadiusRule::gather;
   std::optional<double> cell_size;  // none or 0: the method's default (the reach radius)
   std::optional<double> skin;       // --skin, or (A - 1) R from --alpha; none without Verlet lists
   std::optional<double> alpha;
@@ -243,7 +245,17 @@ void add_search_options(CLI::App& cmd, Request& r) {
   cmd.add_option("--input", r.input, "CSV file of points: x,y[,z] per line")
       ->required()
       ->type_name("FILE");
-  add_search_value(cmd, "radius", r.radius, real_value, help("radius"), "R")->required();
+  add_search_value(cmd, "radius", r.radius, real_value,
+                   help("radius") +
+                       " Required, unless --radii gives a radius per point (then "
+                       "their upper bound, by default their largest).",
+                   "R");
+  cmd.add_option("--radii", r.radii,
+                 "A radius per point: the name of the input's column (in its header) that holds "
+                 "them; the other columns are the coordinates.")
+      ->type_name("COLUMN");
+  add_search_value(cmd, "radius_rule", r.radius_rule, parse_radius_rule,
+                   help("radius_rule", "gather"), "RULE");
   add_search_value(cmd, "method", r.method, parse_method, help("method", "sorted-cells"), "METHOD");
   const auto optional_real = optional_value(real_value);
   add_search_value(cmd, "cell_size", r.cell_size, optional_real, help("cell_size", "0"), "L");
@@ -374,8 +386,11 @@ Domain<Dim, Real> domain_of(const Request& r) {
 
 // The points of the input; the first --moving of them are the queries.
 template <int Dim, std::floating_point Real>
-PointCloud<Dim, Real> read_points(const Request& r, std::string_view text) {
-  PointCloud<Dim, Real> cloud = parse_points_csv<Dim, Real>(text, r.input);
+PointCloud<Dim, Real> read_points(const Request& r, std::string_view text,
+                                  std::vector<Real>& radii) {
+  PointCloud<Dim, Real> cloud = r.radii.empty()
+                                    ? parse_points_csv<Dim, Real>(text, r.input)
+                                    : parse_points_csv<Dim, Real>(text, r.input, r.radii, radii);
   const std::size_t points = cloud.size();
   if (r.moving) {
     if (*r.moving < 1 || *r.moving > points) {
@@ -393,6 +408,7 @@ SearchParams<Dim, Real> search_params(const Request& r) {
   SearchParams<Dim, Real> params;
   params.method = r.method;
   params.radius = working<Real>(r.radius, "--radius");
+  params.radius_rule = r.radius_rule;
   params.list_kind = r.list_kind;
   params.verlet.skin = working<Real>(r.skin.value_or(0), "--skin");
   params.verlet.refresh = r.refresh;
@@ -525,8 +541,14 @@ nlohmann::ordered_json summary(const Request& r, const Measured<Dim, Real>& m) {
   j["list"] = std::string(to_string(r.list_kind));
   j["pairs"] = m.list.pair_count();
   j["radius"] = r.radius;
+  j["radii"] = r.radii.empty() ? json(nullptr) : json(r.radii);
+  j["radius_rule"] = r.radii.empty() ? json(nullptr) : json(std::string(to_string(r.radius_rule)));
   add_domain(m.params.domain, j);
-  const auto default_cell = double(m.params.verlet_radius());  // every cell method's default
+  // Every cell method's default; sorted-cells and sorted-verlet take smaller cells for radii.
+  const bool radii_cells =
+      !r.radii.empty() && (r.method == Method::sorted_cells || r.method == Method::sorted_verlet);
+  const auto default_cell =
+      double(m.params.verlet_radius()) * (radii_cells ? radii_cell_fraction : 1.0);
   const double cell_size = r.cell_size.value_or(0);
   j["cell_size"] = grid ? json(cell_size > 0 ? cell_size : default_cell) : json(nullptr);
   j["threads"] = r.threads;
@@ -554,7 +576,11 @@ template <int Dim, std::floating_point Real>
 void print_lines(const Request& r, const Measured<Dim, Real>& m, bool wrote) {
   std::cout << to_string(r.method) << ", " << Dim << "D " << precision_name<Real> << ": "
             << m.points << " points, " << m.queries << " queries, " << m.list.pair_count()
-            << " pairs (" << to_string(r.list_kind) << " list) within radius " << num(r.radius)
+            << " pairs (" << to_string(r.list_kind) << " list) within "
+            << (r.radii.empty() ? "radius " + num(r.radius)
+                                : "the radii of column '" + r.radii + "' (rule " +
+                                      std::string(to_string(r.radius_rule)) + ", at most " +
+                                      num(r.radius) + ")")
             << "\n"
             << "build " << m.timing.build_seconds * 1e3 << " ms, query "
             << m.timing.query_seconds * 1e3 << " ms (median of " << r.repeat << "), "
@@ -564,9 +590,37 @@ void print_lines(const Request& r, const Measured<Dim, Real>& m, bool wrote) {
     std::cout << "wrote " << m.list.pair_count() << " pairs to " << r.output << "\n";
 }
 
+// The radius bound of a run with --radii: --radius, which every radius must stay within (exit 2
+// naming the point's line), or by default their largest.
+template <std::floating_point Real>
+void settle_radius_bound(Request& r, std::span<const Real> radii, std::string_view text) {
+  if (r.radii.empty())
+    return;
+  if (r.radius == 0) {
+    Real largest = 0;
+    for (const Real v : radii)
+      largest = std::max(largest, v);
+    if (!(largest > 0))
+      throw InvalidParameter("--radii: every radius in column '" + r.radii + "' is 0");
+    r.radius = double(largest);
+    return;
+  }
+  const auto bound = working<Real>(r.radius, "--radius");
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    if (radii[i] > bound) {
+      throw InvalidInput(r.input + ":" + std::to_string(points_csv_line(text, i)) + ": radius " +
+                         num(double(radii[i])) + " (column '" + r.radii + "') is above --radius " +
+                         num(r.radius));
+    }
+  }
+}
+
 template <int Dim, std::floating_point Real>
-int run(const Request& r, std::string_view text) {
-  const PointCloud<Dim, Real> cloud = read_points<Dim, Real>(r, text);
+int run(Request r, std::string_view text) {
+  std::vector<Real> radii;
+  const PointCloud<Dim, Real> cloud = read_points<Dim, Real>(r, text, radii);
+  settle_radius_bound<Real>(r, radii, text);
+  check_method_options(r);
   const SearchParams<Dim, Real> params = search_params<Dim, Real>(r);
   // Created before the search so that an unwritable output fails at once; removed on any error.
   std::optional<AtomicFile> output;
@@ -574,7 +628,9 @@ int run(const Request& r, std::string_view text) {
     on_output_file([&] { output.emplace(r.output); });
   const auto search = make_search(params);
   NeighbourList list;
-  const Timing timing = time_search(*search, cloud.positions(), r.repeat, list);
+  Positions<Dim, Real> positions = cloud.positions();
+  positions.radii = radii;
+  const Timing timing = time_search(*search, positions, r.repeat, list);
   list.sort_rows();
   if (output) {
     on_output_file([&] {
@@ -600,10 +656,12 @@ Action add_neighbours_command(CLI::App& app) {
   add_search_options(*cmd, *request);
   add_run_options(*cmd, *request);
   return [request]() -> int {
-    check_method_options(*request);
     const Request& r = *request;
+    if (r.radius == 0 && r.radii.empty())
+      throw InvalidParameter("--radius is required (or --radii COLUMN: a radius per point)");
     const std::string text = read_text_file(r.input);
-    const int columns = points_csv_columns(text, r.input);
+    const int columns = r.radii.empty() ? points_csv_columns(text, r.input)
+                                        : points_csv_columns(text, r.input, r.radii);
     if (r.dim != 0 && r.dim != columns) {
       throw InvalidParameter("--dim " + std::to_string(r.dim) + " disagrees with " + r.input +
                              ", which has " + std::to_string(columns) + " columns");

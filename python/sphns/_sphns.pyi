@@ -25,6 +25,7 @@ class NeighbourSearch:
         skin: float | None = None,
         alpha: float | None = None,
         refresh: str = "safe",
+        radius_rule: str = "gather",
         box: npt.ArrayLike | None = None,
         periodic: bool | Sequence[bool] | None = None,
         threads: int = 1,
@@ -33,7 +34,11 @@ class NeighbourSearch:
         memory_limit: int | None = None,
     ) -> None: ...
     def find(
-        self, points: npt.ArrayLike, *, moving: int | None = None
+        self,
+        points: npt.ArrayLike,
+        *,
+        moving: int | None = None,
+        radii: npt.ArrayLike | None = None,
     ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.uint32]]: ...
     def invalidate(self) -> None: ...
     @property
@@ -65,6 +70,7 @@ class PointSets:
         skin: float | None = None,
         alpha: float | None = None,
         refresh: str = "safe",
+        radius_rule: str = "gather",
         box: npt.ArrayLike | None = None,
         periodic: bool | Sequence[bool] | None = None,
         threads: int = 1,
@@ -72,8 +78,10 @@ class PointSets:
         precision: str | np.dtype | type | None = None,
         memory_limit: int | None = None,
     ) -> None: ...
-    def add(self, points: npt.ArrayLike) -> int: ...
-    def update(self, set: int, points: npt.ArrayLike) -> None: ...
+    def add(self, points: npt.ArrayLike, *, radii: npt.ArrayLike | None = None) -> int: ...
+    def update(
+        self, set: int, points: npt.ArrayLike, *, radii: npt.ArrayLike | None = None
+    ) -> None: ...
     def set_active(self, query_set: int, source_set: int, active: bool) -> None: ...
     def is_active(self, query_set: int, source_set: int) -> bool: ...
     def find(self) -> None: ...

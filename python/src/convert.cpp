@@ -54,6 +54,33 @@ PointsView view_of(const py::array& a, std::size_t n_moving) {
   return v;
 }
 
+py::object add_radii(const py::object& radii, PointsView& v) {
+  if (radii.is_none())
+    return radii;
+  py::array a = py::array::ensure(radii);
+  if (!a)
+    throw py::type_error("radii must be a 1-D array of float32 or float64");
+  const py::dtype dt = a.dtype();
+  if (dt.kind() != 'f' || (dt.itemsize() != 4 && dt.itemsize() != 8)) {
+    throw py::type_error("radii must be float32 or float64; got dtype " +
+                         dt.attr("name").cast<std::string>());
+  }
+  if (a.ndim() != 1) {
+    throw py::type_error("radii must be a 1-D array (one radius per point); got shape " +
+                         py::str(a.attr("shape")).cast<std::string>());
+  }
+  if (static_cast<std::size_t>(a.shape(0)) != v.n) {
+    throw py::value_error("radii has " + std::to_string(a.shape(0)) + " values for " +
+                          std::to_string(v.n) + " points");
+  }
+  if (!dt.attr("isnative").cast<bool>())
+    a = a.attr("astype")(dt.attr("newbyteorder")("="));
+  v.radii = static_cast<const char*>(a.data());
+  v.radii_precision = a.itemsize() == 4 ? Precision::single : Precision::double_;
+  v.radii_stride = a.strides(0);
+  return a;
+}
+
 py::dict stats_dict(const SearchStats& s) {
   py::dict d;
   d["searches"] = s.searches;

@@ -38,6 +38,11 @@ py::array points_array(const py::object& points);
 /// The view of an array returned by points_array(); the array must outlive its use.
 PointsView view_of(const py::array& a, std::size_t n_moving);
 
+/// `radii` (None: none) as a 1-D float32/float64 array of `points` entries in native byte
+/// order, added to the view `v`; the returned array (None without radii) must outlive its use.
+/// TypeError for another dtype or shape, ValueError for another length.
+py::object add_radii(const py::object& radii, PointsView& v);
+
 py::dict stats_dict(const SearchStats& s);
 
 /// "float32" / "float64", or None when not fixed yet.

@@ -102,6 +102,9 @@ constexpr std::tuple kKeywords{
     Keyword<std::string>{
         "refresh", R"("safe")", "str", "",
         [](SearchOptions& o, const std::string& v) { o.refresh = parse_refresh_policy(v); }},
+    Keyword<std::string>{
+        "radius_rule", R"("gather")", "str", "",
+        [](SearchOptions& o, const std::string& v) { o.radius_rule = parse_radius_rule(v); }},
     Keyword<py::object>{"box", "None", "npt.ArrayLike | None",
                         "As (lower, upper), each corner 2 or 3 values, or a (2, d) array.",
                         &parse_box},

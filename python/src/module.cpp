@@ -33,9 +33,11 @@ std::size_t moving_count(const py::object& moving, std::size_t n) {
                         std::to_string(n) + " points");
 }
 
-py::tuple find(SearchObject& self, const py::object& points, const py::object& moving) {
+py::tuple find(SearchObject& self, const py::object& points, const py::object& moving,
+               const py::object& radii) {
   const py::array a = points_array(points);  // keeps the data alive while the GIL is released
-  const PointsView view = view_of(a, moving_count(moving, static_cast<std::size_t>(a.shape(0))));
+  PointsView view = view_of(a, moving_count(moving, static_cast<std::size_t>(a.shape(0))));
+  const py::object kept = add_radii(radii, view);
   return to_numpy(without_gil([&] { return self.find(view); }));
 }
 
@@ -76,7 +78,8 @@ Errors: ValueError for invalid parameters or input (NaN or infinite coordinates,
 outside the box, moving out of range), TypeError for a points array of the wrong dtype or
 shape, MemoryError when the memory limit would be exceeded; the message is the library's.)doc";
 
-constexpr const char* kFindDoc = R"doc(find(points, *, moving=None) -> (offsets, indices)
+constexpr const char* kFindDoc =
+    R"doc(find(points, *, moving=None, radii=None) -> (offsets, indices)
 
 The neighbour lists of the query points in CSR form: the neighbours of query i are
 indices[offsets[i]:offsets[i + 1]].
@@ -89,6 +92,10 @@ points : (n, 2) or (n, 3) array of float32 or float64
 moving : int, optional
     The queries are the first `moving` points (default all); the others are fixed sources
     (the paper's boundary particles). 0 <= moving <= n.
+radii : (n,) array of float32 or float64, optional
+    A radius per point, each finite and in [0, radius]: j is then a neighbour of query i when
+    the squared distance is below r_ij**2, r_ij by radius_rule (gather: r_i, scatter: r_j,
+    max, mean), and radius is their upper bound. Copied into the working precision.
 
 Returns offsets (int64, moving + 1 entries, offsets[0] == 0) and indices (uint32). The arrays
 own the list's memory (no copy is made after the search); each call returns new arrays. Rows
@@ -127,7 +134,8 @@ void bind_search(py::module_& m) {
   const std::string doc = class_doc("NeighbourSearch", kClassIntro, kClassBody);
   py::class_<SearchObject> c(m, "NeighbourSearch", doc.c_str());
   def_init(c);
-  c.def("find", &find, py::arg("points"), py::kw_only(), py::arg("moving") = py::none(), kFindDoc);
+  c.def("find", &find, py::arg("points"), py::kw_only(), py::arg("moving") = py::none(),
+        py::arg("radii") = py::none(), kFindDoc);
   c.def(
       "invalidate", [](SearchObject& s) { without_gil([&] { s.invalidate(); }); },
       "Forget every cached structure: call after reordering, adding or removing particles.");

@@ -20,6 +20,7 @@ namespace sphns::python {
 /// dimension or precision (both may be known only once points are given).
 struct SearchOptions {
   double radius = 0;
+  RadiusRule radius_rule = RadiusRule::gather;
   Method method = Method::sorted_cells;
   double cell_size = 0;
   std::optional<double> skin;
@@ -54,6 +55,10 @@ struct PointsView {
   std::ptrdiff_t axis_stride = 0;  ///< Bytes from coordinate k to k + 1 of a point.
   bool aligned = true;
   std::size_t n_moving = 0;
+  /// A radius per point (a 1-D array of n float32 or float64), or nullptr.
+  const char* radii = nullptr;
+  Precision radii_precision = Precision::double_;
+  std::ptrdiff_t radii_stride = 0;  ///< Bytes from radius i to i + 1.
 };
 
 /// The dimension and precision of an object: fixed by its options or, where they leave them

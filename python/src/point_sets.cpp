@@ -20,16 +20,19 @@ Owner owner_of(const py::array& a) {
   });
 }
 
-std::size_t add(PointSetsObject& self, const py::object& points) {
+std::size_t add(PointSetsObject& self, const py::object& points, const py::object& radii) {
   const py::array a = points_array(points);
-  const PointsView view = view_of(a, 0);
+  PointsView view = view_of(a, 0);
+  const py::object kept = add_radii(radii, view);
   Owner owner = owner_of(a);  // dropped here, with the GIL, unless the set borrows `a`
   return without_gil([&] { return self.add(view, owner); });
 }
 
-void update(PointSetsObject& self, std::int64_t set, const py::object& points) {
+void update(PointSetsObject& self, std::int64_t set, const py::object& points,
+            const py::object& radii) {
   const py::array a = points_array(points);
-  const PointsView view = view_of(a, 0);
+  PointsView view = view_of(a, 0);
+  const py::object kept = add_radii(radii, view);
   Owner owner = owner_of(a);
   // The previous points' owner is dropped here, after the GIL is back.
   const Owner previous = without_gil([&] { return self.update(set, view, owner); });
@@ -93,12 +96,15 @@ deterministic order. A copy (O(its size)): the arrays stay valid after the next 
 Before the pair's first find(), 0 rows (offsets == [0]).)doc";
 
 void bind_sets(py::class_<PointSetsObject>& c) {
-  c.def("add", &add, py::arg("points"),
-        "add(points) -> int\n\nAdds a set of (n, 2) or (n, 3) points (n = 0 allowed), active "
-        "against every set, itself included; returns its index 0, 1, ... in the order of the "
-        "calls.");
-  c.def("update", &update, py::arg("set"), py::arg("points"),
-        "update(set, points)\n\nGives the set new points (any number); as add().");
+  c.def("add", &add, py::arg("points"), py::kw_only(), py::arg("radii") = py::none(),
+        "add(points, *, radii=None) -> int\n\nAdds a set of (n, 2) or (n, 3) points (n = 0 "
+        "allowed), active against every set, itself included; returns its index 0, 1, ... in "
+        "the order of the calls. radii: a radius per point, as in NeighbourSearch.find (every "
+        "searched set gives radii, or none does).");
+  c.def("update", &update, py::arg("set"), py::arg("points"), py::kw_only(),
+        py::arg("radii") = py::none(),
+        "update(set, points, *, radii=None)\n\nGives the set new points (any number) and "
+        "radii; as add().");
   c.def(
       "set_active",
       [](PointSetsObject& s, std::int64_t q, std::int64_t src, bool active) {

@@ -25,7 +25,7 @@ class TypedSets final : public SetsEngine {
     stored_.emplace_back();
     try {
       const auto columns = store(stored_.back(), points, owner);
-      return sets_.add_set(columns);
+      return sets_.add_set(columns, radii_of<Real>(points, stored_.back().radii));
     } catch (...) {
       stored_.pop_back();
       throw;
@@ -35,7 +35,8 @@ class TypedSets final : public SetsEngine {
     Stored& s = stored_[set];
     Owner previous = std::move(s.owner);
     try {
-      sets_.update_set(set, store(s, points, owner));
+      const auto columns = store(s, points, owner);
+      sets_.update_set(set, columns, radii_of<Real>(points, s.radii));
     } catch (...) {
       // The copy failed half-way (memory): the library must not keep spans into the buffers.
       sets_.update_set(set, {});
@@ -64,6 +65,7 @@ class TypedSets final : public SetsEngine {
     for (const Stored& s : stored_) {
       for (const auto& axis : s.buffer)
         b += axis.capacity() * sizeof(Real);
+      b += s.radii.capacity() * sizeof(Real);
     }
     return b;
   }
@@ -73,6 +75,7 @@ class TypedSets final : public SetsEngine {
   /// A set's coordinates: the caller's array (kept alive by `owner`) or a copy in `buffer`.
   struct Stored {
     std::array<std::vector<Real>, Dim> buffer;  ///< Reused by the set's next update().
+    std::vector<Real> radii;                    ///< The set's radii (a copy), or empty.
     Owner owner;
     bool copied = false;
   };

@@ -20,6 +20,7 @@ class TypedEngine final : public Engine {
     Positions<Dim, Real> p;
     p.coord = columns_of<Dim, Real>(points, columns_, copied);
     p.n_moving = points.n_moving;
+    p.radii = radii_of<Real>(points, radii_);
     search_->find_neighbours(p, out);
   }
   void invalidate() override { search_->invalidate(); }
@@ -29,6 +30,7 @@ class TypedEngine final : public Engine {
  private:
   std::unique_ptr<NeighbourSearch<Dim, Real>> search_;
   std::array<std::vector<Real>, Dim> columns_;  ///< Reused between calls.
+  std::vector<Real> radii_;                     ///< Reused between calls.
 };
 
 }  // namespace

@@ -30,6 +30,7 @@ SearchParams<Dim, Real> make_params(const SearchOptions& o) {
   SearchParams<Dim, Real> p;
   p.method = o.method;
   p.radius = static_cast<Real>(o.radius);
+  p.radius_rule = o.radius_rule;
   p.list_kind = o.half ? ListKind::half : ListKind::full;
   p.verlet.skin = static_cast<Real>(o.resolved_skin());
   p.verlet.refresh = o.refresh;
@@ -104,6 +105,29 @@ std::array<std::span<const Real>, Dim> columns_of(const PointsView& v,
     columns[k] = buffer[k];
   }
   return columns;
+}
+
+/// The radii of `v` in the working precision, copied (converted) into `buffer`; empty without
+/// radii. (A copy of n values: under 2% of a search.)
+template <std::floating_point Real>
+std::span<const Real> radii_of(const PointsView& v, std::vector<Real>& buffer) {
+  buffer.clear();
+  if (v.radii == nullptr)
+    return {};
+  buffer.resize(v.n);
+  for (std::size_t i = 0; i < v.n; ++i) {
+    const char* at = v.radii + static_cast<std::ptrdiff_t>(i) * v.radii_stride;
+    if (v.radii_precision == Precision::single) {
+      float r;
+      std::memcpy(&r, at, sizeof r);
+      buffer[i] = static_cast<Real>(r);
+    } else {
+      double r;
+      std::memcpy(&r, at, sizeof r);
+      buffer[i] = static_cast<Real>(r);
+    }
+  }
+  return buffer;
 }
 
 }  // namespace sphns::python

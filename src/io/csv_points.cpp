@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include "sphns/core/error.hpp"
 #include "sphns/core/instantiate.hpp"
@@ -193,27 +194,57 @@ std::string columns_hint(std::size_t n) {
          "; a points file has 2 (x, y) or 3 (x, y, z)";
 }
 
-// The layout of a points CSV: its column count and whether its first data line is a header.
+// The layout of a points CSV: its coordinate column count, whether its first data line is a
+// header, and which field (1-based) holds the radius (0: none).
 struct Layout {
   int columns = 0;
   std::size_t first_line = 0;  // line number of the header or first data line
   bool header = false;
+  std::size_t radius_field = 0;
+  [[nodiscard]] std::size_t fields() const {
+    return static_cast<std::size_t>(columns) + (radius_field != 0 ? 1 : 0);
+  }
 };
 
-Layout detect_layout(std::string_view text, std::string_view source) {
+// The field of the header named `name` (1-based), or 0.
+std::size_t field_named(std::string_view header, std::string_view name) {
+  std::size_t found = 0;
+  for_each_field(header, [&](std::string_view field, std::size_t column) {
+    if (found == 0 && trim(field) == name)
+      found = column;
+  });
+  return found;
+}
+
+Layout detect_layout(std::string_view text, std::string_view source,
+                     std::string_view radius_column = {}) {
   LineReader reader(text);
   Line line;
   if (!reader.next(line)) {
     throw InvalidInput(std::string(source) +
                        ": no points (the file is empty or holds only comments and blank lines)");
   }
-  const std::size_t n = count_fields(line.text);
+  std::size_t n = count_fields(line.text);
   const bool header = is_header(line.text);
+  std::size_t radius_field = 0;
+  if (!radius_column.empty()) {
+    if (!header) {
+      throw InvalidInput(where(source, line.number) + "no header naming the radius column '" +
+                         std::string(radius_column) + "' (the first line holds numbers)");
+    }
+    radius_field = field_named(line.text, radius_column);
+    if (radius_field == 0) {
+      throw InvalidInput(where(source, line.number) + "the header has no column '" +
+                         std::string(radius_column) + "' (it names " +
+                         std::string(trim(line.text)) + ")");
+    }
+    --n;
+  }
   if (n != 2 && n != 3) {
     throw InvalidInput(where(source, line.number) + (header ? "header has " : "") +
-                       columns_hint(n));
+                       columns_hint(n) + (radius_field != 0 ? " besides the radius" : ""));
   }
-  return Layout{static_cast<int>(n), line.number, header};
+  return Layout{static_cast<int>(n), line.number, header, radius_field};
 }
 
 }  // namespace
@@ -250,9 +281,12 @@ int points_csv_file_columns(const std::string& path) {
   return points_csv_columns(read_text_file(path), path);
 }
 
+namespace {
+// The data lines of `text` by `layout`: point i's coordinates into the cloud and, with a radius
+// column, its radius into `radii`.
 template <int Dim, std::floating_point Real>
-PointCloud<Dim, Real> parse_points_csv(std::string_view text, std::string_view source) {
-  const Layout layout = detect_layout(text, source);
+PointCloud<Dim, Real> parse_rows(std::string_view text, std::string_view source,
+                                 const Layout& layout, std::vector<Real>* radii) {
   if (layout.columns != Dim) {
     throw InvalidInput(std::string(source) + ": has " + std::to_string(layout.columns) +
                        " columns (line " + std::to_string(layout.first_line) + ") but " +
@@ -265,16 +299,22 @@ PointCloud<Dim, Real> parse_points_csv(std::string_view text, std::string_view s
   if (layout.header)
     reader.next(line);
   std::array<Real, Dim> x{};
+  Real r = 0;
+  const std::size_t fields = layout.fields();
   while (reader.next(line)) {
     const std::size_t n = count_fields(line.text);
-    if (n != Dim) {
+    if (n != fields) {
       throw InvalidInput(where(source, line.number) + std::to_string(n) +
-                         (n == 1 ? " column" : " columns") + ", expected " + std::to_string(Dim) +
-                         " as on line " + std::to_string(layout.first_line));
+                         (n == 1 ? " column" : " columns") + ", expected " +
+                         std::to_string(fields) + " as on line " +
+                         std::to_string(layout.first_line));
     }
     for_each_field(line.text, [&](std::string_view field, std::size_t column) {
       const std::string at = where(source, line.number) + "column " + std::to_string(column) + ": ";
-      Real& v = x[column - 1];
+      const bool is_radius = column == layout.radius_field;
+      const std::size_t axis =
+          column - 1 - (layout.radius_field != 0 && column > layout.radius_field);
+      Real& v = is_radius ? r : x[axis];
       switch (parse_field(field, v)) {
         case ParseStatus::ok:
           break;
@@ -290,12 +330,17 @@ PointCloud<Dim, Real> parse_points_csv(std::string_view text, std::string_view s
       if (!std::isfinite(v)) {
         throw InvalidInput(at + quoted(trim(field)) + " is not a finite number");
       }
+      if (is_radius && v < 0) {
+        throw InvalidInput(at + "radius " + quoted(trim(field)) + " is negative");
+      }
     });
     if (cloud.size() >= max_points) {
       throw InvalidInput(where(source, line.number) + "more than " + std::to_string(max_points) +
                          " points (the 32-bit index limit)");
     }
     cloud.push_back(x);
+    if (radii != nullptr)
+      radii->push_back(r);
   }
   if (cloud.size() == 0) {
     throw InvalidInput(std::string(source) + ": no points (only a header on line " +
@@ -303,6 +348,38 @@ PointCloud<Dim, Real> parse_points_csv(std::string_view text, std::string_view s
   }
   cloud.n_moving = cloud.size();
   return cloud;
+}
+}  // namespace
+
+std::size_t points_csv_line(std::string_view text, std::size_t point) {
+  LineReader reader(text);
+  Line line;
+  bool first = true;
+  std::size_t seen = 0;
+  while (reader.next(line)) {
+    if (std::exchange(first, false) && is_header(line.text))
+      continue;
+    if (seen++ == point)
+      return line.number;
+  }
+  return 0;
+}
+
+int points_csv_columns(std::string_view text, std::string_view source,
+                       std::string_view radius_column) {
+  return detect_layout(text, source, radius_column).columns;
+}
+
+template <int Dim, std::floating_point Real>
+PointCloud<Dim, Real> parse_points_csv(std::string_view text, std::string_view source) {
+  return parse_rows<Dim, Real>(text, source, detect_layout(text, source), nullptr);
+}
+
+template <int Dim, std::floating_point Real>
+PointCloud<Dim, Real> parse_points_csv(std::string_view text, std::string_view source,
+                                       std::string_view radius_column, std::vector<Real>& radii) {
+  radii.clear();
+  return parse_rows<Dim, Real>(text, source, detect_layout(text, source, radius_column), &radii);
 }
 
 template <int Dim, std::floating_point Real>
@@ -312,6 +389,8 @@ PointCloud<Dim, Real> read_points_csv(const std::string& path) {
 
 #define SPHNS_INST(D, R)                                                                \
   template PointCloud<D, R> parse_points_csv<D, R>(std::string_view, std::string_view); \
+  template PointCloud<D, R> parse_points_csv<D, R>(std::string_view, std::string_view,  \
+                                                   std::string_view, std::vector<R>&);  \
   template PointCloud<D, R> read_points_csv<D, R>(const std::string&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

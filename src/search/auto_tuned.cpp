@@ -5,6 +5,7 @@
 
 #include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
+#include "sphns/search/detail/grid_geometry.hpp"
 
 namespace sphns {
 
@@ -109,6 +110,8 @@ Decision decide(const Candidates& candidates, const std::vector<double>& costs, 
 template <int Dim, std::floating_point Real>
 void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                  NeighbourList& out) {
+  check_positions(positions);
+  detail::check_radii(positions, this->params_);  // refused: not every candidate takes radii
   if (!primed_) {
     // One unmeasured search per candidate at the start of a round: their buffers are
     // allocated and touched (first-touch page faults cost ~10 us per page here,

@@ -71,6 +71,7 @@ void CellListSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& posi
   check_positions(positions);
   const auto& p = this->params_;
   detail::check_in_domain(positions, p.domain);
+  detail::check_radii(positions, p);
   auto& stats = this->stats_;
   maintain_grid(grid_, built_, built_size_, positions, p.radius, p.grid, p.domain, stats);
 

@@ -72,9 +72,10 @@ struct QueryVectors {
   V x[Dim], length[Dim], half[Dim];
   V shift[Dim];  ///< The current range's image shifts (Wrap::shift).
   V radius2;
+  V radius;  ///< The query's own radius (a radius per point), else 0.
   HWY_INLINE QueryVectors(D d, const std::array<Real, Dim>& xi, const MinimumImage<Dim, Real>& im,
-                          Real r2)
-      : radius2(hn::Set(d, r2)) {
+                          Real r2, Real ri = 0)
+      : radius2(hn::Set(d, r2)), radius(hn::Set(d, ri)) {
     for (int k = 0; k < Dim; ++k) {
       x[k] = hn::Set(d, xi[k]);
       length[k] = hn::Set(d, im.length[k]);
@@ -105,6 +106,26 @@ HWY_INLINE hn::Vec<D> squared_distances(D d, const QueryVectors<Dim, Real>& q, L
   return d2;
 }
 
+/// How the filters get a candidate's squared cut-off: `one`, a radius2 per query (one radius
+/// for all, or the gather rule: r_ij = r_i); `pair`, r_ij * r_ij from both radii by the
+/// search's RadiusRule (scatter, max, mean).
+enum class Cut { one, pair };
+
+/// The lanes' r_ij * r_ij for candidates with radii rj: pair_radius of `rule` (positions.hpp),
+/// the same operations per lane. The rule is the same for every call of a search, so the
+/// switch is predicted.
+template <class D>
+HWY_INLINE hn::Vec<D> pair_cut(D d, RadiusRule rule, hn::Vec<D> ri, hn::Vec<D> rj) {
+  hn::Vec<D> rij = rj;  // scatter
+  if (rule == RadiusRule::gather)
+    rij = ri;
+  else if (rule == RadiusRule::max)
+    rij = hn::Max(ri, rj);
+  else if (rule == RadiusRule::mean)
+    rij = hn::Mul(hn::Add(ri, rj), hn::Set(d, static_cast<hn::TFromD<D>>(0.5)));
+  return hn::Mul(rij, rij);
+}
+
 /// Compress-stores the indices `idx` of the lanes kept: d2 < rc^2 among the first `valid`
 /// lanes, not lane `skip` (the query itself; >= lanes: none), and for a half list idx > qi.
 /// Returns how many; a whole vector may be written.
@@ -126,7 +147,7 @@ HWY_INLINE std::size_t store_kept(D d, DU du, hn::Vec<D> d2, hn::Vec<D> radius2,
 /// SIMD filter of sorted-cells: slots [b, e) of the cell-ordered arrays against the query at
 /// slot `self` (particle qi). Candidates are compressed and stored a whole vector at a time;
 /// the caller reserved room for that.
-template <int Dim, class Real, bool Half, Wrap Mode>
+template <int Dim, class Real, bool Half, Wrap Mode, Cut C>
 HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVectors<Dim, Real>& q,
                                     std::size_t b, std::size_t e, std::size_t self, Index qi,
                                     Index* HWY_RESTRICT out) {
@@ -139,17 +160,25 @@ HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVec
     const auto d2 =
         squared_distances<Dim, Real, Mode>(d, q, [&](int k) { return hn::LoadU(d, s.xs[k] + j); });
     const auto idx = hn::LoadU(du, s.order + j);
-    w += store_kept<Half>(d, du, d2, q.radius2, e - j, self - j, idx, vqi, out + w);
+    if constexpr (C == Cut::pair) {
+      const auto cut = pair_cut(d, s.rule, q.radius, hn::LoadU(d, s.radii + j));
+      w += store_kept<Half>(d, du, d2, cut, e - j, self - j, idx, vqi, out + w);
+    } else {
+      w += store_kept<Half>(d, du, d2, q.radius2, e - j, self - j, idx, vqi, out + w);
+    }
   }
   return w;
 }
 
 /// The plain reference filter, branch-free: every candidate is written and the write position
-/// advances by the comparison.
+/// advances by the comparison. `radius2` is the query's cut (one radius, or gather); with a
+/// pair rule the cut of each candidate is pair_radius(rule, ri, r_j) squared.
 template <int Dim, class Real, bool Half, bool Periodic>
 HWY_INLINE std::size_t filter_slots_plain(const CellScan<Dim, Real>& s,
-                                          const std::array<Real, Dim>& xi, std::size_t b,
-                                          std::size_t e, std::size_t self, Index qi, Index* out) {
+                                          const std::array<Real, Dim>& xi, Real radius2, Real ri,
+                                          std::size_t b, std::size_t e, std::size_t self, Index qi,
+                                          Index* out) {
+  const bool per_pair = s.radii != nullptr && s.rule != RadiusRule::gather;
   std::size_t w = 0;
   for (std::size_t j = b; j < e; ++j) {
     Real d2 = 0;
@@ -161,7 +190,12 @@ HWY_INLINE std::size_t filter_slots_plain(const CellScan<Dim, Real>& s,
     }
     const Index oj = s.order[j];
     out[w] = oj;
-    bool keep = (d2 < s.radius2) & (j != self);
+    Real cut = radius2;
+    if (per_pair) {
+      const Real rij = pair_radius(s.rule, ri, s.radii[j]);
+      cut = rij * rij;
+    }
+    bool keep = (d2 < cut) & (j != self);
     if constexpr (Half)
       keep &= oj > qi;
     w += keep;
@@ -198,8 +232,9 @@ struct AxisWindow {
   bool known_image;
 };
 template <int Dim>
-HWY_INLINE AxisWindow<Dim> axis_window(const GridGeometry<Dim>& g, int k, std::int64_t c) {
-  const std::int64_t m = g.reach, n = g.n_axis[k];
+HWY_INLINE AxisWindow<Dim> axis_window(const GridGeometry<Dim>& g, int k, std::int64_t c,
+                                       std::int64_t m) {
+  const std::int64_t n = g.n_axis[k];
   if (!g.periodic[k])
     return {std::max<std::int64_t>(c - m, 0), std::min<std::int64_t>(c + m, n - 1), true};
   if (2 * m + 1 >= n)
@@ -236,10 +271,11 @@ HWY_INLINE void add_column(const GridGeometry<Dim>& g, ColumnRanges& cols, std::
 }
 
 /// The (2m+1)^(Dim-1) column ranges of the cells around `cell` (more where a column crosses
-/// the seam of a periodic last axis), each with the image code of its candidates.
+/// the seam of a periodic last axis), each with the image code of its candidates; m <= reach.
 template <int Dim>
 HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32_t* start,
-                                   std::uint32_t cell, std::vector<SlotRange>& ranges) {
+                                   std::uint32_t cell, std::int64_t m,
+                                   std::vector<SlotRange>& ranges) {
   std::array<std::int64_t, Dim> c;
   std::uint64_t rem = cell;
   for (int k = Dim - 1; k >= 0; --k) {
@@ -248,8 +284,8 @@ HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32
   }
   ranges.clear();
   ColumnRanges cols{start, g.n_axis[Dim - 1], &ranges};
-  const auto wz = axis_window(g, Dim - 1, c[Dim - 1]);
-  const auto wx = axis_window(g, 0, c[0]);
+  const auto wz = axis_window(g, Dim - 1, c[Dim - 1], m);
+  const auto wx = axis_window(g, 0, c[0], m);
   const auto wrapped = [](std::int64_t a, std::int64_t n) { return (a % n + n) % n; };
   for (std::int64_t a = wx.lo; a <= wx.hi; ++a) {
     const std::int64_t ax = wrapped(a, g.n_axis[0]);
@@ -257,7 +293,7 @@ HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32
     if constexpr (Dim == 2) {
       add_column(g, cols, ax, wz, image_x);
     } else {
-      const auto wy = axis_window(g, 1, c[1]);
+      const auto wy = axis_window(g, 1, c[1], m);
       for (std::int64_t y = wy.lo; y <= wy.hi; ++y) {
         add_column(g, cols, ax * g.n_axis[1] + wrapped(y, g.n_axis[1]), wz,
                    image_x | image_code(g, 1, wy, y));
@@ -282,49 +318,78 @@ HWY_INLINE void reserve_room(std::vector<Index>& v, std::size_t w, std::size_t l
 }
 
 /// The SIMD filter of one range, in the mode its image code asks for.
-template <int Dim, class Real, bool Half>
+template <int Dim, class Real, bool Half, Cut C>
 HWY_INLINE std::size_t filter_range(const CellScan<Dim, Real>& s, QueryVectors<Dim, Real>& q,
                                     const SlotRange& r, std::size_t slot, Index qi, Index* out) {
   if (r.image == SlotRange::same)
-    return filter_slots<Dim, Real, Half, Wrap::none>(s, q, r.begin, r.end, slot, qi, out);
+    return filter_slots<Dim, Real, Half, Wrap::none, C>(s, q, r.begin, r.end, slot, qi, out);
   if (SlotRange::has_wrap(r.image))
-    return filter_slots<Dim, Real, Half, Wrap::wrap>(s, q, r.begin, r.end, slot, qi, out);
+    return filter_slots<Dim, Real, Half, Wrap::wrap, C>(s, q, r.begin, r.end, slot, qi, out);
   q.set_shifts(hn::ScalableTag<Real>(), r.image, s.image);
-  return filter_slots<Dim, Real, Half, Wrap::shift>(s, q, r.begin, r.end, slot, qi, out);
+  return filter_slots<Dim, Real, Half, Wrap::shift, C>(s, q, r.begin, r.end, slot, qi, out);
 }
 
-template <int Dim, class Real, bool Simd, bool Half, bool Periodic>
+/// f.template operator()<Half, Periodic>() for the run-time flags.
+template <class F>
+HWY_INLINE decltype(auto) with_half_and_periodic(bool half, bool periodic, F&& f) {
+  if (half)
+    return periodic ? f.template operator()<true, true>() : f.template operator()<true, false>();
+  return periodic ? f.template operator()<false, true>() : f.template operator()<false, false>();
+}
+
+/// The query's cut (radius2, or r_i^2 for gather), its radius and its stencil half-width.
+template <int Dim, class Real>
+struct QueryCut {
+  Real radius2, radius;
+  int reach;
+};
+template <int Dim, class Real>
+HWY_INLINE QueryCut<Dim, Real> query_cut(const CellScan<Dim, Real>& s, std::size_t slot) {
+  if (s.radii == nullptr)
+    return {s.radius2, Real(0), s.geometry->reach};
+  const Real ri = s.radii[slot];
+  // Every pair radius of this query is at most pair_radius(rule, ri, largest): IEEE rounding is
+  // monotonic in each argument of max, + and * 0.5.
+  const Real widest = pair_radius(s.rule, ri, s.largest_radius);
+  return {ri * ri, ri, stencil_reach(*s.geometry, double(widest))};
+}
+
+template <int Dim, class Real, bool Simd, bool Half, bool Periodic, Cut C>
 void scan_queries(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
   const hn::ScalableTag<Real> d;
-  std::size_t w = 0, candidates = 0;
+  std::size_t w = 0;
   std::uint64_t evaluations = 0;
-  std::uint32_t ranges_cell = std::numeric_limits<std::uint32_t>::max();
+  buffer.by_reach.resize(static_cast<std::size_t>(s.geometry->reach) + 1);
+  for (CellRanges& c : buffer.by_reach)
+    c.cell = std::numeric_limits<std::uint32_t>::max();
   // Visits in cell order: consecutive queries usually share a cell and its ranges.
   for (std::size_t p = buffer.first_query; p < buffer.end_query; ++p) {
     const std::size_t slot = s.visit_slots != nullptr ? s.visit_slots[p] : p;
     const std::uint32_t cell = s.slot_key[slot];
     const std::size_t i = s.order[slot];
-    if (cell != ranges_cell) {
-      ranges_cell = cell;
-      candidates = cell_ranges(*s.geometry, s.cell_start, cell, buffer.ranges);
+    const QueryCut<Dim, Real> cut = query_cut(s, slot);
+    CellRanges& stencil = buffer.by_reach[static_cast<std::size_t>(cut.reach)];
+    if (cell != stencil.cell) {
+      stencil.cell = cell;
+      stencil.candidates = cell_ranges(*s.geometry, s.cell_start, cell, cut.reach, stencil.ranges);
     }
     std::array<Real, Dim> xi;
     for (int k = 0; k < Dim; ++k)
       xi[k] = s.xs[k][slot];
-    reserve_room(buffer.indices, w, candidates);
-    evaluations += candidates;
+    reserve_room(buffer.indices, w, stencil.candidates);
+    evaluations += stencil.candidates;
     const std::size_t row_begin = w;
     Index* out = buffer.indices.data();
     const auto qi = static_cast<Index>(i);
     if constexpr (Simd) {
-      QueryVectors<Dim, Real> q(d, xi, s.image, s.radius2);
-      for (const SlotRange& r : buffer.ranges)
-        w += filter_range<Dim, Real, Half>(s, q, r, slot, qi, out + w);
+      QueryVectors<Dim, Real> q(d, xi, s.image, cut.radius2, cut.radius);
+      for (const SlotRange& r : stencil.ranges)
+        w += filter_range<Dim, Real, Half, C>(s, q, r, slot, qi, out + w);
     } else {
       // The reference applies the per-lane minimum image to every candidate of every range.
-      for (const SlotRange& r : buffer.ranges)
-        w +=
-            filter_slots_plain<Dim, Real, Half, Periodic>(s, xi, r.begin, r.end, slot, qi, out + w);
+      for (const SlotRange& r : stencil.ranges)
+        w += filter_slots_plain<Dim, Real, Half, Periodic>(s, xi, cut.radius2, cut.radius, r.begin,
+                                                           r.end, slot, qi, out + w);
     }
     s.row_count[p] = static_cast<std::uint32_t>(w - row_begin);
   }
@@ -338,15 +403,16 @@ void scan_any(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
   if (s.simd) {
     // The SIMD path takes each range's image from its SlotRange: Periodic only selects the
     // plain reference's per-candidate wrap, so one SIMD instantiation serves both boxes.
-    s.half ? scan_queries<Dim, Real, true, true, false>(s, buffer)
-           : scan_queries<Dim, Real, true, false, false>(s, buffer);
-  } else {
-    if (s.half)
-      periodic ? scan_queries<Dim, Real, false, true, true>(s, buffer)
-               : scan_queries<Dim, Real, false, true, false>(s, buffer);
+    if (s.radii != nullptr && s.rule != RadiusRule::gather)
+      s.half ? scan_queries<Dim, Real, true, true, false, Cut::pair>(s, buffer)
+             : scan_queries<Dim, Real, true, false, false, Cut::pair>(s, buffer);
     else
-      periodic ? scan_queries<Dim, Real, false, false, true>(s, buffer)
-               : scan_queries<Dim, Real, false, false, false>(s, buffer);
+      s.half ? scan_queries<Dim, Real, true, true, false, Cut::one>(s, buffer)
+             : scan_queries<Dim, Real, true, false, false, Cut::one>(s, buffer);
+  } else {
+    with_half_and_periodic(s.half, periodic, [&]<bool Half, bool Periodic>() {
+      scan_queries<Dim, Real, false, Half, Periodic, Cut::one>(s, buffer);
+    });
   }
 }
 
@@ -377,13 +443,14 @@ struct SlotParticle {
 /// The Verlet exact filter of one potential-list row: the entries src[0, len), whose
 /// coordinates are x[k][entry], against particle qi at xi, branch-free; a kept entry is written
 /// as its particle, particle(entry). A plain loop, compiled for every target (a SIMD form with
-/// gathers measured slower on AVX-512 and AVX2: docs/performance.md).
-template <int Dim, class Real, bool Half, bool Periodic, class Particle>
+/// gathers measured slower on AVX-512 and AVX2: docs/performance.md). The cut is radius2 (Cut::one)
+/// or, Cut::pair, pair_radius(rule, ri, radii[entry]) squared.
+template <int Dim, class Real, bool Half, bool Periodic, Cut C, class Particle>
 HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
                                   const std::array<Real, Dim>& xi,
                                   const MinimumImage<Dim, Real>& image, Real radius2,
-                                  const Index* src, std::size_t len, Index qi, Index* out,
-                                  Particle particle) {
+                                  const Real* radii, RadiusRule rule, Real ri, const Index* src,
+                                  std::size_t len, Index qi, Index* out, Particle particle) {
   std::size_t w = 0;
   for (std::size_t e = 0; e < len; ++e) {
     const Index entry = src[e];
@@ -396,7 +463,14 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
     }
     const Index j = particle(entry);
     out[w] = j;
-    bool keep = d2 < radius2;
+    Real cut = radius2;
+    if constexpr (C == Cut::pair) {
+      const Real rij = pair_radius(rule, ri, radii[entry]);
+      cut = rij * rij;
+    } else {
+      (void)radii, (void)rule, (void)ri;
+    }
+    bool keep = d2 < cut;
     if constexpr (Half)
       keep &= j > qi;  // rows are not sorted: j <= i is part of the mask, not a skipped prefix
     w += keep;
@@ -404,15 +478,25 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
   return w;
 }
 
-/// f.template operator()<Half, Periodic>() for the run-time flags.
-template <class F>
-HWY_INLINE decltype(auto) with_half_and_periodic(bool half, bool periodic, F&& f) {
-  if (half)
-    return periodic ? f.template operator()<true, true>() : f.template operator()<true, false>();
-  return periodic ? f.template operator()<false, true>() : f.template operator()<false, false>();
+/// f.template operator()<Half, Periodic, C>() for the run-time flags and the cut of `radii` and
+/// `rule` (Cut::one for one radius or gather).
+template <class Real, class F>
+HWY_INLINE decltype(auto) with_half_periodic_cut(bool half, bool periodic, const Real* radii,
+                                                 RadiusRule rule, F&& f) {
+  const bool pair = radii != nullptr && rule != RadiusRule::gather;
+  return with_half_and_periodic(half, periodic, [&]<bool Half, bool Periodic>() {
+    return pair ? f.template operator()<Half, Periodic, Cut::pair>()
+                : f.template operator()<Half, Periodic, Cut::one>();
+  });
 }
 
-template <int Dim, class Real, bool Half, bool Periodic>
+/// The cut of row (query) i: radius2, or r_i^2 under gather.
+template <class Real>
+HWY_INLINE Real row_cut(Real radius2, const Real* radii, RadiusRule rule, std::size_t i) {
+  return radii != nullptr && rule == RadiusRule::gather ? radii[i] * radii[i] : radius2;
+}
+
+template <int Dim, class Real, bool Half, bool Periodic, Cut C>
 std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
   const NeighbourList& potential = *f.potential;
   NeighbourList& out = *f.out;
@@ -430,8 +514,10 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
       xi[k] = f.x[k][i];
     const std::size_t b = src_offsets[i], len = src_offsets[i + 1] - b;
     const auto qi = static_cast<Index>(i);
-    written += filter_row<Dim, Real, Half, Periodic>(f.x, xi, f.image, f.radius2, src + b, len, qi,
-                                                     dst + written, SameIndex{});
+    const Real ri = f.radii != nullptr ? f.radii[i] : Real(0);
+    written += filter_row<Dim, Real, Half, Periodic, C>(
+        f.x, xi, f.image, row_cut(f.radius2, f.radii, f.rule, i), f.radii, f.rule, ri, src + b, len,
+        qi, dst + written, SameIndex{});
     out.offsets[i + 1] = written;
   }
   out.indices.resize(written);  // shrinks the size only; the capacity stays
@@ -440,9 +526,10 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
 
 template <int Dim, class Real>
 std::uint64_t filter_any(const VerletFilter<Dim, Real>& f) {
-  return with_half_and_periodic(f.half, f.image.any, [&]<bool Half, bool Periodic>() {
-    return filter_lists<Dim, Real, Half, Periodic>(f);
-  });
+  return with_half_periodic_cut(f.half, f.image.any, f.radii, f.rule,
+                                [&]<bool Half, bool Periodic, Cut C>() {
+                                  return filter_lists<Dim, Real, Half, Periodic, C>(f);
+                                });
 }
 
 std::uint64_t FilterLists2f(const VerletFilter<2, float>& f) {
@@ -458,7 +545,7 @@ std::uint64_t FilterLists3d(const VerletFilter<3, double>& f) {
   return filter_any(f);
 }
 
-template <int Dim, class Real, bool Half, bool Periodic>
+template <int Dim, class Real, bool Half, bool Periodic, Cut C>
 void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
   std::size_t w = 0;
   std::uint64_t evaluations = 0;
@@ -469,9 +556,10 @@ void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
       xi[k] = f.xs[k][si];
     const std::size_t b = f.offsets[p], len = f.offsets[p + 1] - b;
     reserve_room(buffer.indices, w, len);
-    const std::size_t kept = filter_row<Dim, Real, Half, Periodic>(
-        f.xs, xi, f.image, f.radius2, f.slots + b, len, f.order[si], buffer.indices.data() + w,
-        SlotParticle{f.order});
+    const Real ri = f.radii != nullptr ? f.radii[si] : Real(0);
+    const std::size_t kept = filter_row<Dim, Real, Half, Periodic, C>(
+        f.xs, xi, f.image, row_cut(f.radius2, f.radii, f.rule, si), f.radii, f.rule, ri,
+        f.slots + b, len, f.order[si], buffer.indices.data() + w, SlotParticle{f.order});
     f.row_count[p] = static_cast<std::uint32_t>(kept);
     w += kept;
     evaluations += len;
@@ -482,9 +570,10 @@ void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
 
 template <int Dim, class Real>
 void filter_slots_any(const SlotFilter<Dim, Real>& f, ScanBuffer& b) {
-  with_half_and_periodic(f.half, f.image.any, [&]<bool Half, bool Periodic>() {
-    filter_slots_of_runs<Dim, Real, Half, Periodic>(f, b);
-  });
+  with_half_periodic_cut(f.half, f.image.any, f.radii, f.rule,
+                         [&]<bool Half, bool Periodic, Cut C>() {
+                           filter_slots_of_runs<Dim, Real, Half, Periodic, C>(f, b);
+                         });
 }
 
 void FilterSlots2f(const SlotFilter<2, float>& f, ScanBuffer& b) {
@@ -529,7 +618,7 @@ template <int Dim, class Real>
 VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
                                       const Positions<Dim, Real>& positions, Real radius2,
                                       ListKind kind, const MinimumImage<Dim, Real>& image,
-                                      NeighbourList& out) {
+                                      NeighbourList& out, RadiusRule rule) {
   VerletFilter<Dim, Real> f;
   for (int k = 0; k < Dim; ++k)
     f.x[k] = positions.coord[k].data();
@@ -537,6 +626,8 @@ VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
   f.out = &out;
   f.image = image;
   f.radius2 = radius2;
+  f.radii = positions.radii.empty() ? nullptr : positions.radii.data();
+  f.rule = rule;
   f.half = kind == ListKind::half;
   out.kind = kind;
   return f;
@@ -547,9 +638,9 @@ VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
   template <>                                                                                     \
   std::uint64_t filter_potential_lists<D, R>(                                                     \
       const NeighbourList& potential, const Positions<D, R>& positions, R radius2, ListKind kind, \
-      const MinimumImage<D, R>& image, NeighbourList& out) {                                      \
+      const MinimumImage<D, R>& image, NeighbourList& out, RadiusRule rule) {                     \
     return HWY_DYNAMIC_DISPATCH(NAME)(                                                            \
-        verlet_filter(potential, positions, radius2, kind, image, out));                          \
+        verlet_filter(potential, positions, radius2, kind, image, out, rule));                    \
   }
 SPHNS_FILTER(2, float, FilterLists2f)
 SPHNS_FILTER(2, double, FilterLists2d)

@@ -54,6 +54,20 @@ std::string_view to_string(ListKind k) noexcept {
   return k == ListKind::full ? "full" : "half";
 }
 
+std::string_view to_string(RadiusRule r) noexcept {
+  switch (r) {
+    case RadiusRule::gather:
+      return "gather";
+    case RadiusRule::scatter:
+      return "scatter";
+    case RadiusRule::max:
+      return "max";
+    case RadiusRule::mean:
+      return "mean";
+  }
+  return "?";
+}
+
 Method parse_method(std::string_view name) {
   for (Method m : all_methods) {
     if (name == to_string(m))
@@ -85,6 +99,16 @@ ListKind parse_list_kind(std::string_view name) {
   if (name == "half")
     return ListKind::half;
   throw InvalidParameter("unknown list kind '" + std::string(name) + "' (expected full or half)");
+}
+
+RadiusRule parse_radius_rule(std::string_view name) {
+  for (const RadiusRule r :
+       {RadiusRule::gather, RadiusRule::scatter, RadiusRule::max, RadiusRule::mean}) {
+    if (name == to_string(r))
+      return r;
+  }
+  throw InvalidParameter("unknown radius rule '" + std::string(name) +
+                         "' (expected gather, scatter, max or mean)");
 }
 
 template <int Dim, std::floating_point Real>
@@ -203,7 +227,46 @@ void check_positions(const Positions<Dim, Real>& positions) {
       }
     }
   }
+  if (positions.radii.empty())
+    return;
+  if (positions.radii.size() != n) {
+    throw InvalidInput("positions: " + str(positions.radii.size()) + " radii for " + str(n) +
+                       " particles");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real r = positions.radii[i];
+    if (!std::isfinite(r) || r < 0) {
+      throw InvalidInput("positions: particle " + str(i) + " has the radius " + str(r) +
+                         " (a radius must be finite and >= 0)");
+    }
+  }
 }
+
+namespace detail {
+template <int Dim, std::floating_point Real>
+void check_radii(const Positions<Dim, Real>& positions, const SearchParams<Dim, Real>& params) {
+  if (positions.radii.empty())
+    return;
+  if (!accepts_radii(params.method)) {
+    throw InvalidParameter("method " + std::string(to_string(params.method)) +
+                           " takes no radius per point (brute-force, sorted-cells and "
+                           "sorted-verlet do)");
+  }
+  if (params.list_kind == ListKind::half && !is_symmetric(params.radius_rule)) {
+    throw InvalidParameter("half lists need a symmetric radius rule (max or mean); the rule " +
+                           std::string(to_string(params.radius_rule)) +
+                           " gives j to i without i to j");
+  }
+  const std::size_t n = positions.radii.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (positions.radii[i] > params.radius) {
+      throw InvalidInput("positions: particle " + str(i) + " has the radius " +
+                         str(positions.radii[i]) + ", above the search radius " +
+                         str(params.radius) + " (the upper bound of the radii)");
+    }
+  }
+}
+}  // namespace detail
 
 template <int Dim, std::floating_point Real>
 std::unique_ptr<NeighbourSearch<Dim, Real>> make_search(const SearchParams<Dim, Real>& params) {
@@ -229,12 +292,13 @@ std::unique_ptr<NeighbourSearch<Dim, Real>> make_search(const SearchParams<Dim, 
 
 template struct VerletOptions<float>;
 template struct VerletOptions<double>;
-#define SPHNS_INST(D, R)                                       \
-  template struct Box<D, R>;                                   \
-  template struct GridOptions<D, R>;                           \
-  template struct Domain<D, R>;                                \
-  template struct SearchParams<D, R>;                          \
-  template void check_positions<D, R>(const Positions<D, R>&); \
+#define SPHNS_INST(D, R)                                                                      \
+  template struct Box<D, R>;                                                                  \
+  template struct GridOptions<D, R>;                                                          \
+  template struct Domain<D, R>;                                                               \
+  template struct SearchParams<D, R>;                                                         \
+  template void check_positions<D, R>(const Positions<D, R>&);                                \
+  template void detail::check_radii<D, R>(const Positions<D, R>&, const SearchParams<D, R>&); \
   template std::unique_ptr<NeighbourSearch<D, R>> make_search<D, R>(const SearchParams<D, R>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)
 #undef SPHNS_INST

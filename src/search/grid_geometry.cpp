@@ -64,6 +64,9 @@ GridGeometry<Dim> lay_grid(const std::array<double, std::size_t{Dim}>& lower,
   g.side = side;
   g.inv_side = 1.0 / side;
   g.reach = static_cast<int>(m);
+  g.eps_real = eps_real;
+  g.period = period;
+  g.delta2 = delta2;
   g.cells = 1;
   g.periodic = periodic;
   for (int k = 0; k < Dim; ++k) {

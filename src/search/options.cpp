@@ -19,7 +19,7 @@ constexpr unsigned direct = front_cli | front_python;  // the search called dire
 constexpr double inf = std::numeric_limits<double>::infinity();
 
 // The rows; their help texts are the docs' (docs/cli.md, docs/python.md, docs/config.md).
-const std::array<SearchOption, 14> table = {{
+const std::array<SearchOption, 15> table = {{
     {"radius", number, "The cut-off rc: j is a neighbour of i when |x_i - x_j| < rc.", direct, 0,
      true},
     {"method", method,
@@ -42,6 +42,11 @@ const std::array<SearchOption, 14> table = {{
      "reaches the skin: never misses a pair) or paper (the paper's per-particle criterion, "
      "Eq. 3, which can miss pairs).",
      every_front},
+    {"radius_rule", rule,
+     "With a radius per point, how a pair's radius r_ij follows from the two: gather (the "
+     "query's, r_i), scatter (the neighbour's, r_j), max or mean; j is a neighbour of i when "
+     "|x_i - x_j| < r_ij, and the radius is their upper bound.",
+     direct},
     {"cell_update", update,
      "How the sparse cell list follows the particles: incremental (only the particles that "
      "changed cell move) or rebuild (every search bins every particle).",
@@ -111,6 +116,11 @@ std::string SearchOption::accepted() const {
       return "x, y, z (some of them)";
     case T::precision:
       return "float, double";
+    case T::rule: {
+      constexpr RadiusRule values[] = {RadiusRule::gather, RadiusRule::scatter, RadiusRule::max,
+                                       RadiusRule::mean};
+      return names_of(values);
+    }
   }
   return {};
 }

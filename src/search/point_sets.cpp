@@ -50,9 +50,20 @@ void PointSets<Dim, Real>::check_lengths(const Coordinates& coordinates, std::si
 }
 
 template <int Dim, std::floating_point Real>
-std::size_t PointSets<Dim, Real>::add_set(Coordinates coordinates) {
+void PointSets<Dim, Real>::check_radii_length(std::span<const Real> radii,
+                                              const Coordinates& coordinates,
+                                              std::size_t set) const {
+  if (!radii.empty() && radii.size() != coordinates[0].size()) {
+    throw InvalidInput("point set " + std::to_string(set) + ": " + std::to_string(radii.size()) +
+                       " radii for " + std::to_string(coordinates[0].size()) + " points");
+  }
+}
+
+template <int Dim, std::floating_point Real>
+std::size_t PointSets<Dim, Real>::add_set(Coordinates coordinates, std::span<const Real> radii) {
   const std::size_t n = sets_.size();
   check_lengths(coordinates, n);
+  check_radii_length(radii, coordinates, n);
   // Grow the n x n tables to (n + 1) x (n + 1); the new set is active against every set.
   std::vector<char> active((n + 1) * (n + 1), 1);
   std::vector<NeighbourList> lists((n + 1) * (n + 1));
@@ -65,14 +76,18 @@ std::size_t PointSets<Dim, Real>::add_set(Coordinates coordinates) {
   active_.swap(active);
   lists_.swap(lists);
   sets_.push_back(coordinates);
+  radii_.push_back(radii);
   return n;
 }
 
 template <int Dim, std::floating_point Real>
-void PointSets<Dim, Real>::update_set(std::size_t set, Coordinates coordinates) {
+void PointSets<Dim, Real>::update_set(std::size_t set, Coordinates coordinates,
+                                      std::span<const Real> radii) {
   check_set(set, "set");
   check_lengths(coordinates, set);
+  check_radii_length(radii, coordinates, set);
   sets_[set] = coordinates;
+  radii_[set] = radii;
 }
 
 template <int Dim, std::floating_point Real>
@@ -118,6 +133,7 @@ std::size_t PointSets<Dim, Real>::bytes() const noexcept {
   std::size_t b = search_->stats().bytes + combined_list_.bytes();
   for (const auto& axis : buffer_)
     b += axis.capacity() * sizeof(Real);
+  b += radii_buffer_.capacity() * sizeof(Real);
   for (const NeighbourList& l : lists_)
     b += l.bytes();
   return b;
@@ -172,15 +188,17 @@ void PointSets<Dim, Real>::lay_out() {
 }
 
 template <int Dim, std::floating_point Real>
-void PointSets<Dim, Real>::gather_axis(int k) {
-  // Borrow the axis when the sets' arrays follow one another in layout order (empty sets do not
-  // break the chain), as the blocks of one array do; otherwise copy it into the buffer. The
+template <class Field>
+std::span<const Real> PointSets<Dim, Real>::gather_field(Field&& field,
+                                                         std::vector<Real>& buffer) const {
+  // Borrow the field when the sets' arrays follow one another in layout order (empty sets do
+  // not break the chain), as the blocks of one array do; otherwise copy it into the buffer. The
   // test is on addresses: the combined span reads exactly the values a copy would hold.
   const Real* first = nullptr;
   const Real* next = nullptr;
   bool contiguous = true;
   for (const Segment& s : layout_) {
-    const std::span<const Real> x = sets_[s.set][k];
+    const std::span<const Real> x = field(s.set);
     if (x.empty())
       continue;
     if (first == nullptr)
@@ -190,23 +208,44 @@ void PointSets<Dim, Real>::gather_axis(int k) {
     next = x.data() + x.size();
   }
   const std::size_t total = layout_.empty() ? 0 : layout_.back().end;
-  if (contiguous) {
-    combined_.coord[k] = first == nullptr ? std::span<const Real>{} : std::span(first, total);
-    return;
-  }
-  buffer_[k].resize(total);
+  if (contiguous)
+    return first == nullptr ? std::span<const Real>{} : std::span(first, total);
+  buffer.resize(total);
   for (const Segment& s : layout_) {
-    const std::span<const Real> x = sets_[s.set][k];
-    std::copy(x.begin(), x.end(), buffer_[k].begin() + static_cast<std::ptrdiff_t>(s.begin));
+    const std::span<const Real> x = field(s.set);
+    std::copy(x.begin(), x.end(), buffer.begin() + static_cast<std::ptrdiff_t>(s.begin));
   }
-  combined_.coord[k] = buffer_[k];
+  return buffer;
 }
 
 template <int Dim, std::floating_point Real>
 void PointSets<Dim, Real>::prepare() {
   lay_out();
   for (int k = 0; k < Dim; ++k)
-    gather_axis(k);
+    combined_.coord[k] = gather_field([&](std::size_t set) { return sets_[set][k]; }, buffer_[k]);
+  // A radius per point: every searched set gives its radii, or none does.
+  const Segment* with = nullptr;
+  const Segment* without = nullptr;
+  for (const Segment& s : layout_) {
+    if (s.end == s.begin)
+      continue;
+    (radii_[s.set].empty() ? without : with) = &s;
+  }
+  if (with != nullptr && without != nullptr) {
+    throw InvalidInput("point set " + std::to_string(without->set) +
+                       " has no radii but point set " + std::to_string(with->set) +
+                       " has: give every searched set its radii, or none");
+  }
+  const RadiusRule rule = search_->params().radius_rule;
+  if (with != nullptr && kind_ == ListKind::half && !is_symmetric(rule)) {
+    throw InvalidParameter(
+        "point sets: half lists need a symmetric radius rule (max or mean); "
+        "the rule " +
+        std::string(to_string(rule)) + " gives j to i without i to j");
+  }
+  combined_.radii = with == nullptr
+                        ? std::span<const Real>{}
+                        : gather_field([&](std::size_t set) { return radii_[set]; }, radii_buffer_);
 }
 
 template <int Dim, std::floating_point Real>
@@ -222,6 +261,16 @@ void PointSets<Dim, Real>::rethrow_located(const InvalidInput& error) const {
           << " has a non-finite coordinate " << *bad << " on axis " << k;
         throw InvalidInput(m.str());
       }
+    }
+    const std::span<const Real> r = radii_[s.set];
+    const Real bound = search_->params().radius;
+    const auto bad =
+        std::find_if(r.begin(), r.end(), [&](Real v) { return !(v >= 0 && v <= bound); });
+    if (bad != r.end()) {
+      std::ostringstream m;
+      m << "point set " << s.set << ": point " << (bad - r.begin()) << " has the radius " << *bad
+        << " (a radius must be finite and in [0, " << bound << "], the search radius)";
+      throw InvalidInput(m.str());
     }
   }
   std::ostringstream m;

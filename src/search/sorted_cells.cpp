@@ -119,7 +119,10 @@ void SortedCellsSearch<Dim, Real>::lay_out(const Positions<Dim, Real>& positions
     detail::fixed_domain_bounds<Dim, Real>(positions, domain, lower, upper);
   else if (n > 0)
     bounding_box(positions, threads, lower, upper);
-  double requested = options.cell_size > 0 ? double(options.cell_size) : double(radius);
+  // A radius per point: smaller cells, so that a query with a small radius scans few of them
+  // (stencil_reach); docs/performance.md measures the fraction.
+  const double fraction = positions.radii.empty() ? 1.0 : radii_cell_fraction;
+  double requested = options.cell_size > 0 ? double(options.cell_size) : fraction * double(radius);
   const double eps = double(std::numeric_limits<Real>::epsilon());
   geometry_ = detail::lay_grid<Dim>(lower, upper, requested, double(radius), eps, domain.periodic);
   // A dense grid over a sparse box (far outliers) would be mostly empty cells: coarsen it.
@@ -269,6 +272,22 @@ void SortedCellsSearch<Dim, Real>::gather(const Positions<Dim, Real>& positions,
       y[k][s] = positions.coord[k][i];
     slot_key_[s] = key_[i];
   }
+  largest_radius_ = 0;
+  if (positions.radii.empty()) {
+    sorted_radii_.clear();
+    return;
+  }
+  sorted_radii_.resize(n + detail::scan_padding, Real(0));
+  Real* r = sorted_radii_.data();
+  Real largest = 0;
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) \
+    reduction(max                                                               \
+              : largest)
+  for (std::size_t s = 0; s < n; ++s) {
+    r[s] = positions.radii[order_[s]];
+    largest = std::max(largest, r[s]);
+  }
+  largest_radius_ = largest;
 }
 
 template <int Dim, std::floating_point Real>
@@ -282,6 +301,11 @@ detail::CellScan<Dim, Real> SortedCellsSearch<Dim, Real>::cell_scan(Real radius,
   scan.geometry = &geometry_;
   scan.image = this->params_.domain.minimum_image();
   scan.radius2 = radius * radius;
+  if (!sorted_radii_.empty()) {
+    scan.radii = sorted_radii_.data();
+    scan.rule = this->params_.radius_rule;
+    scan.largest_radius = largest_radius_;
+  }
   scan.half = kind == ListKind::half;
   scan.simd = this->params_.simd;
   scan.row_count = row_count_.data();
@@ -339,6 +363,7 @@ std::size_t SortedCellsSearch<Dim, Real>::held_bytes() const {
                       4;
   for (int k = 0; k < Dim; ++k)
     bytes += sorted_[k].capacity() * sizeof(Real);
+  bytes += sorted_radii_.capacity() * sizeof(Real);
   for (const auto& b : buffers_)
     bytes += b.indices.capacity() * sizeof(Index);
   return bytes;
@@ -347,6 +372,7 @@ std::size_t SortedCellsSearch<Dim, Real>::held_bytes() const {
 template <int Dim, std::floating_point Real>
 void SortedCellsSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                    NeighbourList& out) {
+  detail::check_radii(positions, this->params_);  // bin() checks the rest
   find_within(positions, this->params_.radius, this->params_.list_kind, out);
   ++this->stats_.searches;
   ++this->stats_.full_rebuilds;
@@ -370,12 +396,32 @@ bool SortedVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& po
   auto& stats = this->stats_;
   using State = detail::VerletState<Dim, Real>;
   const int threads = std::max(1, thread_count(p.threads));
+  VerletOptions<Real> options = p.verlet;
+  if (!radii_allow_reuse(positions, options.skin))
+    state_.invalidate();
   const bool rebuild =
-      state_.decide(positions, p.verlet, refresh_, threads) != State::Decision::none;
+      state_.decide(positions, options, refresh_, threads) != State::Decision::none;
   if (rebuild) {
     const Real rl = State::list_radius(positions, p.verlet_radius());
     const auto before = cells_.stats().distance_evaluations;
-    cells_.find_within(positions, rl, ListKind::full, state_.potential());
+    if (positions.radii.empty()) {
+      cells_.find_within(positions, rl, ListKind::full, state_.potential());
+      built_radii_.clear();
+    } else {
+      // Lists within r_ij + (rl - rc): the rule applied to the radii widened by that margin
+      // (for every rule, widening both radii by s widens r_ij by s).
+      const Real margin = rl - p.radius;
+      widened_radii_.resize(positions.size());
+      Real widest = rl;
+      for (std::size_t i = 0; i < positions.size(); ++i) {
+        widened_radii_[i] = positions.radii[i] + margin;
+        widest = std::max(widest, widened_radii_[i]);
+      }
+      Positions<Dim, Real> widened = positions;
+      widened.radii = widened_radii_;
+      cells_.find_within(widened, widest, ListKind::full, state_.potential());
+      built_radii_.assign(positions.radii.begin(), positions.radii.end());
+    }
     stats.distance_evaluations += cells_.stats().distance_evaluations - before;
     state_.mark_all_built(positions, rl);
     renumbered_ = false;
@@ -389,10 +435,28 @@ bool SortedVerletSearch<Dim, Real>::refresh_lists(const Positions<Dim, Real>& po
                            slot_offsets_.capacity() * sizeof(std::size_t);
   for (int k = 0; k < Dim; ++k)
     slot_bytes += slot_x_[k].capacity() * sizeof(Real);
+  slot_bytes +=
+      (slot_radii_.capacity() + widened_radii_.capacity() + built_radii_.capacity()) * sizeof(Real);
   for (const auto& r : runs_)
     slot_bytes += r.indices.capacity() * sizeof(Index);
   stats.bytes = cells_.stats().bytes + state_.bytes() + slot_bytes;
   return rebuild;
+}
+
+template <int Dim, std::floating_point Real>
+bool SortedVerletSearch<Dim, Real>::radii_allow_reuse(const Positions<Dim, Real>& positions,
+                                                      Real& skin) {
+  const std::span<const Real> radii = positions.radii;
+  if (radii.empty() != built_radii_.empty() || radii.size() != built_radii_.size())
+    return false;
+  // A pair's radius grew by at most the largest growth of a radius since the build (for every
+  // rule), so the lists stay complete while 2 max |D| + growth < skin: what is left of the
+  // skin for the displacements.
+  Real growth = 0;
+  for (std::size_t i = 0; i < radii.size(); ++i)
+    growth = std::max(growth, radii[i] - built_radii_[i]);
+  skin -= growth;
+  return skin > 0;
 }
 
 template <int Dim, std::floating_point Real>
@@ -454,6 +518,9 @@ std::uint64_t SortedVerletSearch<Dim, Real>::filter(const Positions<Dim, Real>& 
     for (int k = 0; k < Dim; ++k)
       slot_x_[k][s] = positions.coord[k][order[s]];
   }
+  slot_radii_.resize(positions.radii.empty() ? 0 : n);
+  for (std::size_t s = 0; s < slot_radii_.size(); ++s)
+    slot_radii_[s] = positions.radii[order[s]];
   detail::SlotFilter<Dim, Real> f;
   for (int k = 0; k < Dim; ++k)
     f.xs[k] = slot_x_[k].data();
@@ -463,6 +530,8 @@ std::uint64_t SortedVerletSearch<Dim, Real>::filter(const Positions<Dim, Real>& 
   f.slots = slot_lists_.data();
   f.image = state_.image();
   f.radius2 = p.radius * p.radius;
+  f.radii = slot_radii_.empty() ? nullptr : slot_radii_.data();
+  f.rule = p.radius_rule;
   f.half = p.list_kind == ListKind::half;
   row_count_.resize(nm);
   f.row_count = row_count_.data();

@@ -174,6 +174,13 @@ sphns_cli_test(text.with_output MODE text
                ARGS neighbours --input ${data}/small2d.csv --radius 1 --half
                STDOUT_REGEX "wrote 10 pairs to ")
 
+# A radius per point (--radii: the header's column h, between x and y): the pairs of each rule,
+# with pairs exactly at their radius left out (strict bound).
+foreach(rule gather scatter max mean)
+  sphns_cli_test(radii_${rule} MODE pairs
+                 ARGS neighbours --input ${data}/radii2d.csv --radii h --radius-rule ${rule}
+                 EXPECTED_FILE ${data}/radii2d_${rule}_pairs.csv)
+endforeach()
 # --- bad input: exit 2, a message that says what and where, no output file -----------------------
 set(ok2d neighbours --input ${data}/small2d.csv)
 function(bad name regex)
@@ -248,6 +255,18 @@ foreach(method sorted-cells cell-list)
   bad(huge_extent_${method} [[the box around the points, \[.*\] on axis 0, is wider than the largest double]]
       neighbours --input ${data}/huge_extent2d.csv --radius 1 --method ${method})
 endforeach()
+# Radii: a radius above --radius names its line; a missing column, a negative radius, half lists
+# with an asymmetric rule and a method without radii are refused by name.
+bad(radius_above_bound [[radii2d\.csv:7: radius 1 \(column 'h'\) is above --radius 0\.75]]
+    neighbours --input ${data}/radii2d.csv --radii h --radius 0.75)
+bad(radii_column_missing [[radii2d\.csv:2: the header has no column 'r']]
+    neighbours --input ${data}/radii2d.csv --radii r)
+bad(radii_half_gather [[half lists need a symmetric radius rule]]
+    neighbours --input ${data}/radii2d.csv --radii h --half)
+bad(radii_cell_list [[method cell-list takes no radius per point]]
+    neighbours --input ${data}/radii2d.csv --radii h --method cell-list)
+bad(radius_missing_radii_file [[--radius is required \(or --radii COLUMN]]
+    neighbours --input ${data}/radii2d.csv)
 # Queries, dimension, repeat and the other options.
 bad(moving_zero [[--moving 0 is out of range: .*small2d\.csv has 9 points]]
     ${ok2d} --radius 1 --moving 0)

@@ -16,8 +16,9 @@ import pytest
 from sphns import _sphns
 
 # The options of `sphns neighbours` that are not the search's: its input, output and timing.
-CLI_ONLY = {"--help", "--input", "--output", "--moving", "--dim", "--repeat", "--summary",
-            "--max-memory"}  # --max-memory: the former name of --memory-limit
+# --radii names the input's radius column; --max-memory is the former name of --memory-limit.
+CLI_ONLY = {"--help", "--input", "--radii", "--output", "--moving", "--dim", "--repeat",
+            "--summary", "--max-memory"}
 
 
 def offered(front: str) -> list[str]:

@@ -30,6 +30,7 @@
 #include <concepts>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "sphns/cases/point_cloud.hpp"
 
@@ -44,6 +45,16 @@ namespace sphns {
 /// there is no data line or that line has another field count.
 [[nodiscard]] int points_csv_columns(std::string_view text, std::string_view source);
 
+/// The coordinate column count (2 or 3) of points CSV `text` whose header names a radius column
+/// `radius_column` besides the coordinates. Throws InvalidInput when the first line is not a
+/// header, names no such column, or leaves other than 2 or 3 coordinate columns.
+[[nodiscard]] int points_csv_columns(std::string_view text, std::string_view source,
+                                     std::string_view radius_column);
+
+/// The line number (1-based) of point `point` (0-based) of a points CSV that parsed, for
+/// messages about a point; 0 when there are fewer points.
+[[nodiscard]] std::size_t points_csv_line(std::string_view text, std::size_t point);
+
 /// points_csv_columns() of the file at `path` (read with read_text_file()).
 [[nodiscard]] int points_csv_file_columns(const std::string& path);
 
@@ -53,6 +64,15 @@ namespace sphns {
 template <int Dim, std::floating_point Real>
 [[nodiscard]] PointCloud<Dim, Real> parse_points_csv(std::string_view text,
                                                      std::string_view source);
+
+/// parse_points_csv() of a file with a radius column (see points_csv_columns with
+/// `radius_column`): the other columns are the coordinates in their order, and radii[i] is
+/// point i's radius. A negative radius is InvalidInput naming the line and the column, as are
+/// the errors of the coordinates (NaN, infinite, overflow, not a number).
+template <int Dim, std::floating_point Real>
+[[nodiscard]] PointCloud<Dim, Real> parse_points_csv(std::string_view text, std::string_view source,
+                                                     std::string_view radius_column,
+                                                     std::vector<Real>& radii);
 
 /// parse_points_csv() of the file at `path`; messages name the path.
 template <int Dim, std::floating_point Real>

@@ -24,15 +24,16 @@ enum SearchFront : unsigned {
 
 /// What an option's value is.
 enum class SearchOptionType {
-  number,    ///< a finite real at least `least` (above it when `least_open`)
-  count,     ///< a non-negative integer at most `most`
-  flag,      ///< true or false
-  method,    ///< a Method by its name (params.hpp)
-  refresh,   ///< a RefreshPolicy by its name
-  update,    ///< a CellUpdate by its name
-  box,       ///< a lower and an upper corner
-  axes,      ///< periodic axes
-  precision  ///< float or double
+  number,     ///< a finite real at least `least` (above it when `least_open`)
+  count,      ///< a non-negative integer at most `most`
+  flag,       ///< true or false
+  method,     ///< a Method by its name (params.hpp)
+  refresh,    ///< a RefreshPolicy by its name
+  update,     ///< a CellUpdate by its name
+  box,        ///< a lower and an upper corner
+  axes,       ///< periodic axes
+  precision,  ///< float or double
+  rule        ///< a RadiusRule by its name
 };
 
 /// One option of the search.

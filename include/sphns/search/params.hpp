@@ -80,13 +80,23 @@ inline constexpr Method all_methods[] = {
 [[nodiscard]] std::string_view to_string(RefreshPolicy p) noexcept;
 [[nodiscard]] std::string_view to_string(CellUpdate u) noexcept;
 [[nodiscard]] std::string_view to_string(ListKind k) noexcept;
+[[nodiscard]] std::string_view to_string(RadiusRule r) noexcept;
 /// Parse the names printed by to_string ("brute-force", "verlet-list", "cell-list",
 /// "cell-verlet", "sorted-cells", "sorted-verlet", "auto"; "paper", "safe"; "incremental",
-/// "rebuild"; "full", "half"). Throw InvalidParameter naming the accepted values.
+/// "rebuild"; "full", "half"; "gather", "scatter", "max", "mean"). Throw InvalidParameter naming
+/// the accepted values.
 Method parse_method(std::string_view name);
 RefreshPolicy parse_refresh_policy(std::string_view name);
 CellUpdate parse_cell_update(std::string_view name);
 ListKind parse_list_kind(std::string_view name);
+RadiusRule parse_radius_rule(std::string_view name);
+
+/// Whether `method` accepts a radius per point (Positions::radii): brute-force, sorted-cells and
+/// sorted-verlet. The others throw InvalidParameter when given radii.
+[[nodiscard]] constexpr bool accepts_radii(Method method) noexcept {
+  return method == Method::brute_force || method == Method::sorted_cells ||
+         method == Method::sorted_verlet;
+}
 
 /// An axis-aligned box [lower, upper] (both faces included).
 template <int Dim, std::floating_point Real>
@@ -147,10 +157,16 @@ struct VerletOptions {
   void validate() const;
 };
 
+/// The default cell side of sorted-cells and sorted-verlet with a radius per point, as a fraction
+/// of their upper bound: smaller cells let a point with a small radius scan fewer of them
+/// (measured in docs/performance.md, "A radius per point").
+inline constexpr double radii_cell_fraction = 0.5;
+
 /// Options of the sparse cell grid (`cell_list`, `cell_verlet`).
 template <int Dim, std::floating_point Real>
 struct GridOptions {
-  /// Requested cell side L_c; 0 means "the reach radius" (rc for cell_list, rv for cell_verlet).
+  /// Requested cell side L_c; 0 means "the reach radius" (rc for cell_list, rv for cell_verlet;
+  /// with a radius per point, radii_cell_fraction of it for sorted_cells and sorted_verlet).
   /// Any positive side works: the stencil spans ceil(reach / L_c) cells each way. The grid may
   /// enlarge the side by a few ulps so that pairs exactly at the cut-off stay within the stencil
   /// despite rounding (see SparseCellGrid).
@@ -178,8 +194,12 @@ struct SearchParams {
   /// paper's methods are for comparison (the run configuration has its own default,
   /// sorted-verlet: docs/cli.md).
   Method method = Method::sorted_cells;
-  /// The cut-off (support) radius rc: j is a neighbour of i when |r_i - r_j|^2 < rc^2.
+  /// The cut-off (support) radius rc: j is a neighbour of i when |r_i - r_j|^2 < rc^2. With a
+  /// radius per point (Positions::radii) it is their upper bound, which sizes the grids.
   Real radius = 0;
+  /// How a pair's radius follows from the points' own radii (RadiusRule); read only when the
+  /// positions carry radii.
+  RadiusRule radius_rule = RadiusRule::gather;
   ListKind list_kind = ListKind::full;
   /// Used by the methods that keep Verlet lists (keeps_verlet_lists: verlet_list, cell_verlet,
   /// sorted_verlet).

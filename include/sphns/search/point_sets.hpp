@@ -28,9 +28,10 @@ namespace sphns {
 ///   among the points of set s (the sources). Every pair, (q, q) included, is active by default.
 /// - After `find_neighbours()`, `neighbours(q, s)` is a CSR list with one row per point of q;
 ///   row i holds the local indices (0 .. set_size(s) - 1) of the points j of s with
-///   squared_distance(i, j) < radius^2 (strict, minimum image on periodic axes), j != i when
-///   s == q. An inactive pair gives set_size(q) rows of length 0. Each row keeps the order of
-///   the combined search's row (the method's own, deterministic); `sort_rows()` sorts.
+///   squared_distance(i, j) < radius^2 (strict, minimum image on periodic axes; with radii, <
+///   r_ij^2 by SearchParams::radius_rule), j != i when s == q. An inactive pair gives set_size(q)
+///   rows of length 0. Each row keeps the order of the combined search's row (the method's own,
+///   deterministic); `sort_rows()` sorts.
 /// - `SearchParams::list_kind`: `full` gives full lists for every pair; `half` makes the lists of
 ///   a set against itself, (a, a), half lists (row i holds only local j > i: each pair of a once)
 ///   and keeps the lists between different sets full (a half list of (a, b) would hold only one
@@ -72,10 +73,13 @@ class PointSets {
   PointSets& operator=(PointSets&&) noexcept = default;
 
   /// Adds a set (borrowed coordinates; size 0 is allowed) and returns its index, 0, 1, ... in
-  /// the order of the calls. It is active against every set, itself included.
-  std::size_t add_set(Coordinates coordinates);
-  /// Gives set `set` new coordinates (the size may change).
-  void update_set(std::size_t set, Coordinates coordinates);
+  /// the order of the calls. It is active against every set, itself included. `radii`, when
+  /// not empty, gives each point its own radius (borrowed, one per point; Positions::radii):
+  /// pairs then follow SearchParams::radius_rule, with the query's radius r_i and the
+  /// source's r_j. Every searched set gives radii, or none does (InvalidInput naming the sets).
+  std::size_t add_set(Coordinates coordinates, std::span<const Real> radii = {});
+  /// Gives set `set` new coordinates and radii (the size may change).
+  void update_set(std::size_t set, Coordinates coordinates, std::span<const Real> radii = {});
   void set_active(std::size_t query_set, std::size_t source_set, bool active);
   [[nodiscard]] bool is_active(std::size_t query_set, std::size_t source_set) const;
 
@@ -131,11 +135,16 @@ class PointSets {
 
   void check_set(std::size_t set, const char* what) const;
   void check_lengths(const Coordinates& coordinates, std::size_t set) const;
+  void check_radii_length(std::span<const Real> radii, const Coordinates& coordinates,
+                          std::size_t set) const;
   [[nodiscard]] bool is_query(std::size_t set) const noexcept;
   [[nodiscard]] bool is_source(std::size_t set) const noexcept;
   void prepare();
   void lay_out();
-  void gather_axis(int k);
+  /// The combined layout's values of a per-point field (field(set): the set's span), borrowed
+  /// when the sets' spans follow one another in memory, else copied into `buffer`.
+  template <class Field>
+  [[nodiscard]] std::span<const Real> gather_field(Field&& field, std::vector<Real>& buffer) const;
   template <class Search>
   void run_located(Search&& search);
   [[noreturn]] void rethrow_located(const InvalidInput& error) const;
@@ -159,13 +168,15 @@ class PointSets {
   std::unique_ptr<NeighbourSearch<Dim, Real>> search_;
   ListKind kind_ = ListKind::full;
   std::vector<Coordinates> sets_;
-  std::vector<char> active_;          // active_[q * set_count() + s]
-  std::vector<NeighbourList> lists_;  // lists_[q * set_count() + s]
-  std::vector<Segment> layout_;       // the combined numbering, query sets first
-  std::vector<Segment> next_layout_;  // scratch of lay_out()
+  std::vector<std::span<const Real>> radii_;  // radii_[s]: set s's radii, or empty
+  std::vector<char> active_;                  // active_[q * set_count() + s]
+  std::vector<NeighbourList> lists_;          // lists_[q * set_count() + s]
+  std::vector<Segment> layout_;               // the combined numbering, query sets first
+  std::vector<Segment> next_layout_;          // scratch of lay_out()
   std::vector<std::size_t> segment_end_;
   std::array<std::vector<Real>, std::size_t{Dim}>
-      buffer_{};  // copied axes of the combined positions
+      buffer_{};                    // copied axes of the combined positions
+  std::vector<Real> radii_buffer_;  // copied radii of the combined positions
   Positions<Dim, Real> combined_;
   NeighbourList combined_list_;
   std::vector<std::size_t> cursor_;  // per layout segment: entries counted / written

@@ -18,6 +18,40 @@ using Index = std::uint32_t;
 /// The default of Positions::n_moving: every particle is a query (a moving one).
 inline constexpr std::size_t all_moving = std::numeric_limits<std::size_t>::max();
 
+/// How a pair's radius r_ij follows from the radii of its two points when each point has its
+/// own (Positions::radii): j is a neighbour of the query i when d^2 < r_ij * r_ij.
+/// - gather: r_ij = r_i, the query's own radius (SciPy's query_ball_point with one radius per
+///   query; SPH's "gather" form of a variable smoothing length);
+/// - scatter: r_ij = r_j, the neighbour's radius (the neighbour "scatters" onto the query);
+/// - max: r_ij = max(r_i, r_j), symmetric;
+/// - mean: r_ij = (r_i + r_j) * 0.5, symmetric (the mean smoothing length of Hernquist & Katz).
+/// gather and scatter are not symmetric (j may be a neighbour of i but not i of j), so they
+/// give full lists only.
+enum class RadiusRule : std::uint8_t { gather, scatter, max, mean };
+
+/// Whether r_ij = r_ji for every pair (max, mean): the rules that allow half lists.
+[[nodiscard]] constexpr bool is_symmetric(RadiusRule rule) noexcept {
+  return rule == RadiusRule::max || rule == RadiusRule::mean;
+}
+
+/// The pair radius r_ij of the rule, in the working precision: *the* expression of the contract
+/// (every method and SIMD target computes exactly these operations, so that all agree bit for
+/// bit at the cut-off). ri is the query's radius, rj the candidate's.
+template <std::floating_point Real>
+[[nodiscard]] constexpr Real pair_radius(RadiusRule rule, Real ri, Real rj) noexcept {
+  switch (rule) {
+    case RadiusRule::gather:
+      return ri;
+    case RadiusRule::scatter:
+      return rj;
+    case RadiusRule::max:
+      return ri < rj ? rj : ri;
+    case RadiusRule::mean:
+      return (ri + rj) * Real(0.5);
+  }
+  return ri;
+}
+
 /// Positions of N particles in `Dim` dimensions, one contiguous array per coordinate
 /// (structure of arrays), owned by the caller and only borrowed by the search.
 ///
@@ -27,6 +61,11 @@ inline constexpr std::size_t all_moving = std::numeric_limits<std::size_t>::max(
 /// `n_moving` defaults to all_moving, every particle a query (`Positions<2, double> p{{x, y}}`
 /// gives a row for every point); 0 makes them all sources (no rows), as for a point set that
 /// searches nothing.
+///
+/// `radii`, when not empty, gives every particle its own radius r_i (size() values, each finite
+/// and in [0, SearchParams::radius]); the pair's radius then follows SearchParams::radius_rule
+/// (RadiusRule) and SearchParams::radius is the upper bound the grids are sized by. Empty: every
+/// pair has the radius SearchParams::radius.
 template <int Dim, std::floating_point Real>
 struct Positions {
   static_assert(Dim == 2 || Dim == 3, "sphns supports 2D and 3D");
@@ -38,6 +77,8 @@ struct Positions {
   /// Number of query (moving) particles, the first ones; all_moving: every particle. Read it
   /// through moving().
   std::size_t n_moving = all_moving;
+  /// A radius per particle, or empty (one radius for all: SearchParams::radius).
+  std::span<const Real> radii{};
 
   [[nodiscard]] std::size_t size() const noexcept { return coord[0].size(); }
   /// The number of query (moving) particles: n_moving, or size() for all_moving.
@@ -50,8 +91,9 @@ struct Positions {
 };
 
 /// Throws InvalidInput if the view is inconsistent (axes of different length, moving() > size,
-/// more than 2^32 - 1 particles) or any coordinate is NaN or infinite; the message names the
-/// particle index and the axis.
+/// more than 2^32 - 1 particles, radii neither empty nor of size()) or any coordinate is NaN or
+/// infinite, or any radius is NaN, infinite or negative; the message names the particle index
+/// and the axis. (A radius above the search's bound is checked by the search: detail::check_radii.)
 template <int Dim, std::floating_point Real>
 void check_positions(const Positions<Dim, Real>& positions);
 

@@ -83,8 +83,10 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
 
   detail::GridGeometry<Dim> geometry_{};
   std::array<std::vector<Real>, std::size_t{Dim}> sorted_{};  // coordinates in cell order
-  std::vector<Index> order_;                                  // slot -> particle
-  std::vector<std::uint32_t> key_;                            // particle -> cell
+  std::vector<Real> sorted_radii_;          // radii in cell order (a radius per point), or empty
+  Real largest_radius_ = 0;                 // their largest
+  std::vector<Index> order_;                // slot -> particle
+  std::vector<std::uint32_t> key_;          // particle -> cell
   std::vector<std::uint32_t> cell_start_;   // cell -> first slot (cells + 1 entries)
   std::vector<std::uint32_t> row_count_;    // visit -> its row's length
   std::size_t particles_ = 0;               // of the last search
@@ -117,7 +119,14 @@ class SortedVerletSearch final : public detail::VerletMethod<Dim, Real> {
   /// scattered_, and slot_lists_ from the potential lists of the last build when scattered_
   /// (once per build).
   void renumber_lists(std::span<const Index> order, std::size_t n_queries);
+  /// With a radius per point: whether the lists built with built_radii_ may be reused, and
+  /// `skin` lowered by the largest growth of a radius since then (what the refresh policy may
+  /// spend on displacements). False when radii appeared, vanished or changed count.
+  bool radii_allow_reuse(const Positions<Dim, Real>& positions, Real& skin);
   SortedCellsSearch<Dim, Real> cells_;
+  std::vector<Real> built_radii_;    // the radii of the last build (a radius per point)
+  std::vector<Real> widened_radii_;  // the build's radii, widened by the list margin
+  std::vector<Real> slot_radii_;     // radii by build slot (the slot filter)
   std::vector<Index> refresh_, row_;
   std::array<std::vector<Real>, std::size_t{Dim}> slot_x_{};  // coordinates by build slot
   std::vector<std::size_t> slot_offsets_;                     // visit -> its candidates

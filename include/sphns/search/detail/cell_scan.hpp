@@ -38,14 +38,24 @@ struct SlotRange {
   }
 };
 
+/// The slot ranges of one cell's stencil of a given half-width, kept while consecutive visits
+/// share them.
+struct CellRanges {
+  std::uint32_t cell = 0xffffffffu;  ///< The cell they are of (none yet: all ones).
+  std::size_t candidates = 0;        ///< Their total length.
+  std::vector<SlotRange> ranges;
+};
+
 /// Output of one thread's run of visits [first_query, end_query) (a visit is a query: see
 /// CellScan::visit_slots and SlotFilter::visit_slots).
 struct alignas(64) ScanBuffer {
   std::vector<Index> indices;  ///< Rows of the run, concatenated.
   std::uint64_t evaluations = 0;
   std::size_t first_query = 0, end_query = 0;
-  std::size_t used = 0;           ///< Entries of `indices` written.
-  std::vector<SlotRange> ranges;  ///< Slot ranges of one cell.
+  std::size_t used = 0;  ///< Entries of `indices` written.
+  /// by_reach[m]: the ranges of the last cell visited with stencil half-width m (a radius per
+  /// point gives each query its own m; one radius uses m = the grid's reach only).
+  std::vector<CellRanges> by_reach;
 };
 
 /// What a sorted-cells scan reads: the particles binned by SortedCellsSearch.
@@ -57,8 +67,14 @@ struct CellScan {
   const GridGeometry<Dim>* geometry = nullptr;
   MinimumImage<Dim, Real> image;  ///< Periodic axes (image.any) or none.
   Real radius2 = 0;
-  bool half = false;  ///< Keep only j > i.
-  bool simd = true;   ///< false: the plain branch-free reference filter.
+  /// A radius per particle in cell order (+ scan_padding), or nullptr: one radius, radius2.
+  /// With radii, j is kept when d2 < r_ij * r_ij (pair_radius of `rule`), and each query scans
+  /// the stencil of its largest pair radius, pair_radius(rule, r_i, largest_radius).
+  const Real* radii = nullptr;
+  RadiusRule rule = RadiusRule::gather;
+  Real largest_radius = 0;  ///< The largest of the radii.
+  bool half = false;        ///< Keep only j > i.
+  bool simd = true;         ///< false: the plain branch-free reference filter.
   /// Out: the row length of each visit.
   std::uint32_t* row_count = nullptr;
   /// The queries are visited in cell order (slot order), so that consecutive visits share their
@@ -88,6 +104,8 @@ struct SlotFilter {
   const Index* slots = nullptr;                    ///< The candidates' slots.
   MinimumImage<Dim, Real> image;
   Real radius2 = 0;
+  const Real* radii = nullptr;  ///< Radii by build slot (RadiusRule `rule`), or nullptr.
+  RadiusRule rule = RadiusRule::gather;
   bool half = false;                   ///< Keep only j > i (particle numbers).
   std::uint32_t* row_count = nullptr;  ///< Out: the row length of each visit.
 };
@@ -108,18 +126,21 @@ struct VerletFilter {
   NeighbourList* out = nullptr;
   MinimumImage<Dim, Real> image;
   Real radius2 = 0;
+  const Real* radii = nullptr;  ///< positions.radii, or nullptr.
+  RadiusRule rule = RadiusRule::gather;
   bool half = false;
 };
 
 /// The Verlet exact filter: row i of `out` keeps the entries j of row i of `potential` with
-/// (minimum-image) squared distance < radius2 (and j > i for a half list), in their order.
-/// A branch-free loop, compiled for every SIMD target and dispatched at run time. Returns the
+/// (minimum-image) squared distance < radius2 (and j > i for a half list), in their order; with
+/// positions.radii, below r_ij * r_ij instead (pair_radius of `rule`, i the query). A
+/// branch-free loop, compiled for every SIMD target and dispatched at run time. Returns the
 /// distance evaluations.
 template <int Dim, std::floating_point Real>
 std::uint64_t filter_potential_lists(const NeighbourList& potential,
                                      const Positions<Dim, Real>& positions, Real radius2,
                                      ListKind kind, const MinimumImage<Dim, Real>& image,
-                                     NeighbourList& out);
+                                     NeighbourList& out, RadiusRule rule = RadiusRule::gather);
 
 /// The name of the target HWY_DYNAMIC_DISPATCH picks now (see sphns/search/simd.hpp).
 const char* dispatched_target_name();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <concepts>
 #include <cstdint>
 
@@ -25,7 +26,25 @@ struct GridGeometry {
   std::array<bool, std::size_t{Dim}> periodic{};  ///< Axes whose cell columns wrap around.
   int reach = 1;                                  ///< Stencil half-width m in cells.
   double cells = 0;  ///< Product of n_axis (as double: may overflow ints).
+  /// The rounding bounds lay_grid chose the side by (its eps_real, the longest periodic axis,
+  /// delta2), kept for stencil_reach.
+  double eps_real = 0, period = 0, delta2 = 0;
 };
+
+/// The stencil half-width that covers every candidate within `rho` (<= the reach radius the
+/// grid was laid for, where the answer is `reach`), under the same rounding bounds as lay_grid:
+/// two points whose computed squared distance is below rho^2 differ by less than T = (rho (1 +
+/// 8 eps) + eps L / 2) / side + 2 delta2 cell coordinates; each term is doubled here against the
+/// rounding of this computation, and the answer is ceil of that, in [1, reach]. Lets a point with
+/// a small radius scan fewer cells than the grid's radius needs.
+template <int Dim>
+[[nodiscard]] inline int stencil_reach(const GridGeometry<Dim>& g, double rho) noexcept {
+  const double t =
+      (rho * (1.0 + 16.0 * g.eps_real) + g.eps_real * g.period) * g.inv_side + 4.0 * g.delta2;
+  if (!(t < g.reach))
+    return g.reach;
+  return std::max(1, static_cast<int>(std::ceil(t)));
+}
 
 /// The cell coordinate of x on axis k, computed in double: INT((x - lower) * inv_side),
 /// clamped into the grid, on periodic axes too: a point in [lower + L, upper) (float rounding
@@ -61,6 +80,14 @@ GridGeometry<Dim> lay_grid(const std::array<double, std::size_t{Dim}>& lower,
 /// coordinate, the axis and the interval. Does nothing without a box. Shared by every method.
 template <int Dim, std::floating_point Real>
 void check_in_domain(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& domain);
+
+/// Checks a radius per point (Positions::radii, already checked finite and >= 0 by
+/// check_positions) against the search: InvalidParameter for a method that takes none
+/// (accepts_radii) or for half lists with an asymmetric rule, InvalidInput naming the first
+/// particle whose radius exceeds params.radius. Does nothing without radii. Shared by every
+/// method.
+template <int Dim, std::floating_point Real>
+void check_radii(const Positions<Dim, Real>& positions, const SearchParams<Dim, Real>& params);
 
 /// The bounds of a fixed box in double, after check_in_domain. Shared by every grid that
 /// accepts a fixed box.

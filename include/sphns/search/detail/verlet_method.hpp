@@ -21,6 +21,7 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
   void find_neighbours(const Positions<Dim, Real>& positions, NeighbourList& out) final {
     check_positions(positions);
     check_in_domain(positions, this->params_.domain);
+    check_radii(positions, this->params_);
     refresh_lists(positions);
     this->stats_.distance_evaluations += filter(positions, out);
     ++this->stats_.searches;
@@ -28,6 +29,7 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
   bool update_potential_lists(const Positions<Dim, Real>& positions) final {
     check_positions(positions);
     check_in_domain(positions, this->params_.domain);
+    check_radii(positions, this->params_);
     const bool changed = refresh_lists(positions);
     ++this->stats_.searches;
     return changed;
@@ -46,7 +48,7 @@ class VerletMethod : public NeighbourSearch<Dim, Real> {
   virtual std::uint64_t filter(const Positions<Dim, Real>& positions, NeighbourList& out) {
     const auto& p = this->params_;
     return filter_potential_lists(state_.potential(), positions, p.radius * p.radius, p.list_kind,
-                                  state_.image(), out);
+                                  state_.image(), out, p.radius_rule);
   }
 
   VerletState<Dim, Real> state_;
