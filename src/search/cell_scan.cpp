@@ -106,10 +106,11 @@ HWY_INLINE hn::Vec<D> squared_distances(D d, const QueryVectors<Dim, Real>& q, L
   return d2;
 }
 
-/// How the filters get a candidate's squared cut-off: `one`, a radius2 per query (one radius
-/// for all, or the gather rule: r_ij = r_i); `pair`, r_ij * r_ij from both radii by the
-/// search's RadiusRule (scatter, max, mean).
-enum class Cut { one, pair };
+/// How the filters get a candidate's squared cut-off: `uniform`, one radius for all; `query`, a
+/// radius2 per query (the gather rule: r_ij = r_i); `pair`, r_ij * r_ij from both radii by the
+/// search's RadiusRule (scatter, max, mean). With radii (query, pair) each query also scans the
+/// stencil of its own widest pair radius.
+enum class Cut { uniform, query, pair };
 
 /// The lanes' r_ij * r_ij for candidates with radii rj: pair_radius of `rule` (positions.hpp),
 /// the same operations per lane. The rule is the same for every call of a search, so the
@@ -141,7 +142,11 @@ HWY_INLINE std::size_t store_kept(D d, DU du, hn::Vec<D> d2, hn::Vec<D> radius2,
     bits &= mask_bits(du, hn::Gt(idx, vqi), lanes);
   std::uint8_t bytes[8];
   std::memcpy(bytes, &bits, sizeof(bytes));
-  return hn::CompressBitsStore(idx, bytes, du, out);
+  // Compress in a register, then a plain store: the memory form of AVX-512's compress-store
+  // (what CompressBitsStore issues) is microcoded on AMD Zen 4 and 5 and cost a third of the
+  // scan there (docs/performance.md).
+  hn::StoreU(hn::CompressBits(idx, bytes), du, out);
+  return static_cast<std::size_t>(hwy::PopCount(bits));
 }
 
 /// SIMD filter of sorted-cells: slots [b, e) of the cell-ordered arrays against the query at
@@ -231,15 +236,38 @@ struct AxisWindow {
   std::int64_t lo, hi;
   bool known_image;
 };
+
+/// Per axis, the unwrapped cells [lo, hi] that hold every candidate within the span t (cell
+/// units, stencil_span) of a query at xi: floor(u - t) to floor(u + t), u its cell coordinate,
+/// widened to the query's own (clamped) cell. Narrower than cell +- m when the cells are small
+/// against the radius: a query near a face skips the cells on the far side.
+template <int Dim>
+struct QueryWindow {
+  std::array<std::int64_t, Dim> lo, hi;
+};
+template <int Dim, class Real>
+HWY_INLINE QueryWindow<Dim> query_window(const GridGeometry<Dim>& g,
+                                         const std::array<Real, Dim>& xi,
+                                         const std::array<std::int64_t, Dim>& cell, double t) {
+  QueryWindow<Dim> w;
+  for (int k = 0; k < Dim; ++k) {
+    const double u = (double(xi[k]) - g.lower[k]) * g.axis_inv_side[k];
+    w.lo[k] = std::min(cell[k], static_cast<std::int64_t>(std::floor(u - t)));
+    w.hi[k] = std::max(cell[k], static_cast<std::int64_t>(std::floor(u + t)));
+  }
+  return w;
+}
 template <int Dim>
 HWY_INLINE AxisWindow<Dim> axis_window(const GridGeometry<Dim>& g, int k, std::int64_t c,
-                                       std::int64_t m) {
+                                       std::int64_t m, const QueryWindow<Dim>* tight) {
   const std::int64_t n = g.n_axis[k];
+  const std::int64_t lo = tight != nullptr ? std::max(c - m, tight->lo[k]) : c - m;
+  const std::int64_t hi = tight != nullptr ? std::min(c + m, tight->hi[k]) : c + m;
   if (!g.periodic[k])
-    return {std::max<std::int64_t>(c - m, 0), std::min<std::int64_t>(c + m, n - 1), true};
+    return {std::max<std::int64_t>(lo, 0), std::min<std::int64_t>(hi, n - 1), true};
   if (2 * m + 1 >= n)
     return {0, n - 1, false};  // the whole axis, each cell once
-  return {c - m, c + m, n >= 2 * m + 3};
+  return {lo, hi, n >= 2 * m + 3};
 }
 
 /// The image code (SlotRange) of unwrapped cell coordinate a on axis k of window w.
@@ -272,20 +300,29 @@ HWY_INLINE void add_column(const GridGeometry<Dim>& g, ColumnRanges& cols, std::
 
 /// The (2m+1)^(Dim-1) column ranges of the cells around `cell` (more where a column crosses
 /// the seam of a periodic last axis), each with the image code of its candidates; m <= reach.
+/// The coordinates of cell `cell` (last axis fastest).
 template <int Dim>
-HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32_t* start,
-                                   std::uint32_t cell, std::int64_t m,
-                                   std::vector<SlotRange>& ranges) {
+HWY_INLINE std::array<std::int64_t, Dim> cell_coordinates(const GridGeometry<Dim>& g,
+                                                          std::uint32_t cell) {
   std::array<std::int64_t, Dim> c;
   std::uint64_t rem = cell;
   for (int k = Dim - 1; k >= 0; --k) {
     c[k] = static_cast<std::int64_t>(rem % static_cast<std::uint64_t>(g.n_axis[k]));
     rem /= static_cast<std::uint64_t>(g.n_axis[k]);
   }
+  return c;
+}
+
+/// The column ranges of the cells within m of cell c, cut to `tight` when given.
+template <int Dim>
+HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32_t* start,
+                                   const std::array<std::int64_t, Dim>& c, std::int64_t m,
+                                   std::vector<SlotRange>& ranges,
+                                   const QueryWindow<Dim>* tight = nullptr) {
   ranges.clear();
   ColumnRanges cols{start, g.n_axis[Dim - 1], &ranges};
-  const auto wz = axis_window(g, Dim - 1, c[Dim - 1], m);
-  const auto wx = axis_window(g, 0, c[0], m);
+  const auto wz = axis_window(g, Dim - 1, c[Dim - 1], m, tight);
+  const auto wx = axis_window(g, 0, c[0], m, tight);
   const auto wrapped = [](std::int64_t a, std::int64_t n) { return (a % n + n) % n; };
   for (std::int64_t a = wx.lo; a <= wx.hi; ++a) {
     const std::int64_t ax = wrapped(a, g.n_axis[0]);
@@ -293,7 +330,7 @@ HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32
     if constexpr (Dim == 2) {
       add_column(g, cols, ax, wz, image_x);
     } else {
-      const auto wy = axis_window(g, 1, c[1], m);
+      const auto wy = axis_window(g, 1, c[1], m, tight);
       for (std::int64_t y = wy.lo; y <= wy.hi; ++y) {
         add_column(g, cols, ax * g.n_axis[1] + wrapped(y, g.n_axis[1]), wz,
                    image_x | image_code(g, 1, wy, y));
@@ -337,21 +374,23 @@ HWY_INLINE decltype(auto) with_half_and_periodic(bool half, bool periodic, F&& f
   return periodic ? f.template operator()<false, true>() : f.template operator()<false, false>();
 }
 
-/// The query's cut (radius2, or r_i^2 for gather), its radius and its stencil half-width.
+/// The query's cut (radius2, or r_i^2 for gather), its radius, its stencil half-width and (a
+/// radius per point) the span of its widest pair radius in cell units (stencil_span; 0: none).
 template <int Dim, class Real>
 struct QueryCut {
   Real radius2, radius;
   int reach;
+  double span;
 };
-template <int Dim, class Real>
+template <int Dim, class Real, Cut C>
 HWY_INLINE QueryCut<Dim, Real> query_cut(const CellScan<Dim, Real>& s, std::size_t slot) {
-  if (s.radii == nullptr)
-    return {s.radius2, Real(0), s.geometry->reach};
+  if constexpr (C == Cut::uniform)
+    return {s.radius2, Real(0), s.geometry->reach, 0.0};
   const Real ri = s.radii[slot];
   // Every pair radius of this query is at most pair_radius(rule, ri, largest): IEEE rounding is
   // monotonic in each argument of max, + and * 0.5.
-  const Real widest = pair_radius(s.rule, ri, s.largest_radius);
-  return {ri * ri, ri, stencil_reach(*s.geometry, double(widest))};
+  const double widest = double(pair_radius(s.rule, ri, s.largest_radius));
+  return {ri * ri, ri, stencil_reach(*s.geometry, widest), stencil_span(*s.geometry, widest)};
 }
 
 template <int Dim, class Real, bool Simd, bool Half, bool Periodic, Cut C>
@@ -367,15 +406,28 @@ void scan_queries(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
     const std::size_t slot = s.visit_slots != nullptr ? s.visit_slots[p] : p;
     const std::uint32_t cell = s.slot_key[slot];
     const std::size_t i = s.order[slot];
-    const QueryCut<Dim, Real> cut = query_cut(s, slot);
+    const QueryCut<Dim, Real> cut = query_cut<Dim, Real, C>(s, slot);
     CellRanges& stencil = buffer.by_reach[static_cast<std::size_t>(cut.reach)];
-    if (cell != stencil.cell) {
-      stencil.cell = cell;
-      stencil.candidates = cell_ranges(*s.geometry, s.cell_start, cell, cut.reach, stencil.ranges);
-    }
     std::array<Real, Dim> xi;
     for (int k = 0; k < Dim; ++k)
       xi[k] = s.xs[k][slot];
+    if (C != Cut::uniform && cut.reach > 1 && double(cut.reach) - cut.span > 0.25) {
+      // Radii: the stencil of this query's widest pair radius, cut to its own window: with the
+      // span a good way below the half-width, a query near a face skips the cells on the far
+      // side (gather: 1.23 against 1.61 times the uniform time per pair, docs/performance.md). A
+      // span just below it (scatter and max: the largest radius for every query) keeps the cell's
+      // stencil.
+      const auto c = cell_coordinates(*s.geometry, cell);
+      const QueryWindow<Dim> tight = query_window<Dim, Real>(*s.geometry, xi, c, cut.span);
+      stencil.cell = std::numeric_limits<std::uint32_t>::max();
+      stencil.candidates =
+          cell_ranges<Dim>(*s.geometry, s.cell_start, c, cut.reach, stencil.ranges, &tight);
+    } else if (cell != stencil.cell) {
+      stencil.cell = cell;
+      stencil.candidates =
+          cell_ranges<Dim>(*s.geometry, s.cell_start, cell_coordinates(*s.geometry, cell),
+                           cut.reach, stencil.ranges);
+    }
     reserve_room(buffer.indices, w, stencil.candidates);
     evaluations += stencil.candidates;
     const std::size_t row_begin = w;
@@ -403,15 +455,23 @@ void scan_any(const CellScan<Dim, Real>& s, ScanBuffer& buffer) {
   if (s.simd) {
     // The SIMD path takes each range's image from its SlotRange: Periodic only selects the
     // plain reference's per-candidate wrap, so one SIMD instantiation serves both boxes.
-    if (s.radii != nullptr && s.rule != RadiusRule::gather)
-      s.half ? scan_queries<Dim, Real, true, true, false, Cut::pair>(s, buffer)
-             : scan_queries<Dim, Real, true, false, false, Cut::pair>(s, buffer);
+    const auto simd_scan = [&]<Cut C>() {
+      s.half ? scan_queries<Dim, Real, true, true, false, C>(s, buffer)
+             : scan_queries<Dim, Real, true, false, false, C>(s, buffer);
+    };
+    if (s.radii == nullptr)
+      simd_scan.template operator()<Cut::uniform>();
+    else if (s.rule == RadiusRule::gather)
+      simd_scan.template operator()<Cut::query>();
     else
-      s.half ? scan_queries<Dim, Real, true, true, false, Cut::one>(s, buffer)
-             : scan_queries<Dim, Real, true, false, false, Cut::one>(s, buffer);
+      simd_scan.template operator()<Cut::pair>();
   } else {
+    // The plain filter takes each candidate's cut from the rule itself (filter_slots_plain).
     with_half_and_periodic(s.half, periodic, [&]<bool Half, bool Periodic>() {
-      scan_queries<Dim, Real, false, Half, Periodic, Cut::one>(s, buffer);
+      if (s.radii == nullptr)
+        scan_queries<Dim, Real, false, Half, Periodic, Cut::uniform>(s, buffer);
+      else
+        scan_queries<Dim, Real, false, Half, Periodic, Cut::query>(s, buffer);
     });
   }
 }
@@ -443,8 +503,8 @@ struct SlotParticle {
 /// The Verlet exact filter of one potential-list row: the entries src[0, len), whose
 /// coordinates are x[k][entry], against particle qi at xi, branch-free; a kept entry is written
 /// as its particle, particle(entry). A plain loop, compiled for every target (a SIMD form with
-/// gathers measured slower on AVX-512 and AVX2: docs/performance.md). The cut is radius2 (Cut::one)
-/// or, Cut::pair, pair_radius(rule, ri, radii[entry]) squared.
+/// gathers measured slower on AVX-512 and AVX2: docs/performance.md). The cut is radius2
+/// (Cut::uniform) or, Cut::pair, pair_radius(rule, ri, radii[entry]) squared.
 template <int Dim, class Real, bool Half, bool Periodic, Cut C, class Particle>
 HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
                                   const std::array<Real, Dim>& xi,
@@ -479,14 +539,14 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
 }
 
 /// f.template operator()<Half, Periodic, C>() for the run-time flags and the cut of `radii` and
-/// `rule` (Cut::one for one radius or gather).
+/// `rule` (Cut::uniform for one radius or gather).
 template <class Real, class F>
 HWY_INLINE decltype(auto) with_half_periodic_cut(bool half, bool periodic, const Real* radii,
                                                  RadiusRule rule, F&& f) {
   const bool pair = radii != nullptr && rule != RadiusRule::gather;
   return with_half_and_periodic(half, periodic, [&]<bool Half, bool Periodic>() {
     return pair ? f.template operator()<Half, Periodic, Cut::pair>()
-                : f.template operator()<Half, Periodic, Cut::one>();
+                : f.template operator()<Half, Periodic, Cut::uniform>();
   });
 }
 

@@ -31,6 +31,14 @@ struct GridGeometry {
   double eps_real = 0, period = 0, delta2 = 0;
 };
 
+/// The bound T of stencil_reach in cell coordinates (each term doubled): a candidate whose computed
+/// squared distance to the query is below rho^2 has a cell coordinate (x - lower) / side less
+/// than T away from the query's, on every axis.
+template <int Dim>
+[[nodiscard]] inline double stencil_span(const GridGeometry<Dim>& g, double rho) noexcept {
+  return (rho * (1.0 + 16.0 * g.eps_real) + g.eps_real * g.period) * g.inv_side + 4.0 * g.delta2;
+}
+
 /// The stencil half-width that covers every candidate within `rho` (<= the reach radius the
 /// grid was laid for, where the answer is `reach`), under the same rounding bounds as lay_grid:
 /// two points whose computed squared distance is below rho^2 differ by less than T = (rho (1 +
@@ -39,8 +47,7 @@ struct GridGeometry {
 /// a small radius scan fewer cells than the grid's radius needs.
 template <int Dim>
 [[nodiscard]] inline int stencil_reach(const GridGeometry<Dim>& g, double rho) noexcept {
-  const double t =
-      (rho * (1.0 + 16.0 * g.eps_real) + g.eps_real * g.period) * g.inv_side + 4.0 * g.delta2;
+  const double t = stencil_span(g, rho);
   if (!(t < g.reach))
     return g.reach;
   return std::max(1, static_cast<int>(std::ceil(t)));
