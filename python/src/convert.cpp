@@ -10,17 +10,37 @@ namespace sphns::python {
 // The offsets (std::size_t) are handed to NumPy as int64 without a conversion pass.
 static_assert(sizeof(std::size_t) == sizeof(std::int64_t), "sphns needs a 64-bit size_t");
 
-py::tuple to_numpy(NeighbourList&& list) {
-  auto owner = std::make_unique<NeighbourList>(std::move(list));
-  const NeighbourList& l = *owner;
-  const py::capsule base(owner.get(), [](void* p) { delete static_cast<NeighbourList*>(p); });
-  owner.release();
+namespace {
+// What the arrays' capsule owns: the list and, where it came from one, its pool.
+struct Owned {
+  std::unique_ptr<NeighbourList> list;
+  std::weak_ptr<ListPool> pool;
+};
+
+py::tuple arrays_of(std::unique_ptr<Owned> owned) {
+  const NeighbourList& l = *owned->list;
+  const py::capsule base(owned.get(), [](void* p) {
+    std::unique_ptr<Owned> o(static_cast<Owned*>(p));
+    if (const auto pool = o->pool.lock())
+      pool->give(std::move(o->list));
+  });
+  owned.release();
   const auto rows = static_cast<py::ssize_t>(l.offsets.size());
   const auto entries = static_cast<py::ssize_t>(l.indices.size());
   py::array_t<std::int64_t> offsets({rows}, {py::ssize_t{sizeof(std::int64_t)}},
                                     reinterpret_cast<const std::int64_t*>(l.offsets.data()), base);
   py::array_t<Index> indices({entries}, {py::ssize_t{sizeof(Index)}}, l.indices.data(), base);
   return py::make_tuple(offsets, indices);
+}
+}  // namespace
+
+py::tuple to_numpy(NeighbourList&& list) {
+  return arrays_of(std::make_unique<Owned>(
+      Owned{std::make_unique<NeighbourList>(std::move(list)), std::weak_ptr<ListPool>()}));
+}
+
+py::tuple to_numpy(std::unique_ptr<NeighbourList> list, const std::shared_ptr<ListPool>& pool) {
+  return arrays_of(std::make_unique<Owned>(Owned{std::move(list), pool}));
 }
 
 py::array points_array(const py::object& points) {

@@ -8,9 +8,11 @@
 #include <pybind11/stl.h>
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "list_pool.hpp"
 #include "options.hpp"
 #include "sphns/search/neighbour_list.hpp"
 #include "sphns/search/stats.hpp"
@@ -30,6 +32,9 @@ auto without_gil(F&& f) {
 /// The list's buffers become the arrays' memory (offsets int64, indices uint32): one heap
 /// NeighbourList owned by a capsule that both arrays reference, freed when the last goes.
 py::tuple to_numpy(NeighbourList&& list);
+/// The same for a list of `pool`, to which it returns when the last array goes (freed instead
+/// when the pool is gone or full).
+py::tuple to_numpy(std::unique_ptr<NeighbourList> list, const std::shared_ptr<ListPool>& pool);
 
 /// `points` as an (n, 2) or (n, 3) float32/float64 array in native byte order (converted from
 /// other array-likes by NumPy); TypeError otherwise.

@@ -38,7 +38,7 @@ py::tuple find(SearchObject& self, const py::object& points, const py::object& m
   const py::array a = points_array(points);  // keeps the data alive while the GIL is released
   PointsView view = view_of(a, moving_count(moving, static_cast<std::size_t>(a.shape(0))));
   const py::object kept = add_radii(radii, view);
-  return to_numpy(without_gil([&] { return self.find(view); }));
+  return to_numpy(without_gil([&] { return self.find(view); }), self.pool());
 }
 
 std::string repr(const SearchObject& self) {

@@ -40,19 +40,25 @@ SearchObject::SearchObject(SearchOptions options) : options_(std::move(options))
   shape_ = {options_.dimension(), options_.precision};
 }
 
-NeighbourList SearchObject::find(const PointsView& points) {
+std::unique_ptr<NeighbourList> SearchObject::find(const PointsView& points) {
   const std::lock_guard lock(mutex_);
   ensure_engine(engine_, shape_, points, "its box or its first call",
                 [&]<int Dim, class Real>() -> std::unique_ptr<Engine> {
                   return std::make_unique<TypedEngine<Dim, Real>>(options_);
                 });
-  NeighbourList out;
-  // The previous list went to Python; reserve its size (+6%) so that this one is written
-  // without reallocations.
-  out.offsets.reserve(points.n_moving + 1);
-  out.indices.reserve(last_pairs_ + last_pairs_ / 16);
-  engine_->find(points, out, input_copied_);
-  last_pairs_ = out.indices.size();
+  std::unique_ptr<NeighbourList> out = pool_->take();
+  // A new list, or a returned one too small: room for the previous list's size (+6%), so that
+  // this one is written without reallocations (cleared first: its old entries need no copy).
+  if (out->indices.capacity() < last_pairs_) {
+    out->indices.clear();
+    out->indices.reserve(last_pairs_ + last_pairs_ / 16);
+  }
+  if (out->offsets.capacity() < points.n_moving + 1) {
+    out->offsets.clear();
+    out->offsets.reserve(points.n_moving + 1);
+  }
+  engine_->find(points, *out, input_copied_);
+  last_pairs_ = out->indices.size();
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 
+#include "list_pool.hpp"
 #include "options.hpp"
 #include "sphns/search/neighbour_list.hpp"
 #include "sphns/search/stats.hpp"
@@ -34,11 +35,13 @@ class SearchObject {
  public:
   explicit SearchObject(SearchOptions options);
 
-  /// The neighbour list of `points` in a fresh NeighbourList (the arrays handed to Python own
-  /// its buffers). The first call fixes the dimension (unless the box did) and, without an
-  /// explicit precision, the precision. Throws InvalidInput for a dimension other than the
-  /// object's, and whatever the library throws.
-  NeighbourList find(const PointsView& points);
+  /// The neighbour list of `points` in a list of pool() (a returned one, or a new one; the
+  /// arrays handed to Python own it and give it back). The first call fixes the dimension
+  /// (unless the box did) and, without an explicit precision, the precision. Throws
+  /// InvalidInput for a dimension other than the object's, and whatever the library throws.
+  std::unique_ptr<NeighbourList> find(const PointsView& points);
+  /// Where the lists of find() return when Python frees their arrays.
+  [[nodiscard]] const std::shared_ptr<ListPool>& pool() const noexcept { return pool_; }
   void invalidate();
   [[nodiscard]] SearchStats stats() const;
   [[nodiscard]] double cell_side() const;
@@ -52,6 +55,7 @@ class SearchObject {
   SearchOptions options_;
   mutable std::mutex mutex_;
   std::unique_ptr<Engine> engine_;
+  std::shared_ptr<ListPool> pool_ = std::make_shared<ListPool>();
   Shape shape_;
   std::size_t last_pairs_ = 0;  ///< Size of the previous list, to reserve the next one.
   bool input_copied_ = false;

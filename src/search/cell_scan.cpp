@@ -98,8 +98,12 @@ struct QueryVectors {
 /// gives the candidates' coordinates on axis k.
 template <int Dim, class Real, Wrap Mode, class D, class Load>
 HWY_INLINE hn::Vec<D> squared_distances(D d, const QueryVectors<Dim, Real>& q, Load&& load) {
-  auto d2 = hn::Zero(d);
-  for (int k = 0; k < Dim; ++k) {
+  (void)d;
+  // The contract's sum starts at 0: 0 + d0*d0 is d0*d0 exactly (a square is +0 or positive), so
+  // the first add is left out.
+  const auto d0 = displacement<Mode>(q.x[0], load(0), q.length[0], q.half[0], q.shift[0]);
+  auto d2 = hn::Mul(d0, d0);
+  for (int k = 1; k < Dim; ++k) {
     const auto dk = displacement<Mode>(q.x[k], load(k), q.length[k], q.half[k], q.shift[k]);
     d2 = hn::Add(d2, hn::Mul(dk, dk));
   }
@@ -161,17 +165,27 @@ HWY_INLINE std::size_t filter_slots(const CellScan<Dim, Real>& s, const QueryVec
   const std::size_t lanes = hn::Lanes(d);
   const auto vqi = hn::Set(du, qi);
   std::size_t w = 0;
-  for (std::size_t j = b; j < e; j += lanes) {
+  // One vector of candidates from slot j: `valid` of its lanes in the range, lane `skip` the
+  // query itself (>= lanes: none).
+  const auto one_vector = [&](std::size_t j, std::size_t valid, std::size_t skip) {
     const auto d2 =
         squared_distances<Dim, Real, Mode>(d, q, [&](int k) { return hn::LoadU(d, s.xs[k] + j); });
     const auto idx = hn::LoadU(du, s.order + j);
     if constexpr (C == Cut::pair) {
       const auto cut = pair_cut(d, s.rule, q.radius, hn::LoadU(d, s.radii + j));
-      w += store_kept<Half>(d, du, d2, cut, e - j, self - j, idx, vqi, out + w);
+      w += store_kept<Half>(d, du, d2, cut, valid, skip, idx, vqi, out + w);
     } else {
-      w += store_kept<Half>(d, du, d2, q.radius2, e - j, self - j, idx, vqi, out + w);
+      w += store_kept<Half>(d, du, d2, q.radius2, valid, skip, idx, vqi, out + w);
     }
+  };
+  std::size_t j = b;
+  if (self < b || self >= e) {
+    // Whole vectors of a range without the query: no lane to mask (the common case).
+    for (; j + lanes <= e; j += lanes)
+      one_vector(j, lanes, lanes);
   }
+  for (; j < e; j += lanes)
+    one_vector(j, e - j, self - j);
   return w;
 }
 
