@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from ._sphns import METHODS, NeighbourSearch, PointSets, __version__
+from ._sphns import csr_pairs as _csr_pairs
 
 # help() and repr() show sphns.NeighbourSearch, sphns.PointSets
 NeighbourSearch.__module__ = __name__
@@ -61,10 +62,7 @@ def pairs(
     if "half" in options:
         raise TypeError("pairs() always uses half lists; do not pass half")
     offsets, indices = NeighbourSearch(radius, half=True, **options).find(points, moving=moving)
-    out = np.empty((indices.size, 2), dtype=np.uint32)
-    out[:, 0] = np.repeat(np.arange(offsets.size - 1, dtype=np.uint32), np.diff(offsets))
-    out[:, 1] = indices
-    return out
+    return _csr_pairs(offsets, indices)
 
 
 def to_scipy_csr(offsets: np.ndarray, indices: np.ndarray, n: int) -> Any:

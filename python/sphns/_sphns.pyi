@@ -15,6 +15,10 @@ OPTIONS: tuple[tuple[str, str | None, str, str], ...]
 # options of Python, of `sphns neighbours` and of a run's [search] section.
 SEARCH_OPTIONS: tuple[tuple[str, str, tuple[str, ...], str, str], ...]
 
+def csr_pairs(
+    offsets: npt.NDArray[np.int64], indices: npt.NDArray[np.uint32]
+) -> npt.NDArray[np.uint32]: ...
+
 class NeighbourSearch:
     def __init__(
         self,

@@ -143,7 +143,39 @@ void bind_search(py::module_& m) {
   bind_properties(c);
 }
 
+/// The rows of a CSR list as an (m, 2) uint32 array of (row, entry) pairs, row by row: what
+/// sphns.pairs returns, written in one pass without the GIL (NumPy's repeat and two strided
+/// column copies took a third of sphns.pairs on the 3D block).
+py::array_t<Index> csr_pairs(const py::array_t<std::int64_t, py::array::c_style>& offsets,
+                             const py::array_t<Index, py::array::c_style>& indices) {
+  if (offsets.ndim() != 1 || indices.ndim() != 1 || offsets.size() < 1)
+    throw py::value_error("offsets and indices must be one-dimensional CSR arrays");
+  const std::int64_t* o = offsets.data();
+  const auto rows = static_cast<std::size_t>(offsets.size() - 1);
+  const auto m = static_cast<std::size_t>(indices.size());
+  if (o[0] != 0 || static_cast<std::size_t>(o[rows]) != m)
+    throw py::value_error("offsets must start at 0 and end at the number of indices");
+  py::array_t<Index> out({static_cast<py::ssize_t>(m), py::ssize_t{2}});
+  Index* p = out.mutable_data();
+  const Index* j = indices.data();
+  without_gil([&] {
+    for (std::size_t i = 0; i < rows; ++i) {
+      for (auto e = o[i]; e < o[i + 1]; ++e) {
+        p[2 * e] = static_cast<Index>(i);
+        p[2 * e + 1] = j[e];
+      }
+    }
+  });
+  return out;
+}
+
 }  // namespace
+
+void bind_csr_pairs(py::module_& m) {
+  m.def("csr_pairs", &csr_pairs, py::arg("offsets"), py::arg("indices"),
+        "csr_pairs(offsets, indices) -> (m, 2) uint32 array of the (row, index) pairs of a CSR "
+        "list, row by row (what sphns.pairs returns).");
+}
 
 }  // namespace sphns::python
 
@@ -158,5 +190,6 @@ PYBIND11_MODULE(_sphns, m) {
   m.attr("SEARCH_OPTIONS") = sphns::python::search_option_table();
   sphns::python::register_errors();
   sphns::python::bind_search(m);
+  sphns::python::bind_csr_pairs(m);
   sphns::python::bind_point_sets(m);
 }

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <limits>
 
+#include "search/huge_pages.hpp"
 #include "sphns/search/detail/cell_scan.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -365,7 +366,7 @@ HWY_INLINE void reserve_room(std::vector<Index>& v, std::size_t w, std::size_t l
   if (v.size() >= need)
     return;
   const std::size_t grown = std::max(need, v.size() + v.size() / 16 + 1024);
-  v.resize(grown <= v.capacity() ? grown : std::max(grown, 2 * v.capacity()));
+  resize_advised(v, grown, std::max(grown, 2 * v.capacity()));
 }
 
 /// The SIMD filter of one range, in the mode its image code asks for.

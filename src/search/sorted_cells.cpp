@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "search/huge_pages.hpp"
 #include "sphns/core/error.hpp"
 #include "sphns/core/instantiate.hpp"
 #include "sphns/core/stopwatch.hpp"
@@ -42,13 +43,13 @@ int thread_count([[maybe_unused]] int requested) {
 void rows_to_caller_order(int threads, std::span<const detail::ScanBuffer> runs,
                           const std::uint32_t* row_count, const Index* order,
                           const Index* visit_slots, std::size_t n_queries, NeighbourList& out) {
-  out.offsets.resize(n_queries + 1);
+  detail::resize_advised(out.offsets, n_queries + 1);
   out.offsets[0] = 0;
   for (std::size_t p = 0; p < n_queries; ++p)
     out.offsets[1 + order[visit_slots != nullptr ? visit_slots[p] : p]] = row_count[p];
   for (std::size_t i = 0; i < n_queries; ++i)
     out.offsets[i + 1] += out.offsets[i];
-  out.indices.resize(out.offsets[n_queries]);  // within the capacity in the steady state
+  detail::resize_advised(out.indices, out.offsets[n_queries]);  // the steady state: in capacity
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
   for (int t = 0; t < threads; ++t) {
     const detail::ScanBuffer& run = runs[static_cast<std::size_t>(t)];
@@ -257,12 +258,12 @@ template <int Dim, std::floating_point Real>
 void SortedCellsSearch<Dim, Real>::gather(const Positions<Dim, Real>& positions, int threads) {
   const std::size_t n = positions.size();
   // Padding: the SIMD filters load whole vectors from any slot below n (masked lanes).
-  order_.resize(n + detail::scan_padding, 0);
+  detail::resize_advised(order_, n + detail::scan_padding);
   particles_ = n;
   slot_key_.resize(n);
   std::array<Real*, Dim> y;
   for (int k = 0; k < Dim; ++k) {
-    sorted_[k].resize(n + detail::scan_padding, Real(0));
+    detail::resize_advised(sorted_[k], n + detail::scan_padding);
     y[k] = sorted_[k].data();
   }
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)

@@ -27,3 +27,15 @@ def test_released_lists_are_reused_and_kept_lists_are_not():
     del search  # the arrays outlive the object and its pool
     assert int(offsets2[-1]) == indices2.size
     np.testing.assert_array_equal(kept, first)
+
+
+def test_csr_pairs_is_the_rows_pairs_and_checks_its_input():
+    from sphns._sphns import csr_pairs
+
+    offsets = np.array([0, 2, 2, 3], dtype=np.int64)
+    indices = np.array([5, 1, 7], dtype=np.uint32)
+    np.testing.assert_array_equal(csr_pairs(offsets, indices), [[0, 5], [0, 1], [2, 7]])
+    import pytest
+
+    with pytest.raises(ValueError, match="end at the number of indices"):
+        csr_pairs(np.array([0, 4], dtype=np.int64), indices)
