@@ -27,21 +27,10 @@ constexpr RadiusRule all_rules[] = {RadiusRule::gather, RadiusRule::scatter, Rad
 template <int Dim, class Real>
 std::vector<std::vector<Index>> radii_oracle(const Positions<Dim, Real>& p, RadiusRule rule,
                                              const Domain<Dim, Real>& domain = {}) {
-  std::array<Real, Dim> length{};
-  for (int k = 0; k < Dim; ++k)
-    length[k] = domain.periodic[k] ? domain.box->upper[k] - domain.box->lower[k] : Real(0);
   std::vector<std::vector<Index>> rows(p.moving());
   for (std::size_t i = 0; i < p.moving(); ++i) {
     for (std::size_t j = 0; j < p.size(); ++j) {
-      Real d2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        Real d = p.coord[k][i] - p.coord[k][j];
-        if (domain.periodic[k] && d > length[k] / 2)
-          d -= length[k];
-        else if (domain.periodic[k] && d < -length[k] / 2)
-          d += length[k];
-        d2 += d * d;
-      }
+      const Real d2 = oracle_squared_distance(p, i, j, domain);
       const Real ri = p.radii[i], rj = p.radii[j];
       Real rij = ri;
       if (rule == RadiusRule::scatter)

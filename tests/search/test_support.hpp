@@ -46,26 +46,34 @@ std::vector<std::vector<Index>> oracle(const Positions<Dim, Real>& p, Real radiu
 /// The periodic oracle: rows[i] = sorted {j != i : wrapped squared distance < radius^2}, the
 /// contract's formula written out (d = x_j - x_i, d -= L if d > L/2, d += L if d < -L/2, on
 /// the periodic axes of `domain`), deliberately not the library's MinimumImage.
+/// The oracles' squared distance of i and j: the contract's formula written out (d = x_j - x_i,
+/// d -= L if d > L/2, d += L if d < -L/2, on the periodic axes of `domain`), deliberately not
+/// the library's MinimumImage.
+template <int Dim, class Real>
+Real oracle_squared_distance(const Positions<Dim, Real>& p, std::size_t i, std::size_t j,
+                             const Domain<Dim, Real>& domain) {
+  Real d2 = 0;
+  for (int k = 0; k < Dim; ++k) {
+    const Real length =
+        domain.periodic[k] ? domain.box->upper[k] - domain.box->lower[k] : Real(0);
+    Real d = p.coord[k][j] - p.coord[k][i];
+    if (domain.periodic[k] && d > length / 2)
+      d -= length;
+    else if (domain.periodic[k] && d < -length / 2)
+      d += length;
+    d2 += d * d;
+  }
+  return d2;
+}
+
 template <int Dim, class Real>
 std::vector<std::vector<Index>> periodic_oracle(const Positions<Dim, Real>& p, Real radius,
                                                 const Domain<Dim, Real>& domain) {
   const Real r2 = radius * radius;
-  std::array<Real, Dim> length{};
-  for (int k = 0; k < Dim; ++k)
-    length[k] = domain.periodic[k] ? domain.box->upper[k] - domain.box->lower[k] : Real(0);
   std::vector<std::vector<Index>> rows(p.moving());
   for (std::size_t i = 0; i < p.moving(); ++i) {
     for (std::size_t j = 0; j < p.size(); ++j) {
-      Real d2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        Real d = p.coord[k][j] - p.coord[k][i];
-        if (domain.periodic[k] && d > length[k] / 2)
-          d -= length[k];
-        else if (domain.periodic[k] && d < -length[k] / 2)
-          d += length[k];
-        d2 += d * d;
-      }
-      if (j != i && d2 < r2)
+      if (j != i && oracle_squared_distance(p, i, j, domain) < r2)
         rows[i].push_back(static_cast<Index>(j));
     }
   }

@@ -26,13 +26,16 @@ namespace sphns {
 ///   two slot ranges), and the filter applies the minimum image.
 ///
 /// - Cell side: GridOptions::cell_size (0 = rc, the measured best with the AVX-512 kernel on the
-///   dam break and the 3D block: fewer, longer ranges; see docs/performance.md), any positive
-///   side works. If the box is so sparse that the dense grid
-///   would exceed max(4 N, 4096) cells the side is enlarged (still exact, just more candidates).
-/// - Queries are processed in the caller's order, so rows are written straight into the CSR
-///   (one thread: into the caller's vector itself; several: each into its own buffer, padded
-///   against false sharing, then concatenated); the slot ranges are reused while consecutive
-///   queries share a cell, which is the common case for spatially ordered particles.
+///   dam break and the 3D block: fewer, longer ranges; see docs/performance.md; with a radius
+///   per point, radii_cell_fraction of their bound), any positive side works. If the box is so
+///   sparse that the dense grid would exceed max(4 N, 4096) cells the side is enlarged (still
+///   exact, just more candidates).
+/// - Queries are visited in cell order (slot order), whatever the caller's numbering: threads
+///   take contiguous runs of visits, each writing its rows to its own buffer (padded against
+///   false sharing), and the rows are then copied to the caller's rows. Consecutive visits share
+///   their cell's slot ranges and their candidates' cache lines.
+/// - A radius per point (Positions::radii): each query scans the stencil of its widest pair
+///   radius (docs/design.md, "A radius per point").
 /// - Output is identical for any thread count: a row's content and order depend only on the
 ///   grid, never on the thread schedule.
 /// - Steady state allocates nothing: every buffer keeps its capacity.
