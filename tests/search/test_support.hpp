@@ -54,8 +54,7 @@ Real oracle_squared_distance(const Positions<Dim, Real>& p, std::size_t i, std::
                              const Domain<Dim, Real>& domain) {
   Real d2 = 0;
   for (int k = 0; k < Dim; ++k) {
-    const Real length =
-        domain.periodic[k] ? domain.box->upper[k] - domain.box->lower[k] : Real(0);
+    const Real length = domain.periodic[k] ? domain.box->upper[k] - domain.box->lower[k] : Real(0);
     Real d = p.coord[k][j] - p.coord[k][i];
     if (domain.periodic[k] && d > length / 2)
       d -= length;
