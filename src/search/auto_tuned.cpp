@@ -110,7 +110,6 @@ Decision decide(const Candidates& candidates, const std::vector<double>& costs, 
 template <int Dim, std::floating_point Real>
 void AutoTunedSearch<Dim, Real>::find_neighbours(const Positions<Dim, Real>& positions,
                                                  NeighbourList& out) {
-  check_positions(positions);
   detail::check_radii(positions, this->params_);  // refused: not every candidate takes radii
   if (!primed_) {
     // One unmeasured search per candidate at the start of a round: their buffers are

@@ -68,6 +68,41 @@ void rows_to_caller_order(int threads, std::span<const detail::ScanBuffer> runs,
   }
 }
 
+// The scatter rule's rows from the gather rows of every particle (visit p: slot p, particle
+// order[p]): row i < n_queries of `out` holds every j whose gather row holds i, in slot order of
+// j. j is a scatter neighbour of i exactly when i is a gather neighbour of j: the same radius
+// r_j and the same squared distance (x_j - x_i is -(x_i - x_j) exactly, and the minimum image
+// is odd). A counting pass and a fill, in slot order, so the rows do not depend on the threads.
+void transpose_rows(int threads, std::span<const detail::ScanBuffer> runs,
+                    const std::uint32_t* row_count, const Index* order, std::size_t n_queries,
+                    std::vector<std::size_t>& cursor, NeighbourList& out) {
+  detail::resize_advised(out.offsets, n_queries + 1);
+  std::fill(out.offsets.begin(), out.offsets.end(), std::size_t{0});
+  for (const detail::ScanBuffer& run : runs.first(static_cast<std::size_t>(threads))) {
+    for (std::size_t e = 0; e < run.used; ++e) {
+      const Index i = run.indices[e];
+      if (i < n_queries)
+        ++out.offsets[i + 1];
+    }
+  }
+  for (std::size_t i = 0; i < n_queries; ++i)
+    out.offsets[i + 1] += out.offsets[i];
+  detail::resize_advised(out.indices, out.offsets[n_queries]);
+  cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
+  for (const detail::ScanBuffer& run : runs.first(static_cast<std::size_t>(threads))) {
+    const Index* src = run.indices.data();
+    for (std::size_t p = run.first_query; p < run.end_query; ++p) {
+      const Index j = order[p];
+      for (std::uint32_t e = 0; e < row_count[p]; ++e) {
+        const Index i = src[e];
+        if (i < n_queries)
+          out.indices[cursor[i]++] = j;
+      }
+      src += row_count[p];
+    }
+  }
+}
+
 // Contiguous runs of the n visits, one per thread.
 void split_visits(std::vector<detail::ScanBuffer>& runs, int threads, std::size_t n) {
   if (runs.size() < static_cast<std::size_t>(threads))
@@ -330,14 +365,21 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   phases_.bin = phase.seconds();
   phase.restart();
   const std::size_t nm = positions.moving();
-  row_count_.resize(nm);
+  // The scatter rule reaches the largest radius from every query (2.9 times the time per pair
+  // of one radius, docs/performance.md): its rows are the transpose of the gather rows of every
+  // particle, whose reach is each one's own radius.
+  const bool transpose = !sorted_radii_.empty() && this->params_.radius_rule == RadiusRule::scatter;
+  const std::size_t scanned = transpose ? positions.size() : nm;
+  row_count_.resize(scanned);
   detail::CellScan<Dim, Real> scan = cell_scan(radius, kind);
+  if (transpose)
+    scan.rule = RadiusRule::gather;
   // The queries are visited in cell order, so that consecutive visits share their cells'
   // ranges and cache lines whatever the caller's numbering (visited in its own order, a
   // shuffled 3D block took 1.8x its ordered time, docs/performance.md); threads take contiguous
   // runs of visits. Each row goes to its run's buffer and is then copied to the caller's row.
-  scan.visit_slots = visit_slots(nm);
-  split_visits(buffers_, threads, nm);
+  scan.visit_slots = transpose ? nullptr : visit_slots(nm);
+  split_visits(buffers_, threads, scanned);
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
   for (int t = 0; t < threads; ++t) {
     detail::scan_cell_queries(scan, buffers_[t]);
@@ -348,8 +390,12 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   std::uint64_t evaluations = 0;
   for (int t = 0; t < threads; ++t)
     evaluations += buffers_[t].evaluations;
-  rows_to_caller_order(threads, buffers_, row_count_.data(), order_.data(), scan.visit_slots, nm,
-                       out);
+  if (transpose) {
+    transpose_rows(threads, buffers_, row_count_.data(), order_.data(), nm, transpose_cursor_, out);
+  } else {
+    rows_to_caller_order(threads, buffers_, row_count_.data(), order_.data(), scan.visit_slots, nm,
+                         out);
+  }
   phases_.copy = phase.seconds();
   this->stats_.distance_evaluations += evaluations;
   this->stats_.filled_cells = 0;
@@ -364,7 +410,8 @@ std::size_t SortedCellsSearch<Dim, Real>::held_bytes() const {
                       4;
   for (int k = 0; k < Dim; ++k)
     bytes += sorted_[k].capacity() * sizeof(Real);
-  bytes += sorted_radii_.capacity() * sizeof(Real);
+  bytes +=
+      sorted_radii_.capacity() * sizeof(Real) + transpose_cursor_.capacity() * sizeof(std::size_t);
   for (const auto& b : buffers_)
     bytes += b.indices.capacity() * sizeof(Index);
   return bytes;

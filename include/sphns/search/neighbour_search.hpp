@@ -26,6 +26,9 @@ namespace sphns {
 ///    full or half list (SearchParams::list_kind). With RefreshPolicy::paper a Verlet method may
 ///    miss pairs (that is the paper's criterion); every other configuration returns exactly the
 ///    brute-force set.
+///  - With a radius per point (Positions::radii; brute-force, sorted-cells and sorted-verlet)
+///    the bound is r_ij^2, r_ij = pair_radius(SearchParams::radius_rule, r_i, r_j); the other
+///    methods throw InvalidParameter.
 ///  - Throws InvalidInput for NaN/infinite coordinates or particles outside a fixed domain and
 ///    ResourceLimit when a grid would exceed its memory cap; `out` is then unspecified.
 ///  - When the particle count or n_moving changes between calls, or after `invalidate()`, every
