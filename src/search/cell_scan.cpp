@@ -117,15 +117,14 @@ HWY_INLINE hn::Vec<D> squared_distances(D d, const QueryVectors<Dim, Real>& q, L
 /// stencil of its own widest pair radius.
 enum class Cut { uniform, query, pair };
 
-/// The lanes' r_ij * r_ij for candidates with radii rj: pair_radius of `rule` (positions.hpp),
+/// The lanes' r_ij * r_ij for candidates with radii rj under a rule that reads both radii
+/// (Cut::pair: scatter, max, mean; gather is Cut::query): pair_radius of `rule` (positions.hpp),
 /// the same operations per lane. The rule is the same for every call of a search, so the
 /// switch is predicted.
 template <class D>
 HWY_INLINE hn::Vec<D> pair_cut(D d, RadiusRule rule, hn::Vec<D> ri, hn::Vec<D> rj) {
   hn::Vec<D> rij = rj;  // scatter
-  if (rule == RadiusRule::gather)
-    rij = ri;
-  else if (rule == RadiusRule::max)
+  if (rule == RadiusRule::max)
     rij = hn::Max(ri, rj);
   else if (rule == RadiusRule::mean)
     rij = hn::Mul(hn::Add(ri, rj), hn::Set(d, static_cast<hn::TFromD<D>>(0.5)));
@@ -313,8 +312,6 @@ HWY_INLINE void add_column(const GridGeometry<Dim>& g, ColumnRanges& cols, std::
     cols.add(column, 0, w.hi - n, image | image_code(g, k, w, n));
 }
 
-/// The (2m+1)^(Dim-1) column ranges of the cells around `cell` (more where a column crosses
-/// the seam of a periodic last axis), each with the image code of its candidates; m <= reach.
 /// The coordinates of cell `cell` (last axis fastest).
 template <int Dim>
 HWY_INLINE std::array<std::int64_t, Dim> cell_coordinates(const GridGeometry<Dim>& g,
@@ -328,7 +325,9 @@ HWY_INLINE std::array<std::int64_t, Dim> cell_coordinates(const GridGeometry<Dim
   return c;
 }
 
-/// The column ranges of the cells within m of cell c, cut to `tight` when given.
+/// The (2m+1)^(Dim-1) column ranges of the cells around cell c (more where a column crosses the
+/// seam of a periodic last axis), each with the image code of its candidates; m <= reach. With
+/// `tight`, each axis is cut to the query's window.
 template <int Dim>
 HWY_INLINE std::size_t cell_ranges(const GridGeometry<Dim>& g, const std::uint32_t* start,
                                    const std::array<std::int64_t, Dim>& c, std::int64_t m,
@@ -515,17 +514,35 @@ struct SlotParticle {
   [[nodiscard]] HWY_INLINE Index operator()(Index s) const { return order[s]; }
 };
 
+/// The cut of one Verlet row (query i): `radius2` (one radius; r_i^2 under gather), and for
+/// Cut::pair the radii (numbered as the row's entries) and r_i for pair_radius(rule, r_i, r_j).
+template <class Real>
+struct RowCut {
+  Real radius2;
+  const Real* radii;
+  RadiusRule rule;
+  Real ri;
+};
+/// The cut of row i for `radius2` and the radii (nullptr: one radius) numbered like i.
+template <class Real>
+HWY_INLINE RowCut<Real> row_cut(Real radius2, const Real* radii, RadiusRule rule, std::size_t i) {
+  if (radii == nullptr)
+    return {radius2, nullptr, rule, Real(0)};
+  const Real ri = radii[i];
+  return {rule == RadiusRule::gather ? ri * ri : radius2, radii, rule, ri};
+}
+
 /// The Verlet exact filter of one potential-list row: the entries src[0, len), whose
 /// coordinates are x[k][entry], against particle qi at xi, branch-free; a kept entry is written
 /// as its particle, particle(entry). A plain loop, compiled for every target (a SIMD form with
-/// gathers measured slower on AVX-512 and AVX2: docs/performance.md). The cut is radius2
-/// (Cut::uniform) or, Cut::pair, pair_radius(rule, ri, radii[entry]) squared.
+/// gathers measured slower on AVX-512 and AVX2: docs/performance.md). The cut is cut.radius2
+/// (Cut::uniform) or, Cut::pair, pair_radius(cut.rule, cut.ri, cut.radii[entry]) squared.
 template <int Dim, class Real, bool Half, bool Periodic, Cut C, class Particle>
 HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
                                   const std::array<Real, Dim>& xi,
-                                  const MinimumImage<Dim, Real>& image, Real radius2,
-                                  const Real* radii, RadiusRule rule, Real ri, const Index* src,
-                                  std::size_t len, Index qi, Index* out, Particle particle) {
+                                  const MinimumImage<Dim, Real>& image, const RowCut<Real>& cut,
+                                  const Index* src, std::size_t len, Index qi, Index* out,
+                                  Particle particle) {
   std::size_t w = 0;
   for (std::size_t e = 0; e < len; ++e) {
     const Index entry = src[e];
@@ -538,14 +555,12 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
     }
     const Index j = particle(entry);
     out[w] = j;
-    Real cut = radius2;
+    Real r2 = cut.radius2;
     if constexpr (C == Cut::pair) {
-      const Real rij = pair_radius(rule, ri, radii[entry]);
-      cut = rij * rij;
-    } else {
-      (void)radii, (void)rule, (void)ri;
+      const Real rij = pair_radius(cut.rule, cut.ri, cut.radii[entry]);
+      r2 = rij * rij;
     }
-    bool keep = d2 < cut;
+    bool keep = d2 < r2;
     if constexpr (Half)
       keep &= j > qi;  // rows are not sorted: j <= i is part of the mask, not a skipped prefix
     w += keep;
@@ -563,12 +578,6 @@ HWY_INLINE decltype(auto) with_half_periodic_cut(bool half, bool periodic, const
     return pair ? f.template operator()<Half, Periodic, Cut::pair>()
                 : f.template operator()<Half, Periodic, Cut::uniform>();
   });
-}
-
-/// The cut of row (query) i: radius2, or r_i^2 under gather.
-template <class Real>
-HWY_INLINE Real row_cut(Real radius2, const Real* radii, RadiusRule rule, std::size_t i) {
-  return radii != nullptr && rule == RadiusRule::gather ? radii[i] * radii[i] : radius2;
 }
 
 template <int Dim, class Real, bool Half, bool Periodic, Cut C>
@@ -589,10 +598,9 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
       xi[k] = f.x[k][i];
     const std::size_t b = src_offsets[i], len = src_offsets[i + 1] - b;
     const auto qi = static_cast<Index>(i);
-    const Real ri = f.radii != nullptr ? f.radii[i] : Real(0);
     written += filter_row<Dim, Real, Half, Periodic, C>(
-        f.x, xi, f.image, row_cut(f.radius2, f.radii, f.rule, i), f.radii, f.rule, ri, src + b, len,
-        qi, dst + written, SameIndex{});
+        f.x, xi, f.image, row_cut(f.radius2, f.radii, f.rule, i), src + b, len, qi, dst + written,
+        SameIndex{});
     out.offsets[i + 1] = written;
   }
   out.indices.resize(written);  // shrinks the size only; the capacity stays
@@ -631,10 +639,9 @@ void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
       xi[k] = f.xs[k][si];
     const std::size_t b = f.offsets[p], len = f.offsets[p + 1] - b;
     reserve_room(buffer.indices, w, len);
-    const Real ri = f.radii != nullptr ? f.radii[si] : Real(0);
     const std::size_t kept = filter_row<Dim, Real, Half, Periodic, C>(
-        f.xs, xi, f.image, row_cut(f.radius2, f.radii, f.rule, si), f.radii, f.rule, ri,
-        f.slots + b, len, f.order[si], buffer.indices.data() + w, SlotParticle{f.order});
+        f.xs, xi, f.image, row_cut(f.radius2, f.radii, f.rule, si), f.slots + b, len, f.order[si],
+        buffer.indices.data() + w, SlotParticle{f.order});
     f.row_count[p] = static_cast<std::uint32_t>(kept);
     w += kept;
     evaluations += len;
