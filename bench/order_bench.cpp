@@ -1,7 +1,8 @@
-// How much the order of the input costs: sorted-cells and sorted-verlet on the same points in
-// their generated order and shuffled, interleaved, one search at a time.
+// How much the order, or the layout, of the input costs: sorted-cells and sorted-verlet on the
+// same points in their generated order and shuffled (or, with --layout, as one array per axis
+// and as one interleaved x0 y0 z0 x1 ... array read in place), one search at a time.
 //
-//   sphns_order_bench [--rounds R] [--repeat K] [--workloads W2,W3,W3L,B200]
+//   sphns_order_bench [--rounds R] [--repeat K] [--workloads W2,W3,W3L,B200] [--layout]
 //
 // Workloads (double precision):
 //   W2    the paper's 2D dam-break initial state (d0 = 0.04 m, rc = 2.6 d0; the fluid first, the
@@ -13,12 +14,14 @@
 // the walls among the walls for W2, so that the queries stay the same points).
 //
 // Configurations: sorted-cells and sorted-verlet (alpha 1.1, safe refresh), full and half lists,
-// 1 and 2 threads. sorted-cells times a whole search; sorted-verlet its steady state on unchanged
-// positions (the refresh check and the exact filter; its build is a sorted-cells search). Each
-// round runs every configuration on both orders (which one first alternates between rounds),
-// each timing the best of K calls; reported: the median over rounds of each order's time [ms]
-// and shuffled / ordered. Before timing, the shuffled list is checked against the ordered one
-// mapped through the permutation (the same pairs, row by row as sets).
+// 1 and 2 threads; with --layout also the paper's cell list on W2 and W3. sorted-cells times a
+// whole search; sorted-verlet its steady state on unchanged positions (the refresh check and the
+// exact filter; its build is a sorted-cells search). Each round runs every configuration on both
+// orders (which one first alternates between rounds), each timing the best of K calls; reported:
+// the median over rounds of each order's time [ms] and shuffled / ordered. Before timing, the
+// shuffled list is checked against the ordered one mapped through the permutation (the same pairs,
+// row by row as sets). With --layout, "ordered" reads "plain" and "shuffled" reads "interleaved":
+// the generated order in the two layouts, the lists checked identical bit for bit.
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -46,6 +49,7 @@ struct Input {
   std::string name;
   sphns::PointCloud<Dim, double> ordered, shuffled;
   std::vector<std::uint32_t> new_of_old;  // shuffled index of ordered point i
+  std::vector<double> xyz;                // the ordered points interleaved
   double radius = 0;
 };
 
@@ -84,6 +88,10 @@ Input<Dim> make_input(std::string name, sphns::PointCloud<Dim, double> cloud, do
     for (int k = 0; k < Dim; ++k)
       in.shuffled.coord[k][s] = cloud.coord[k][old_of_new[s]];
   }
+  in.xyz.resize(n * Dim);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < Dim; ++k)
+      in.xyz[i * Dim + std::size_t(k)] = cloud.coord[k][i];
   in.ordered = std::move(cloud);
   return in;
 }
@@ -172,22 +180,37 @@ std::string phases(const sphns::NeighbourSearch<Dim, double>& a,
 }
 
 template <int Dim>
-void run_input(const Input<Dim>& in, int rounds, int repeat) {
-  const std::vector<Config> configs = [] {
+void run_input(const Input<Dim>& in, int rounds, int repeat, bool layout) {
+  const std::vector<Config> configs = [&] {
     std::vector<Config> c;
     for (const auto m : {sphns::Method::sorted_cells, sphns::Method::sorted_verlet})
       for (const auto k : {sphns::ListKind::full, sphns::ListKind::half})
         for (const int t : {1, 2})
           c.push_back({m, k, t});
+    // The layouts also for the paper's cell list (serial), which reads the coordinates in
+    // place in its pair loop, on the workloads where it takes milliseconds.
+    if (layout && in.ordered.size() < 100000) {
+      for (const auto k : {sphns::ListKind::full, sphns::ListKind::half})
+        c.push_back({sphns::Method::cell_list, k, 1});
+    }
     return c;
   }();
-  const auto po = view(in.ordered), ps = view(in.shuffled);
+  const auto po = view(in.ordered);
+  const auto ps = layout ? sphns::interleaved_positions<Dim, double>(in.xyz, in.ordered.n_moving)
+                         : view(in.shuffled);
+  const char* a_name = layout ? "plain" : "ordered";
+  const char* b_name = layout ? "interleaved" : "shuffled";
   for (const Config& c : configs) {
     auto so = make<Dim>(c, in.radius), ss = make<Dim>(c, in.radius);
     sphns::NeighbourList lo, ls;
     so->find_neighbours(po, lo);
     ss->find_neighbours(ps, ls);
-    check_same_pairs(in, lo, ls, in.name + " " + c.name());
+    if (layout && !(lo == ls)) {
+      std::cerr << in.name << " " << c.name() << ": the two layouts give different lists\n";
+      std::exit(1);
+    }
+    if (!layout)
+      check_same_pairs(in, lo, ls, in.name + " " + c.name());
     std::vector<double> t_o, t_s;
     for (int r = 0; r < rounds; ++r) {
       if (r % 2 == 0) {
@@ -199,14 +222,15 @@ void run_input(const Input<Dim>& in, int rounds, int repeat) {
       }
     }
     const double mo = sphns::median(t_o), ms = sphns::median(t_s);
-    std::printf("%-5s %-28s ordered %9.3f ms  shuffled %9.3f ms  ratio %.3f%s\n", in.name.c_str(),
-                c.name().c_str(), mo, ms, ms / mo, phases(*so, *ss).c_str());
+    std::printf("%-5s %-28s %s %9.3f ms  %s %9.3f ms  ratio %.3f%s\n", in.name.c_str(),
+                c.name().c_str(), a_name, mo, b_name, ms, ms / mo, phases(*so, *ss).c_str());
     std::fflush(stdout);
   }
 }
 
 [[noreturn]] void usage() {
-  std::cerr << "usage: sphns_order_bench [--rounds R] [--repeat K] [--workloads W2,W3,W3L,B200]\n";
+  std::cerr << "usage: sphns_order_bench [--rounds R] [--repeat K] [--workloads W2,W3,W3L,B200] "
+               "[--layout]\n";
   std::exit(2);
 }
 
@@ -215,8 +239,13 @@ void run_input(const Input<Dim>& in, int rounds, int repeat) {
 int main(int argc, char** argv) {
   int rounds = 5, repeat = 3;
   std::string workloads = "W2,W3,W3L,B200";
+  bool layout = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
+    if (arg == "--layout") {
+      layout = true;
+      continue;
+    }
     if (a + 1 >= argc)
       usage();
     if (arg == "--rounds")
@@ -238,13 +267,13 @@ int main(int argc, char** argv) {
   if (wanted.count("W2")) {
     const sphns::DamBreakGeometry g;
     run_input(make_input<2>("W2", sphns::make_dam_break<2, double>(g), 2.6 * g.spacing), rounds,
-              repeat);
+              repeat, layout);
   }
   const auto block = [&](const char* name, std::array<std::size_t, 3> n) {
     if (wanted.count(name)) {
       run_input(make_input<3>(name, sphns::make_jittered_lattice<3, double>(n, d0, 0.15, 20080101),
                               2 * d0),
-                rounds, repeat);
+                rounds, repeat, layout);
     }
   };
   block("W3", {38, 38, 37});

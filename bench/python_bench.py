@@ -11,7 +11,9 @@ Not a test: it prints measured times. Workloads:
 Per workload, medians over --repeats runs, each timed as a Python caller sees it:
   full lists  sphns NeighbourSearch.find (the same object every repeat, its steady state, and
               a fresh object) against cKDTree build + query_ball_point(return_sorted=False);
-  pairs       sphns.pairs over all points against cKDTree build + query_pairs(ndarray).
+  pairs       sphns.pairs over all points against cKDTree build + query_pairs(ndarray);
+  layouts     B3's find on NumPy's C order and on F order (both read in place) and on a view
+              the object must copy, interleaved.
 Run with Debian's interpreter and the build tree's package, on an idle machine:
   PYTHONPATH=build/default/python OMP_NUM_THREADS=1 /usr/bin/python3 bench/python_bench.py
 --scale 0.05 gives a smoke run of a few seconds.
@@ -118,6 +120,36 @@ def measure(name: str, points: np.ndarray, moving: int, radius: float, repeats: 
           f"(target <= 1.3)")  # fmt: skip
 
 
+def layouts(points: np.ndarray, radius: float, repeats: int) -> None:
+    """find on one object, the same points in C order and F order (both read in place) and as a
+    reversed view (copied into the object's buffers), interleaved round by round."""
+    reversed_copy = np.ascontiguousarray(points[::-1])
+    arrays = {
+        "C order (in place)": np.ascontiguousarray(points),
+        "F order (in place)": np.asfortranarray(points),
+        "reversed view (copied)": reversed_copy[::-1],
+    }
+    searches = {name: sphns.NeighbourSearch(radius, threads=1) for name in arrays}
+    reference = None
+    for name, array in arrays.items():
+        _, indices = searches[name].find(array)
+        assert searches[name].input_copied == ("copied" in name), name
+        if reference is None:
+            reference = indices
+        assert np.array_equal(indices, reference), f"{name}: a different list"
+    times: dict[str, list[float]] = {name: [] for name in arrays}
+    for _ in range(repeats):
+        for name, array in arrays.items():
+            t0 = time.perf_counter()
+            searches[name].find(array)
+            times[name].append(time.perf_counter() - t0)
+    base = statistics.median(times["F order (in place)"])
+    print(f"\nB3 input layouts: find on the same object, median of {repeats}, interleaved")
+    for name, values in times.items():
+        t = statistics.median(values)
+        print(f"  {name:28s} {t * 1e3:10.2f} ms  {t / base:.3f} of F order")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
@@ -134,6 +166,7 @@ def main() -> None:
     measure(label, points, moving, 2.6 * D0, args.repeats)
     block = block_3d(args.scale)
     measure("B3 3D jittered block", block, block.shape[0], 2.0 * D0, args.repeats)
+    layouts(block, 2.0 * D0, 3 * args.repeats)
     shuffled = block[np.random.default_rng(2026).permutation(block.shape[0])]
     measure("B3 shuffled", shuffled, shuffled.shape[0], 2.0 * D0, args.repeats)
 

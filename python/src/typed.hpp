@@ -77,25 +77,29 @@ void copy_axis(const PointsView& v, int k, std::vector<Real>& column) {
   }
 }
 
-/// Whether every axis of `v` is a contiguous, aligned array of Real (column-major input), which
-/// the library can read in place.
+/// Whether `v` holds aligned values of Real at strides (in both directions) that are whole
+/// elements, the point stride not negative: any such layout (C order, Fortran order, a column
+/// slice of a wider array) is read in place through AxisView.
 template <std::floating_point Real>
 bool borrowable(const PointsView& v) {
-  return v.precision == precision_of<Real>() && v.aligned &&
-         (v.n <= 1 || v.row_stride == static_cast<std::ptrdiff_t>(sizeof(Real)));
+  constexpr auto size = static_cast<std::ptrdiff_t>(sizeof(Real));
+  return v.precision == precision_of<Real>() && v.aligned && v.row_stride >= 0 &&
+         v.row_stride % size == 0 && v.axis_stride % size == 0;
 }
 
-/// One span per axis over `v`: its own columns when borrowable, otherwise copies (converted)
-/// into `buffer`, whose capacity is reused by the next calls. Sets `copied` accordingly.
+/// One view per axis over `v`: its own values in place when borrowable (any element strides),
+/// otherwise copies (converted) into `buffer`, whose capacity is reused by the next calls. Sets
+/// `copied` accordingly.
 template <int Dim, std::floating_point Real>
-std::array<std::span<const Real>, Dim> columns_of(const PointsView& v,
-                                                  std::array<std::vector<Real>, Dim>& buffer,
-                                                  bool& copied) {
+std::array<AxisView<Real>, Dim> columns_of(const PointsView& v,
+                                           std::array<std::vector<Real>, Dim>& buffer,
+                                           bool& copied) {
   copied = !borrowable<Real>(v);
-  std::array<std::span<const Real>, Dim> columns;
+  std::array<AxisView<Real>, Dim> columns;
+  const auto stride = static_cast<std::size_t>(v.row_stride) / sizeof(Real);
   for (int k = 0; k < Dim; ++k) {
     if (!copied) {
-      columns[k] = {reinterpret_cast<const Real*>(v.data + k * v.axis_stride), v.n};
+      columns[k] = {reinterpret_cast<const Real*>(v.data + k * v.axis_stride), v.n, stride};
       continue;
     }
     if (v.precision == Precision::single)

@@ -533,12 +533,12 @@ HWY_INLINE RowCut<Real> row_cut(Real radius2, const Real* radii, RadiusRule rule
 }
 
 /// The Verlet exact filter of one potential-list row: the entries src[0, len), whose
-/// coordinates are x[k][entry], against particle qi at xi, branch-free; a kept entry is written
-/// as its particle, particle(entry). A plain loop, compiled for every target (a SIMD form with
-/// gathers measured slower on AVX-512 and AVX2: docs/performance.md). The cut is cut.radius2
+/// coordinates are x[k][entry * stride], against particle qi at xi, branch-free; a kept entry is
+/// written as its particle, particle(entry). A plain loop, compiled for every target (a SIMD form
+/// with gathers measured slower on AVX-512 and AVX2: docs/performance.md). The cut is cut.radius2
 /// (Cut::uniform) or, Cut::pair, pair_radius(cut.rule, cut.ri, cut.radii[entry]) squared.
 template <int Dim, class Real, bool Half, bool Periodic, Cut C, class Particle>
-HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
+HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x, std::size_t stride,
                                   const std::array<Real, Dim>& xi,
                                   const MinimumImage<Dim, Real>& image, const RowCut<Real>& cut,
                                   const Index* src, std::size_t len, Index qi, Index* out,
@@ -548,7 +548,7 @@ HWY_INLINE std::size_t filter_row(const std::array<const Real*, Dim>& x,
     const Index entry = src[e];
     Real d2 = 0;
     for (int k = 0; k < Dim; ++k) {
-      Real dk = xi[k] - x[k][entry];  // the operations of squared_distance, in its order
+      Real dk = xi[k] - x[k][entry * stride];  // the operations of squared_distance, in its order
       if constexpr (Periodic)
         dk = image.wrap(k, dk);
       d2 += dk * dk;
@@ -581,7 +581,7 @@ HWY_INLINE decltype(auto) with_half_periodic_cut(bool half, bool periodic, const
 }
 
 template <int Dim, class Real, bool Half, bool Periodic, Cut C>
-std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
+HWY_INLINE std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f, std::size_t stride) {
   const NeighbourList& potential = *f.potential;
   NeighbourList& out = *f.out;
   const std::size_t rows = potential.size();
@@ -595,12 +595,12 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
   for (std::size_t i = 0; i < rows; ++i) {
     std::array<Real, Dim> xi;
     for (int k = 0; k < Dim; ++k)
-      xi[k] = f.x[k][i];
+      xi[k] = f.x[k][i * stride];
     const std::size_t b = src_offsets[i], len = src_offsets[i + 1] - b;
     const auto qi = static_cast<Index>(i);
     written += filter_row<Dim, Real, Half, Periodic, C>(
-        f.x, xi, f.image, row_cut(f.radius2, f.radii, f.rule, i), src + b, len, qi, dst + written,
-        SameIndex{});
+        f.x, stride, xi, f.image, row_cut(f.radius2, f.radii, f.rule, i), src + b, len, qi,
+        dst + written, SameIndex{});
     out.offsets[i + 1] = written;
   }
   out.indices.resize(written);  // shrinks the size only; the capacity stays
@@ -609,10 +609,17 @@ std::uint64_t filter_lists(const VerletFilter<Dim, Real>& f) {
 
 template <int Dim, class Real>
 std::uint64_t filter_any(const VerletFilter<Dim, Real>& f) {
-  return with_half_periodic_cut(f.half, f.image.any, f.radii, f.rule,
-                                [&]<bool Half, bool Periodic, Cut C>() {
-                                  return filter_lists<Dim, Real, Half, Periodic, C>(f);
-                                });
+  return with_half_periodic_cut(
+      f.half, f.image.any, f.radii, f.rule, [&]<bool Half, bool Periodic, Cut C>() {
+        // Literal strides for plain arrays (1) and interleaved ones (Dim), so that their
+        // loops index without a multiply; any other stride is a run-time one.
+        constexpr auto interleaved = std::size_t{Dim};
+        if (f.stride == 1)
+          return filter_lists<Dim, Real, Half, Periodic, C>(f, 1);
+        if (f.stride == interleaved)
+          return filter_lists<Dim, Real, Half, Periodic, C>(f, interleaved);
+        return filter_lists<Dim, Real, Half, Periodic, C>(f, f.stride);
+      });
 }
 
 std::uint64_t FilterLists2f(const VerletFilter<2, float>& f) {
@@ -640,8 +647,8 @@ void filter_slots_of_runs(const SlotFilter<Dim, Real>& f, ScanBuffer& buffer) {
     const std::size_t b = f.offsets[p], len = f.offsets[p + 1] - b;
     reserve_room(buffer.indices, w, len);
     const std::size_t kept = filter_row<Dim, Real, Half, Periodic, C>(
-        f.xs, xi, f.image, row_cut(f.radius2, f.radii, f.rule, si), f.slots + b, len, f.order[si],
-        buffer.indices.data() + w, SlotParticle{f.order});
+        f.xs, 1, xi, f.image, row_cut(f.radius2, f.radii, f.rule, si), f.slots + b, len,
+        f.order[si], buffer.indices.data() + w, SlotParticle{f.order});
     f.row_count[p] = static_cast<std::uint32_t>(kept);
     w += kept;
     evaluations += len;
@@ -700,10 +707,26 @@ template <int Dim, class Real>
 VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
                                       const Positions<Dim, Real>& positions, Real radius2,
                                       ListKind kind, const MinimumImage<Dim, Real>& image,
-                                      NeighbourList& out, RadiusRule rule) {
+                                      NeighbourList& out, RadiusRule rule,
+                                      std::array<std::vector<Real>, std::size_t{Dim}>& copy) {
   VerletFilter<Dim, Real> f;
   for (int k = 0; k < Dim; ++k)
-    f.x[k] = positions.coord[k].data();
+    f.x[k] = positions.coord[k].first();
+  f.stride = positions.coord[0].stride();
+  bool one_stride = true;
+  for (int k = 1; k < Dim; ++k)
+    one_stride &= positions.coord[k].stride() == f.stride;
+  if (!one_stride) {
+    // Axes of different strides (a plain x beside an interleaved y and z, say): read from a
+    // contiguous copy, so that the filter's loop keeps one multiply per entry.
+    for (int k = 0; k < Dim; ++k) {
+      copy[k].resize(positions.size());
+      for (std::size_t i = 0; i < positions.size(); ++i)
+        copy[k][i] = positions.coord[k][i];
+      f.x[k] = copy[k].data();
+    }
+    f.stride = 1;
+  }
   f.potential = &potential;
   f.out = &out;
   f.image = image;
@@ -721,8 +744,9 @@ VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
   std::uint64_t filter_potential_lists<D, R>(                                                     \
       const NeighbourList& potential, const Positions<D, R>& positions, R radius2, ListKind kind, \
       const MinimumImage<D, R>& image, NeighbourList& out, RadiusRule rule) {                     \
+    std::array<std::vector<R>, D> copy;                                                           \
     return HWY_DYNAMIC_DISPATCH(NAME)(                                                            \
-        verlet_filter(potential, positions, radius2, kind, image, out, rule));                    \
+        verlet_filter(potential, positions, radius2, kind, image, out, rule, copy));              \
   }
 SPHNS_FILTER(2, float, FilterLists2f)
 SPHNS_FILTER(2, double, FilterLists2d)

@@ -219,7 +219,9 @@ void check_positions(const Positions<Dim, Real>& positions) {
     throw InvalidInput("positions: " + str(n) + " particles exceed the 32-bit index limit");
   }
   for (int k = 0; k < Dim; ++k) {
-    const Real* x = positions.coord[k].data();
+    const AxisView<Real> x = positions.coord[k];
+    if (n > 0 && x.first() == nullptr)
+      throw InvalidInput("positions: axis " + str(k) + " has " + str(n) + " values at address 0");
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(x[i])) {
         throw InvalidInput("positions: particle " + str(i) + " has a non-finite coordinate " +
@@ -240,6 +242,22 @@ void check_positions(const Positions<Dim, Real>& positions) {
                          " (a radius must be finite and >= 0)");
     }
   }
+}
+
+template <int Dim, std::floating_point Real>
+Positions<Dim, Real> interleaved_positions(std::span<const Real> xyz, std::size_t n_moving,
+                                           std::span<const Real> radii) {
+  constexpr auto D = std::size_t{Dim};
+  if (xyz.size() % D != 0) {
+    throw InvalidInput("positions: an interleaved array of " + str(xyz.size()) +
+                       " values is not a whole number of " + str(Dim) + "D points");
+  }
+  Positions<Dim, Real> p;
+  for (std::size_t k = 0; k < D; ++k)
+    p.coord[k] = AxisView<Real>(xyz.empty() ? xyz.data() : xyz.data() + k, xyz.size() / D, D);
+  p.n_moving = n_moving;
+  p.radii = radii;
+  return p;
 }
 
 namespace detail {
@@ -298,6 +316,8 @@ template struct VerletOptions<double>;
   template struct Domain<D, R>;                                                               \
   template struct SearchParams<D, R>;                                                         \
   template void check_positions<D, R>(const Positions<D, R>&);                                \
+  template Positions<D, R> interleaved_positions<D, R>(std::span<const R>, std::size_t,       \
+                                                       std::span<const R>);                   \
   template void detail::check_radii<D, R>(const Positions<D, R>&, const SearchParams<D, R>&); \
   template std::unique_ptr<NeighbourSearch<D, R>> make_search<D, R>(const SearchParams<D, R>&);
 SPHNS_INSTANTIATE_DIM_REAL(SPHNS_INST)

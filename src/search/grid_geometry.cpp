@@ -93,7 +93,7 @@ void check_in_domain(const Positions<Dim, Real>& positions, const Domain<Dim, Re
   for (int k = 0; k < Dim; ++k) {
     const Real lo = domain.box->lower[k], hi = domain.box->upper[k];
     const bool wraps = domain.periodic[k];
-    const Real* x = positions.coord[k].data();
+    const AxisView<Real> x = positions.coord[k];
     for (std::size_t i = 0; i < n; ++i) {
       if (x[i] < lo || x[i] > hi || (wraps && x[i] == hi)) {
         std::ostringstream s;

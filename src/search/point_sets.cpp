@@ -21,6 +21,12 @@ SearchParams<Dim, Real> combined_params(SearchParams<Dim, Real> params) {
   params.list_kind = ListKind::full;
   return params;
 }
+
+// The gathered radii as a span: every set's radii are contiguous, and so is their chain or copy.
+template <std::floating_point Real>
+std::span<const Real> radii_span(const AxisView<Real>& radii) {
+  return {radii.first(), radii.size()};
+}
 }  // namespace
 
 template <int Dim, std::floating_point Real>
@@ -189,31 +195,35 @@ void PointSets<Dim, Real>::lay_out() {
 
 template <int Dim, std::floating_point Real>
 template <class Field>
-std::span<const Real> PointSets<Dim, Real>::gather_field(Field&& field,
-                                                         std::vector<Real>& buffer) const {
-  // Borrow the field when the sets' arrays follow one another in layout order (empty sets do
-  // not break the chain), as the blocks of one array do; otherwise copy it into the buffer. The
-  // test is on addresses: the combined span reads exactly the values a copy would hold.
+AxisView<Real> PointSets<Dim, Real>::gather_field(Field&& field, std::vector<Real>& buffer) const {
+  // Borrow the field when the sets' views follow one another in layout order with one stride
+  // (empty sets do not break the chain), as the blocks of one array do; otherwise copy it into
+  // the buffer. The test is on addresses: the combined view reads exactly the values a copy
+  // would hold.
   const Real* first = nullptr;
   const Real* next = nullptr;
-  bool contiguous = true;
+  std::size_t stride = 1;
+  bool chained = true;
   for (const Segment& s : layout_) {
-    const std::span<const Real> x = field(s.set);
+    const AxisView<Real> x = field(s.set);
     if (x.empty())
       continue;
-    if (first == nullptr)
-      first = x.data();
-    else if (x.data() != next)
-      contiguous = false;
-    next = x.data() + x.size();
+    if (first == nullptr) {
+      first = x.first();
+      stride = x.stride();
+    } else if (x.first() != next || x.stride() != stride) {
+      chained = false;
+    }
+    next = x.first() + x.size() * x.stride();
   }
   const std::size_t total = layout_.empty() ? 0 : layout_.back().end;
-  if (contiguous)
-    return first == nullptr ? std::span<const Real>{} : std::span(first, total);
+  if (chained)
+    return first == nullptr ? AxisView<Real>{} : AxisView<Real>(first, total, stride);
   buffer.resize(total);
   for (const Segment& s : layout_) {
-    const std::span<const Real> x = field(s.set);
-    std::copy(x.begin(), x.end(), buffer.begin() + static_cast<std::ptrdiff_t>(s.begin));
+    const AxisView<Real> x = field(s.set);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      buffer[s.begin + i] = x[i];
   }
   return buffer;
 }
@@ -243,9 +253,11 @@ void PointSets<Dim, Real>::prepare() {
         "the rule " +
         std::string(to_string(rule)) + " gives j to i without i to j");
   }
-  combined_.radii = with == nullptr
-                        ? std::span<const Real>{}
-                        : gather_field([&](std::size_t set) { return radii_[set]; }, radii_buffer_);
+  combined_.radii =
+      with == nullptr
+          ? std::span<const Real>{}
+          : radii_span(gather_field([&](std::size_t set) { return AxisView<Real>(radii_[set]); },
+                                    radii_buffer_));
 }
 
 template <int Dim, std::floating_point Real>
@@ -253,13 +265,14 @@ void PointSets<Dim, Real>::rethrow_located(const InvalidInput& error) const {
   // The method names a particle of the combined numbering; name the set and its point instead.
   for (const Segment& s : layout_) {
     for (int k = 0; k < Dim; ++k) {
-      const std::span<const Real> x = sets_[s.set][k];
-      const auto bad = std::find_if(x.begin(), x.end(), [](Real v) { return !std::isfinite(v); });
-      if (bad != x.end()) {
-        std::ostringstream m;
-        m << "point set " << s.set << ": point " << (bad - x.begin())
-          << " has a non-finite coordinate " << *bad << " on axis " << k;
-        throw InvalidInput(m.str());
+      const AxisView<Real> x = sets_[s.set][k];
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        if (!std::isfinite(x[i])) {
+          std::ostringstream m;
+          m << "point set " << s.set << ": point " << i << " has a non-finite coordinate " << x[i]
+            << " on axis " << k;
+          throw InvalidInput(m.str());
+        }
       }
     }
     const std::span<const Real> r = radii_[s.set];

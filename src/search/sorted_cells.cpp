@@ -73,30 +73,90 @@ void rows_to_caller_order(int threads, std::span<const detail::ScanBuffer> runs,
 // j. j is a scatter neighbour of i exactly when i is a gather neighbour of j: the same radius
 // r_j and the same squared distance (x_j - x_i is -(x_i - x_j) exactly, and the minimum image
 // is odd). A counting pass and a fill, in slot order, so the rows do not depend on the threads.
-void transpose_rows(int threads, std::span<const detail::ScanBuffer> runs,
-                    const std::uint32_t* row_count, const Index* order, std::size_t n_queries,
-                    std::vector<std::size_t>& cursor, NeighbourList& out) {
+// One thread: counts straight into the offsets, a cursor per row.
+void transpose_rows_serial(const detail::ScanBuffer& run, const std::uint32_t* row_count,
+                           const Index* order, std::size_t n_queries,
+                           std::vector<std::size_t>& cursor, NeighbourList& out) {
   detail::resize_advised(out.offsets, n_queries + 1);
   std::fill(out.offsets.begin(), out.offsets.end(), std::size_t{0});
-  for (const detail::ScanBuffer& run : runs.first(static_cast<std::size_t>(threads))) {
-    for (std::size_t e = 0; e < run.used; ++e) {
-      const Index i = run.indices[e];
-      if (i < n_queries)
-        ++out.offsets[i + 1];
-    }
+  for (std::size_t e = 0; e < run.used; ++e) {
+    const Index i = run.indices[e];
+    if (i < n_queries)
+      ++out.offsets[i + 1];
   }
   for (std::size_t i = 0; i < n_queries; ++i)
     out.offsets[i + 1] += out.offsets[i];
   detail::resize_advised(out.indices, out.offsets[n_queries]);
   cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
-  for (const detail::ScanBuffer& run : runs.first(static_cast<std::size_t>(threads))) {
+  const Index* src = run.indices.data();
+  for (std::size_t p = run.first_query; p < run.end_query; ++p) {
+    const Index j = order[p];
+    for (std::uint32_t e = 0; e < row_count[p]; ++e) {
+      const Index i = src[e];
+      if (i < n_queries)
+        out.indices[cursor[i]++] = j;
+    }
+    src += row_count[p];
+  }
+}
+
+// Several threads: each run is counted and filled on the thread that scanned it. Run t counts
+// its entries per row in counts[t] (threads x n_queries values), whose prefix over the runs is
+// where run t writes in each row, so a row holds run 0's entries, then run 1's, ...: slot order
+// as with one thread. (One thread takes transpose_rows_serial: these extra passes over the rows
+// cost it 8%.)
+void transpose_rows(int threads, std::span<const detail::ScanBuffer> runs,
+                    const std::uint32_t* row_count, const Index* order, std::size_t n_queries,
+                    std::vector<std::uint32_t>& counts, std::vector<std::size_t>& cursor,
+                    NeighbourList& out) {
+  if (threads == 1) {
+    transpose_rows_serial(runs[0], row_count, order, n_queries, cursor, out);
+    return;
+  }
+  const auto T = static_cast<std::size_t>(threads);
+  const auto nq = static_cast<std::ptrdiff_t>(n_queries);
+  detail::resize_advised(out.offsets, n_queries + 1);
+  detail::resize_advised(counts, T * n_queries);
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    std::uint32_t* count = counts.data() + static_cast<std::size_t>(t) * n_queries;
+    std::fill_n(count, n_queries, 0u);
+    const detail::ScanBuffer& run = runs[static_cast<std::size_t>(t)];
+    for (std::size_t e = 0; e < run.used; ++e) {
+      const Index i = run.indices[e];
+      if (i < n_queries)
+        ++count[i];
+    }
+  }
+  // Row lengths, then each run's place within each row (an offset from the row's start).
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (std::ptrdiff_t q = 0; q < nq; ++q) {
+    std::uint32_t at = 0;
+    for (std::size_t t = 0; t < T; ++t) {
+      std::uint32_t& c = counts[t * n_queries + static_cast<std::size_t>(q)];
+      const std::uint32_t run_count = c;
+      c = at;
+      at += run_count;
+    }
+    out.offsets[static_cast<std::size_t>(q) + 1] = at;
+  }
+  out.offsets[0] = 0;
+  for (std::size_t i = 0; i < n_queries; ++i)
+    out.offsets[i + 1] += out.offsets[i];
+  detail::resize_advised(out.indices, out.offsets[n_queries]);
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    std::uint32_t* place = counts.data() + static_cast<std::size_t>(t) * n_queries;
+    const detail::ScanBuffer& run = runs[static_cast<std::size_t>(t)];
     const Index* src = run.indices.data();
+    const std::size_t* offsets = out.offsets.data();
+    Index* dst = out.indices.data();
     for (std::size_t p = run.first_query; p < run.end_query; ++p) {
       const Index j = order[p];
       for (std::uint32_t e = 0; e < row_count[p]; ++e) {
         const Index i = src[e];
         if (i < n_queries)
-          out.indices[cursor[i]++] = j;
+          dst[offsets[i] + place[i]++] = j;
       }
       src += row_count[p];
     }
@@ -192,18 +252,19 @@ void SortedCellsSearch<Dim, Real>::bounding_box(const Positions<Dim, Real>& posi
                                                 std::array<double, std::size_t{Dim}>& upper) const {
   const std::size_t n = positions.size();
   for (int k = 0; k < Dim; ++k) {
-    const Real* x = positions.coord[k].data();
-    Real lo = x[0], hi = x[0];
+    detail::with_axis_values(positions.coord[k], [&](const auto& x) {
+      Real lo = x[0], hi = x[0];
 #pragma omp parallel for num_threads(threads) if (threads > 1) reduction(min                   \
                                                                          : lo) reduction(max   \
                                                                                          : hi) \
     schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      lo = std::min(lo, x[i]);
-      hi = std::max(hi, x[i]);
-    }
-    lower[k] = lo;
-    upper[k] = hi;
+      for (std::size_t i = 0; i < n; ++i) {
+        lo = std::min(lo, x[i]);
+        hi = std::max(hi, x[i]);
+      }
+      lower[k] = lo;
+      upper[k] = hi;
+    });
   }
 }
 
@@ -391,7 +452,8 @@ void SortedCellsSearch<Dim, Real>::find_within(const Positions<Dim, Real>& posit
   for (int t = 0; t < threads; ++t)
     evaluations += buffers_[t].evaluations;
   if (transpose) {
-    transpose_rows(threads, buffers_, row_count_.data(), order_.data(), nm, transpose_cursor_, out);
+    transpose_rows(threads, buffers_, row_count_.data(), order_.data(), nm, transpose_counts_,
+                   transpose_cursor_, out);
   } else {
     rows_to_caller_order(threads, buffers_, row_count_.data(), order_.data(), scan.visit_slots, nm,
                          out);
@@ -410,8 +472,9 @@ std::size_t SortedCellsSearch<Dim, Real>::held_bytes() const {
                       4;
   for (int k = 0; k < Dim; ++k)
     bytes += sorted_[k].capacity() * sizeof(Real);
-  bytes +=
-      sorted_radii_.capacity() * sizeof(Real) + transpose_cursor_.capacity() * sizeof(std::size_t);
+  bytes += sorted_radii_.capacity() * sizeof(Real) +
+           transpose_counts_.capacity() * sizeof(std::uint32_t) +
+           transpose_cursor_.capacity() * sizeof(std::size_t);
   for (const auto& b : buffers_)
     bytes += b.indices.capacity() * sizeof(Index);
   return bytes;

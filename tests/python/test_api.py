@@ -16,17 +16,45 @@ from conftest import assert_lists_equal, random_points, reference
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
-def test_column_major_input_of_the_working_precision_is_not_copied():
+def test_input_of_the_working_precision_is_read_in_place():
     points = random_points(200, 3, np.float64, seed=1)
     search = sphns.NeighbourSearch(0.2)
     search.find(np.asfortranarray(points))
     assert not search.input_copied
     search.find(np.ascontiguousarray(points.T).T)  # a C-ordered (3, n) array's transpose
     assert not search.input_copied
-    search.find(points)  # C order: transposed into the object's buffer
+    search.find(points)  # C order: read in place (stride 3)
+    assert not search.input_copied
+    wide = np.ascontiguousarray(np.hstack([points, points[:, :2]]))
+    search.find(wide[::2, 1:4])  # every other row of three columns of a wider array
+    assert not search.input_copied
+    search.find(points[::-1])  # a negative row stride: copied
     assert search.input_copied
     search.find(np.asfortranarray(points, dtype=np.float32))  # another dtype: converted
     assert search.input_copied
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_every_layout_gives_the_same_lists(dim, dtype):
+    """C order, Fortran order, a strided view and a copy give identical arrays, bit for bit."""
+    base = random_points(3000, dim + 2, dtype, seed=4)
+    layouts = {
+        "C": np.ascontiguousarray(base[:, 1 : dim + 1]),
+        "F": np.asfortranarray(base[:, 1 : dim + 1]),
+        "view": base[:, 1 : dim + 1],
+        "reversed copy": np.ascontiguousarray(base[::-1, 1 : dim + 1])[::-1],
+    }
+    results = {}
+    for name, points in layouts.items():
+        search = sphns.NeighbourSearch(0.08)
+        results[name] = search.find(points)
+        assert search.input_copied == (name == "reversed copy"), name
+    reference = results["C"]
+    assert reference[1].size > 3000
+    for name, (offsets, indices) in results.items():
+        np.testing.assert_array_equal(offsets, reference[0], err_msg=name)
+        np.testing.assert_array_equal(indices, reference[1], err_msg=name)
 
 
 def test_the_returned_arrays_own_the_list_and_outlive_the_search():

@@ -184,16 +184,17 @@ def test_the_first_set_fixes_the_precision_and_later_sets_are_converted():
 
 
 def test_borrowed_sets_are_read_in_place_and_kept_alive():
-    """A column-major array of the working precision is borrowed: in-place changes are seen by
-    the next find() without update(), and the object keeps the array alive."""
-    fluid = np.asfortranarray(random_points(120, 2, np.float64, seed=15))
-    wall = random_points(50, 2, np.float64, seed=16)  # C order: copied
+    """An array of the working precision (any element strides) is borrowed: in-place changes are
+    seen by the next find() without update(), and the object keeps the array alive."""
+    fluid = random_points(120, 2, np.float64, seed=15)  # C order: borrowed
+    wall = random_points(50, 2, np.float64, seed=16)[::-1]  # a negative stride: copied
     ps = sphns.PointSets(0.12)
     add_all(ps, [fluid, wall], [[1, 1], [0, 0]])
     assert not ps.input_copied(0) and ps.input_copied(1)
     fluid[:] = random_points(120, 2, np.float64, seed=17)  # seen: borrowed
     kept_wall = wall.copy()
     wall[:] = 5.0  # not seen: copied at add()
+    assert ps.input_copied(1)
     kept_fluid = fluid.copy()
     del fluid
     gc.collect()
@@ -201,9 +202,11 @@ def test_borrowed_sets_are_read_in_place_and_kept_alive():
     assert_sets_equal(ps, [kept_fluid, kept_wall], 0.12, [[1, 1], [0, 0]])
 
 
-def test_blocks_of_one_column_major_array_are_borrowed():
-    """The solver's layout: fluid and boundary as consecutive blocks of one (n, d) array."""
-    points = np.asfortranarray(random_points(200, 3, np.float64, seed=18))
+@pytest.mark.parametrize("order", ["F", "C"])
+def test_blocks_of_one_array_are_borrowed(order):
+    """The solver's layout: fluid and boundary as consecutive blocks of one (n, d) array, in
+    column-major or NumPy's default C order."""
+    points = np.asarray(random_points(200, 3, np.float64, seed=18), order=order)
     ps = sphns.PointSets(0.2)
     add_all(ps, [points[:150], points[150:]], [[1, 1], [0, 0]])
     ps.find()

@@ -11,6 +11,7 @@ add_executable(search_tests
   defaults_test.cpp
   options_test.cpp
   radii_test.cpp
+  layouts_test.cpp
 )
 target_link_libraries(search_tests PRIVATE sphns::search sphns::cases sphns_warnings GTest::gtest_main)
 # Passive OpenMP waiting: the 2-thread cases must not spin against a loaded CI machine.

@@ -367,7 +367,7 @@ TYPED_TEST(PointSetsTest, CombinedNumberingIsTheFluidThenBoundaryBlock) {
     make_search(p)->find_neighbours(cloud.positions(), direct);
     EXPECT_EQ(combined, direct) << to_string(m);
     for (int k = 0; k < Dim; ++k)
-      EXPECT_EQ(sets.combined_positions().coord[k].data(), cloud.coord[k].data());
+      EXPECT_EQ(sets.combined_positions().coord[k].first(), cloud.coord[k].data());
     EXPECT_EQ(sets.combined_positions().size(), n);
     EXPECT_EQ(sets.combined_positions().n_moving, nf);
     EXPECT_EQ(sets.combined_offset(1), nf);
@@ -427,7 +427,7 @@ TYPED_TEST(PointSetsTest, BadSetIndicesAndInconsistentSetsAreErrors) {
   expect_message([&] { sets.update_set(2, clouds[0].coordinates()); }, "set 2 does not exist");
   expect_message([&] { (void)sets.set_size(7); }, "set 7 does not exist");
   auto bad = clouds[1].coordinates();
-  bad[Dim - 1] = bad[Dim - 1].first(3);
+  bad[Dim - 1] = bad[Dim - 1].part(0, 3);
   EXPECT_THROW(sets.update_set(1, bad), InvalidInput);
   EXPECT_THROW(sets.add_set(bad), InvalidInput);
   EXPECT_EQ(sets.set_count(), 2u);

@@ -159,6 +159,34 @@ TYPED_TEST(Radii, EverySimdTargetEqualsTheOracleInOpenAndPeriodicBoxes) {
   }
 }
 
+TYPED_TEST(Radii, RowsDoNotDependOnTheThreads) {
+  // Bit for bit, rows in their order (not sorted): the scatter rule's transpose runs on the
+  // threads that scanned, each writing its part of every row.
+  constexpr int D = TypeParam::dim;
+  using R = typename TypeParam::real;
+  const R bound = R(0.25);
+  PointCloud<D, R> cloud;
+  const std::vector<R> radii = radii_at_the_bound<D, R>(cloud, bound, 41);
+  cloud.n_moving = cloud.size() - 9;  // the last points are sources only
+  auto pos = cloud.positions();
+  pos.radii = radii;
+  for (const RadiusRule rule : all_rules) {
+    for (const Method m : {Method::sorted_cells, Method::sorted_verlet}) {
+      auto p = params_for<D, R>(m, bound, rule, ListKind::full);
+      p.threads = 1;
+      NeighbourList one;
+      make_search(p)->find_neighbours(pos, one);
+      ASSERT_GT(one.pair_count(), pos.size());
+      for (const int threads : {2, 3, 5}) {
+        p.threads = threads;
+        NeighbourList many;
+        make_search(p)->find_neighbours(pos, many);
+        EXPECT_EQ(many, one) << describe(p) << " " << to_string(rule) << " threads " << threads;
+      }
+    }
+  }
+}
+
 TYPED_TEST(Radii, RadiiOnCellFacesAndFixedSources) {
   // A dyadic lattice of spacing 1/8 with radii 1/8 and 1/4 (exact squares): every neighbour
   // distance is a multiple of the spacing, so pairs sit exactly at the cut-off and on the faces
@@ -233,7 +261,7 @@ TYPED_TEST(Radii, PointSetsTakeRadiiPerSet) {
   for (const RadiusRule rule : {RadiusRule::gather, RadiusRule::mean}) {
     const auto rows = radii_oracle(all, rule);
     PointSets<D, R> sets(params_for<D, R>(Method::sorted_cells, bound, rule, ListKind::full));
-    std::array<std::span<const R>, D> a, b;
+    std::array<AxisView<R>, D> a, b;
     for (int k = 0; k < D; ++k) {
       a[k] = std::span<const R>(cloud.coord[k]).subspan(0, split);
       b[k] = std::span<const R>(cloud.coord[k]).subspan(split);
@@ -266,7 +294,7 @@ TYPED_TEST(Radii, PointSetsTakeRadiiPerSet) {
   // Radii for one set only: refused by name.
   PointSets<D, R> mixed(
       params_for<D, R>(Method::sorted_cells, bound, RadiusRule::gather, ListKind::full));
-  std::array<std::span<const R>, D> a;
+  std::array<AxisView<R>, D> a;
   for (int k = 0; k < D; ++k)
     a[k] = cloud.coord[k];
   mixed.add_set(a, radii);

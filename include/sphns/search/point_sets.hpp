@@ -58,8 +58,9 @@ namespace sphns {
 template <int Dim, std::floating_point Real>
 class PointSets {
  public:
-  /// One span per axis, all of the same length: the set's points.
-  using Coordinates = std::array<std::span<const Real>, std::size_t{Dim}>;
+  /// One view per axis, all of the same length: the set's points (AxisView: plain arrays, an
+  /// interleaved array or records, as in Positions).
+  using Coordinates = std::array<AxisView<Real>, std::size_t{Dim}>;
   /// combined_offset() of a set that takes part in no active pair.
   static constexpr std::size_t not_searched = std::numeric_limits<std::size_t>::max();
 
@@ -141,10 +142,11 @@ class PointSets {
   [[nodiscard]] bool is_source(std::size_t set) const noexcept;
   void prepare();
   void lay_out();
-  /// The combined layout's values of a per-point field (field(set): the set's span), borrowed
-  /// when the sets' spans follow one another in memory, else copied into `buffer`.
+  /// The combined layout's values of a per-point field (field(set): the set's AxisView),
+  /// borrowed when the sets' views follow one another in memory with one stride, else copied
+  /// into `buffer` (stride 1).
   template <class Field>
-  [[nodiscard]] std::span<const Real> gather_field(Field&& field, std::vector<Real>& buffer) const;
+  [[nodiscard]] AxisView<Real> gather_field(Field&& field, std::vector<Real>& buffer) const;
   template <class Search>
   void run_located(Search&& search);
   [[noreturn]] void rethrow_located(const InvalidInput& error) const;

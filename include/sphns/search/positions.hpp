@@ -7,7 +7,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <ranges>
 #include <span>
+#include <type_traits>
 
 namespace sphns {
 
@@ -52,8 +54,52 @@ template <std::floating_point Real>
   return ri;
 }
 
-/// Positions of N particles in `Dim` dimensions, one contiguous array per coordinate
-/// (structure of arrays), owned by the caller and only borrowed by the search.
+/// One coordinate of every particle, borrowed: size() values, value i at first()[i * stride()].
+/// stride 1 is a plain array (structure of arrays); stride Dim, starting at element k, is axis k
+/// of an interleaved x0 y0 z0 x1 y1 z1 ... array (NumPy's C order, what nanoflann and
+/// TreeNSearch take); any other stride is an array of records (x y z h ...). It converts
+/// implicitly from any contiguous range of Real (std::vector, std::span, std::array), as
+/// std::span<const Real> does, so `Positions<2, double> p{{x, y}}` reads two arrays. The search
+/// reads the values in place: no layout needs a copy by the caller.
+template <std::floating_point Real>
+class AxisView {
+ public:
+  constexpr AxisView() noexcept = default;
+  /// `size` values starting at `first`, `stride` elements apart (stride 0: one value for all,
+  /// as a NumPy broadcast axis).
+  constexpr AxisView(const Real* first, std::size_t size, std::size_t stride = 1) noexcept
+      : first_(first), size_(size), stride_(stride) {}
+  /// The whole of a contiguous range, stride 1.
+  template <std::ranges::contiguous_range R>
+  requires std::ranges::sized_range<R> &&
+      std::same_as<std::remove_cv_t<std::ranges::range_value_t<R>>, Real>
+  constexpr AxisView(const R& values) noexcept  // NOLINT(google-explicit-constructor): as span
+      : AxisView(std::ranges::data(values), std::ranges::size(values), 1) {}
+
+  [[nodiscard]] constexpr Real operator[](std::size_t i) const noexcept {
+    return first_[i * stride_];
+  }
+  [[nodiscard]] constexpr std::size_t size() const noexcept { return size_; }
+  [[nodiscard]] constexpr bool empty() const noexcept { return size_ == 0; }
+  /// Elements between the values of consecutive particles (1: contiguous).
+  [[nodiscard]] constexpr std::size_t stride() const noexcept { return stride_; }
+  /// The address of value 0 (the values are stride() elements apart, not contiguous unless
+  /// stride() == 1).
+  [[nodiscard]] constexpr const Real* first() const noexcept { return first_; }
+  /// The values [offset, offset + count) as a view of the same stride.
+  [[nodiscard]] constexpr AxisView part(std::size_t offset, std::size_t count) const noexcept {
+    return {first_ + offset * stride_, count, stride_};
+  }
+
+ private:
+  const Real* first_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t stride_ = 1;
+};
+
+/// Positions of N particles in `Dim` dimensions, one view per coordinate (AxisView: a plain
+/// array per axis, an interleaved array, or records of any stride), owned by the caller and only
+/// borrowed by the search. Every method gives the same lists, bit for bit, whatever the layout.
 ///
 /// The paper's two blocks (Section 2.1): particles [0, moving()) are the moving (fluid)
 /// particles, the queries; particles [moving(), size()) are fixed boundary particles that are
@@ -73,7 +119,7 @@ struct Positions {
   using real_type = Real;
 
   /// coord[k][i]: coordinate k of particle i.
-  std::array<std::span<const Real>, std::size_t{Dim}> coord{};
+  std::array<AxisView<Real>, std::size_t{Dim}> coord{};
   /// Number of query (moving) particles, the first ones; all_moving: every particle. Read it
   /// through moving().
   std::size_t n_moving = all_moving;
@@ -89,6 +135,14 @@ struct Positions {
     return coord[static_cast<std::size_t>(k)][i];
   }
 };
+
+/// Positions of the n = xyz.size() / Dim particles of an interleaved array x0 y0 [z0] x1 y1 ...
+/// (NumPy's C order of an (n, Dim) array), borrowed without a copy; `n_moving` and `radii` as in
+/// Positions. Throws InvalidInput if xyz.size() is not a multiple of Dim.
+template <int Dim, std::floating_point Real>
+[[nodiscard]] Positions<Dim, Real> interleaved_positions(std::span<const Real> xyz,
+                                                         std::size_t n_moving = all_moving,
+                                                         std::span<const Real> radii = {});
 
 /// Throws InvalidInput if the view is inconsistent (axes of different length, moving() > size,
 /// more than 2^32 - 1 particles, radii neither empty nor of size()) or any coordinate is NaN or

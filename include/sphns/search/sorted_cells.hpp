@@ -98,7 +98,8 @@ class SortedCellsSearch final : public NeighbourSearch<Dim, Real> {
   std::vector<Index> visit_slots_;          // the queries' slots, when some are fixed
   std::vector<std::uint32_t> slot_key_;     // slot -> cell
   std::vector<detail::ScanBuffer> buffers_;
-  std::vector<std::size_t> transpose_cursor_;  // the scatter rule's fill cursors
+  std::vector<std::uint32_t> transpose_counts_;  // the scatter rule's per-thread row places
+  std::vector<std::size_t> transpose_cursor_;    // its fill cursors on one thread
   PhaseSeconds phases_;
 };
 

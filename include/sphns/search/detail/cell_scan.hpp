@@ -121,7 +121,9 @@ void filter_slot_lists(const SlotFilter<Dim, Real>& filter, ScanBuffer& buffer);
 /// What the Verlet exact filter reads and writes (filled by filter_potential_lists).
 template <int Dim, std::floating_point Real>
 struct VerletFilter {
+  /// Coordinate k of particle i: x[k][i * stride], one stride for every axis.
   std::array<const Real*, std::size_t{Dim}> x{};
+  std::size_t stride = 1;
   const NeighbourList* potential = nullptr;
   NeighbourList* out = nullptr;
   MinimumImage<Dim, Real> image;

@@ -14,6 +14,15 @@
 
 namespace sphns::detail {
 
+/// f(values) with values[i] the view's value i: a plain pointer when the stride is 1, so that a
+/// linear pass over one axis vectorises on the usual layout; the view itself otherwise.
+template <std::floating_point Real, class F>
+decltype(auto) with_axis_values(const AxisView<Real>& x, F&& f) {
+  if (x.stride() == 1)
+    return f(x.first());
+  return f(x);
+}
+
 template <int Dim>
 struct GridGeometry {
   std::array<double, std::size_t{Dim}> lower{}, upper{};
