@@ -170,6 +170,15 @@ endif()
 
 if(NOT SPHNS_SEARCH_ONLY)
   sphns_add_layer(cases LINKS search)
+  # Closed meshes' inside test (src/cases/mesh_solid.cpp): CGAL, header-only, with GMP for its
+  # exact fallbacks. GCC needs -frounding-math for CGAL's interval arithmetic (CGAL's own
+  # setup adds it); only that file gets it, so the other cases compile as before.
+  find_path(SPHNS_CGAL_INCLUDE CGAL/Side_of_triangle_mesh.h REQUIRED)
+  find_library(SPHNS_GMP_LIBRARY gmp REQUIRED)
+  target_include_directories(sphns_cases SYSTEM PRIVATE ${SPHNS_CGAL_INCLUDE})
+  target_link_libraries(sphns_cases PRIVATE ${SPHNS_GMP_LIBRARY})
+  set_source_files_properties(src/cases/mesh_solid.cpp PROPERTIES COMPILE_OPTIONS
+                              "$<$<CXX_COMPILER_ID:GNU>:-frounding-math>")
 
   sphns_add_layer(sph LINKS cases)
   # The SIMD pair loop (src/sph/pair_loop_simd.cpp) is a Highway foreach_target file, like the

@@ -13,6 +13,9 @@ add_executable(sphns_order_bench order_bench.cpp)
 target_link_libraries(sphns_order_bench PRIVATE sphns::search sphns::cases sphns_warnings)
 add_executable(sphns_radii_bench radii_bench.cpp)
 target_link_libraries(sphns_radii_bench PRIVATE sphns::search sphns::cases sphns_warnings)
+# A geometry case's fill: an STL mesh of 10^5 triangles read, made a solid and filled.
+add_executable(sphns_geometry_bench geometry_bench.cpp)
+target_link_libraries(sphns_geometry_bench PRIVATE sphns::cases sphns_warnings)
 
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

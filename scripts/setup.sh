@@ -6,6 +6,8 @@ packages=(
   build-essential g++ cmake ninja-build git
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libfmt-dev libhwy-dev libnanoflann-dev libtomlplusplus-dev nlohmann-json3-dev
+  # Closed meshes' inside test (src/cases/mesh_solid.cpp): CGAL, header-only, with GMP.
+  libcgal-dev
   clang-format
   # The clang pass of CI (.ci/run, the clang preset): clang-16 and its OpenMP runtime, so that
   # code that only GCC accepts fails CI.

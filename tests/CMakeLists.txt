@@ -14,6 +14,7 @@ set_tests_properties(layers.check_refuses PROPERTIES PASS_REGULAR_EXPRESSION
 
 # One folder per part of the project; each adds its own test executables:
 #   search   neighbour-search conformance
+#   cases    shapes, the lattice fill, STL files and closed meshes
 #   cli      the sphns program
 #   io       output files: atomic replacement, line appending, number formatting
 #   consumer find_package(sphns) against an install
@@ -66,7 +67,8 @@ function(sphns_gtests target)
   endforeach()
 endfunction()
 
-set(SPHNS_TEST_FOLDERS search cli io consumer sph study python mpi CACHE STRING "Test folders to build")
+set(SPHNS_TEST_FOLDERS search cases cli io consumer sph study python mpi CACHE STRING
+    "Test folders to build")
 get_property(base_options DIRECTORY PROPERTY COMPILE_OPTIONS)
 foreach(folder IN LISTS SPHNS_TEST_FOLDERS)
   # Under the sanitizers the test sources compile at -O0 (the library keeps the preset's -O1),
