@@ -720,9 +720,7 @@ VerletFilter<Dim, Real> verlet_filter(const NeighbourList& potential,
     // Axes of different strides (a plain x beside an interleaved y and z, say): read from a
     // contiguous copy, so that the filter's loop keeps one multiply per entry.
     for (int k = 0; k < Dim; ++k) {
-      copy[k].resize(positions.size());
-      for (std::size_t i = 0; i < positions.size(); ++i)
-        copy[k][i] = positions.coord[k][i];
+      copy[k].assign(positions.coord[k].begin(), positions.coord[k].end());
       f.x[k] = copy[k].data();
     }
     f.stride = 1;

@@ -222,8 +222,7 @@ AxisView<Real> PointSets<Dim, Real>::gather_field(Field&& field, std::vector<Rea
   buffer.resize(total);
   for (const Segment& s : layout_) {
     const AxisView<Real> x = field(s.set);
-    for (std::size_t i = 0; i < x.size(); ++i)
-      buffer[s.begin + i] = x[i];
+    std::copy(x.begin(), x.end(), buffer.begin() + static_cast<std::ptrdiff_t>(s.begin));
   }
   return buffer;
 }
@@ -266,13 +265,12 @@ void PointSets<Dim, Real>::rethrow_located(const InvalidInput& error) const {
   for (const Segment& s : layout_) {
     for (int k = 0; k < Dim; ++k) {
       const AxisView<Real> x = sets_[s.set][k];
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        if (!std::isfinite(x[i])) {
-          std::ostringstream m;
-          m << "point set " << s.set << ": point " << i << " has a non-finite coordinate " << x[i]
-            << " on axis " << k;
-          throw InvalidInput(m.str());
-        }
+      const auto bad = std::find_if(x.begin(), x.end(), [](Real v) { return !std::isfinite(v); });
+      if (bad != x.end()) {
+        std::ostringstream m;
+        m << "point set " << s.set << ": point " << (bad - x.begin())
+          << " has a non-finite coordinate " << *bad << " on axis " << k;
+        throw InvalidInput(m.str());
       }
     }
     const std::span<const Real> r = radii_[s.set];

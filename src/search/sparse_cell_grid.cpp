@@ -38,14 +38,10 @@ void grid_box(const Positions<Dim, Real>& positions, const Domain<Dim, Real>& do
   for (int k = 0; k < Dim; ++k) {
     double lo = 0, hi = 0;
     if (positions.size() > 0) {
-      const AxisView<Real> x = positions.coord[k];
-      Real mn = x[0], mx = x[0];
-      for (std::size_t i = 1; i < x.size(); ++i) {
-        mn = std::min(mn, x[i]);
-        mx = std::max(mx, x[i]);
-      }
-      lo = mn;
-      hi = mx;
+      const auto [mn, mx] =
+          std::minmax_element(positions.coord[k].begin(), positions.coord[k].end());
+      lo = *mn;
+      hi = *mx;
     }
     const double pad = std::max(requested, 0.125 * (hi - lo));
     lower[k] = lo - pad;

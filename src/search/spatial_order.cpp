@@ -77,17 +77,15 @@ void spatial_order(const Positions<Dim, Real>& positions, std::size_t first, std
   std::array<double, Dim> lower{}, upper{};
   for (int k = 0; k < Dim; ++k) {
     const AxisView<Real> x = positions.coord[k].part(first, n);
-    Real lo = x[0], hi = x[0];
     for (std::size_t s = 0; s < n; ++s) {
       if (!std::isfinite(x[s])) {
         throw InvalidInput("spatial_order: particle " + std::to_string(first + s) +
                            " has a non-finite coordinate on axis " + std::to_string(k));
       }
-      lo = std::min(lo, x[s]);
-      hi = std::max(hi, x[s]);
     }
-    lower[k] = static_cast<double>(lo);
-    upper[k] = static_cast<double>(hi);
+    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+    lower[k] = static_cast<double>(*lo);
+    upper[k] = static_cast<double>(*hi);
   }
   // 21 bits per axis keep both a 3D Morton code and a 3D row-major key within 64 bits; 2D takes
   // 32 bits per axis.

@@ -14,9 +14,8 @@ template <int Dim, std::floating_point Real>
 Real VerletState<Dim, Real>::list_radius(const Positions<Dim, Real>& positions, Real rv) {
   Real largest = 0;
   for (int k = 0; k < Dim; ++k) {
-    const AxisView<Real> x = positions.coord[k];
-    for (std::size_t i = 0; i < x.size(); ++i)
-      largest = std::max(largest, std::abs(x[i]));
+    for (const Real x : positions.coord[k])
+      largest = std::max(largest, std::abs(x));
   }
   const Real eps = std::numeric_limits<Real>::epsilon();
   return rv + Real(32) * eps * (rv + largest);
@@ -192,12 +191,9 @@ void VerletState<Dim, Real>::mark_all_built(const Positions<Dim, Real>& position
   size_ = positions.size();
   n_moving_ = positions.moving();
   for (int k = 0; k < Dim; ++k) {
-    const AxisView<Real> x = positions.coord[k];
-    reference_[k].resize(size_);
-    for (std::size_t i = 0; i < size_; ++i)
-      reference_[k][i] = x[i];
-    previous_[k].assign(reference_[k].begin(),
-                        reference_[k].begin() + static_cast<std::ptrdiff_t>(n_moving_));
+    reference_[k].assign(positions.coord[k].begin(), positions.coord[k].end());
+    previous_[k].assign(positions.coord[k].begin(),
+                        positions.coord[k].begin() + static_cast<std::ptrdiff_t>(n_moving_));
   }
   travelled_.assign(n_moving_, Real(0));
   list_radius_ = list_radius;

@@ -4,6 +4,7 @@
 // periodic boxes and with radii, and those lists must be the oracle's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -234,6 +235,23 @@ TYPED_TEST(Layouts, PointSetsBorrowPartsOfOneInterleavedArray) {
   NeighbourList combined;
   chained.find_combined(combined);
   EXPECT_EQ(combined, direct);
+}
+
+TYPED_TEST(Layouts, ViewsIterateAsRangesOfTheirValues) {
+  using Real = typename TypeParam::real;
+  const std::vector<Real> records = {0, 10, 1, 11, 2, 12, 3, 13};
+  const AxisView<Real> second(records.data() + 1, 4, 2);
+  EXPECT_EQ(std::vector<Real>(second.begin(), second.end()), (std::vector<Real>{10, 11, 12, 13}));
+  EXPECT_EQ(second.end() - second.begin(), 4);
+  EXPECT_EQ(*std::max_element(second.begin(), second.end()), Real(13));
+  EXPECT_EQ(second.begin()[2], Real(12));
+  EXPECT_EQ(*(second.end() - 1), Real(13));
+  const AxisView<Real> part = second.part(1, 2);
+  EXPECT_EQ(std::vector<Real>(part.begin(), part.end()), (std::vector<Real>{11, 12}));
+  const Real plane = 7;
+  const AxisView<Real> broadcast(&plane, 5, 0);
+  EXPECT_EQ(std::count(broadcast.begin(), broadcast.end(), Real(7)), 5);
+  EXPECT_EQ(broadcast.end() - broadcast.begin(), 5);
 }
 
 TYPED_TEST(Layouts, BadInterleavedInputIsAClearError) {

@@ -58,12 +58,8 @@ TYPED_TEST(SpatialOrder, IsAStablePermutationAlongTheCurve) {
     std::array<std::uint64_t, Dim> extent;
     for (int k = 0; k < Dim; ++k) {
       const AxisView<Real> x = p.coord[k].part(100, 2800);
-      lo[k] = x[0];
-      double hi = x[0];
-      for (std::size_t s = 0; s < x.size(); ++s) {
-        lo[k] = std::min(lo[k], double(x[s]));
-        hi = std::max(hi, double(x[s]));
-      }
+      lo[k] = *std::min_element(x.begin(), x.end());
+      const double hi = *std::max_element(x.begin(), x.end());
       extent[k] = static_cast<std::uint64_t>(std::floor((hi - lo[k]) / double(side))) + 1;
     }
     auto key = [&](Index i) {

@@ -3,9 +3,11 @@
 /// Borrowed, structure-of-arrays particle positions: the input of every search method.
 
 #include <array>
+#include <compare>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <ranges>
 #include <span>
@@ -91,11 +93,80 @@ class AxisView {
     return {first_ + offset * stride_, count, stride_};
   }
 
+  /// A read-only random-access iterator over the values, so that the standard algorithms and
+  /// containers take a view as they take a span. It counts values, not addresses: stride 0 is
+  /// a valid view.
+  class iterator {
+   public:
+    using iterator_concept = std::random_access_iterator_tag;
+    using iterator_category = std::random_access_iterator_tag;
+    using value_type = Real;
+    using difference_type = std::ptrdiff_t;
+    using reference = const Real&;
+    using pointer = const Real*;
+
+    constexpr iterator() noexcept = default;
+    constexpr iterator(const Real* first, std::size_t stride, difference_type i) noexcept
+        : first_(first), stride_(stride), i_(i) {}
+    [[nodiscard]] constexpr reference operator*() const noexcept { return (*this)[0]; }
+    [[nodiscard]] constexpr reference operator[](difference_type n) const noexcept {
+      return first_[static_cast<std::size_t>(i_ + n) * stride_];
+    }
+    constexpr iterator& operator++() noexcept { return *this += 1; }
+    constexpr iterator operator++(int) noexcept {
+      iterator old = *this;
+      ++*this;
+      return old;
+    }
+    constexpr iterator& operator--() noexcept { return *this -= 1; }
+    constexpr iterator operator--(int) noexcept {
+      iterator old = *this;
+      --*this;
+      return old;
+    }
+    constexpr iterator& operator+=(difference_type n) noexcept {
+      i_ += n;
+      return *this;
+    }
+    constexpr iterator& operator-=(difference_type n) noexcept { return *this += -n; }
+    [[nodiscard]] friend constexpr iterator operator+(iterator a, difference_type n) noexcept {
+      return a += n;
+    }
+    [[nodiscard]] friend constexpr iterator operator+(difference_type n, iterator a) noexcept {
+      return a += n;
+    }
+    [[nodiscard]] friend constexpr iterator operator-(iterator a, difference_type n) noexcept {
+      return a -= n;
+    }
+    [[nodiscard]] friend constexpr difference_type operator-(const iterator& a,
+                                                             const iterator& b) noexcept {
+      return a.i_ - b.i_;
+    }
+    [[nodiscard]] friend constexpr bool operator==(const iterator& a, const iterator& b) noexcept {
+      return a.i_ == b.i_;
+    }
+    [[nodiscard]] friend constexpr auto operator<=>(const iterator& a, const iterator& b) noexcept {
+      return a.i_ <=> b.i_;
+    }
+
+   private:
+    const Real* first_ = nullptr;
+    std::size_t stride_ = 1;
+    difference_type i_ = 0;
+  };
+  [[nodiscard]] constexpr iterator begin() const noexcept { return {first_, stride_, 0}; }
+  [[nodiscard]] constexpr iterator end() const noexcept {
+    return {first_, stride_, static_cast<std::ptrdiff_t>(size_)};
+  }
+
  private:
   const Real* first_ = nullptr;
   std::size_t size_ = 0;
   std::size_t stride_ = 1;
 };
+
+static_assert(std::random_access_iterator<AxisView<double>::iterator>);
+static_assert(std::ranges::random_access_range<AxisView<float>>);
 
 /// Positions of N particles in `Dim` dimensions, one view per coordinate (AxisView: a plain
 /// array per axis, an interleaved array, or records of any stride), owned by the caller and only
