@@ -73,31 +73,47 @@ void rows_to_caller_order(int threads, std::span<const detail::ScanBuffer> runs,
 // j. j is a scatter neighbour of i exactly when i is a gather neighbour of j: the same radius
 // r_j and the same squared distance (x_j - x_i is -(x_i - x_j) exactly, and the minimum image
 // is odd). A counting pass and a fill, in slot order, so the rows do not depend on the threads.
-// One thread: counts straight into the offsets, a cursor per row.
-void transpose_rows_serial(const detail::ScanBuffer& run, const std::uint32_t* row_count,
-                           const Index* order, std::size_t n_queries,
-                           std::vector<std::size_t>& cursor, NeighbourList& out) {
-  detail::resize_advised(out.offsets, n_queries + 1);
-  std::fill(out.offsets.begin(), out.offsets.end(), std::size_t{0});
+
+// count[i] += the entries of `run` in row i < n_queries.
+template <class Count>
+void count_transposed(const detail::ScanBuffer& run, std::size_t n_queries, Count* count) {
   for (std::size_t e = 0; e < run.used; ++e) {
     const Index i = run.indices[e];
     if (i < n_queries)
-      ++out.offsets[i + 1];
+      ++count[i];
   }
-  for (std::size_t i = 0; i < n_queries; ++i)
-    out.offsets[i + 1] += out.offsets[i];
-  detail::resize_advised(out.indices, out.offsets[n_queries]);
-  cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
+}
+
+// put(i, j) for every entry i < n_queries of the gather row of each visit p of `run`
+// (j = order[p]), in the run's order.
+template <class Put>
+void fill_transposed(const detail::ScanBuffer& run, const std::uint32_t* row_count,
+                     const Index* order, std::size_t n_queries, Put put) {
   const Index* src = run.indices.data();
   for (std::size_t p = run.first_query; p < run.end_query; ++p) {
     const Index j = order[p];
     for (std::uint32_t e = 0; e < row_count[p]; ++e) {
       const Index i = src[e];
       if (i < n_queries)
-        out.indices[cursor[i]++] = j;
+        put(i, j);
     }
     src += row_count[p];
   }
+}
+
+// One thread: counts straight into the offsets, a cursor per row.
+void transpose_rows_serial(const detail::ScanBuffer& run, const std::uint32_t* row_count,
+                           const Index* order, std::size_t n_queries,
+                           std::vector<std::size_t>& cursor, NeighbourList& out) {
+  detail::resize_advised(out.offsets, n_queries + 1);
+  std::fill(out.offsets.begin(), out.offsets.end(), std::size_t{0});
+  count_transposed(run, n_queries, out.offsets.data() + 1);
+  for (std::size_t i = 0; i < n_queries; ++i)
+    out.offsets[i + 1] += out.offsets[i];
+  detail::resize_advised(out.indices, out.offsets[n_queries]);
+  cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
+  fill_transposed(run, row_count, order, n_queries,
+                  [&](Index i, Index j) { out.indices[cursor[i]++] = j; });
 }
 
 // Several threads: each run is counted and filled on the thread that scanned it. Run t counts
@@ -117,19 +133,14 @@ void transpose_rows(int threads, std::span<const detail::ScanBuffer> runs,
   const auto nq = static_cast<std::ptrdiff_t>(n_queries);
   detail::resize_advised(out.offsets, n_queries + 1);
   detail::resize_advised(counts, T * n_queries);
-#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int t = 0; t < threads; ++t) {
     std::uint32_t* count = counts.data() + static_cast<std::size_t>(t) * n_queries;
     std::fill_n(count, n_queries, 0u);
-    const detail::ScanBuffer& run = runs[static_cast<std::size_t>(t)];
-    for (std::size_t e = 0; e < run.used; ++e) {
-      const Index i = run.indices[e];
-      if (i < n_queries)
-        ++count[i];
-    }
+    count_transposed(runs[static_cast<std::size_t>(t)], n_queries, count);
   }
   // Row lengths, then each run's place within each row (an offset from the row's start).
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (std::ptrdiff_t q = 0; q < nq; ++q) {
     std::uint32_t at = 0;
     for (std::size_t t = 0; t < T; ++t) {
@@ -144,22 +155,13 @@ void transpose_rows(int threads, std::span<const detail::ScanBuffer> runs,
   for (std::size_t i = 0; i < n_queries; ++i)
     out.offsets[i + 1] += out.offsets[i];
   detail::resize_advised(out.indices, out.offsets[n_queries]);
-#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int t = 0; t < threads; ++t) {
     std::uint32_t* place = counts.data() + static_cast<std::size_t>(t) * n_queries;
-    const detail::ScanBuffer& run = runs[static_cast<std::size_t>(t)];
-    const Index* src = run.indices.data();
     const std::size_t* offsets = out.offsets.data();
     Index* dst = out.indices.data();
-    for (std::size_t p = run.first_query; p < run.end_query; ++p) {
-      const Index j = order[p];
-      for (std::uint32_t e = 0; e < row_count[p]; ++e) {
-        const Index i = src[e];
-        if (i < n_queries)
-          dst[offsets[i] + place[i]++] = j;
-      }
-      src += row_count[p];
-    }
+    fill_transposed(runs[static_cast<std::size_t>(t)], row_count, order, n_queries,
+                    [&](Index i, Index j) { dst[offsets[i] + place[i]++] = j; });
   }
 }
 
